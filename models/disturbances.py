@@ -1,0 +1,163 @@
+"""Wave and wind roll moments as functions of time (thesis section 5.3, physics.md section 3).
+
+A :class:`Disturbance` gives ``d(t) = [M_wave(t), F_w(t) dW]`` (N m) for arrays of times; the
+model multiplies the wind part by ``cos(rho)`` (thesis eq. 5.14). Wave moments per unit wave
+amplitude come from :func:`thesis_wave_moment` or :func:`froude_krylov_moment`; an irregular
+sea superposes ITTC-spectrum components (physics.md section 3).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from models.params import Scenario
+
+G = 9.81
+
+
+def wave_number(omega):
+    """Deep-water wave number k = omega^2 / g, 1/m (thesis: k = 4 pi^2 / (g Tz^2))."""
+    return np.asarray(omega, float) ** 2 / G
+
+
+def thesis_wave_moment(k, amplitude, length, width, draught, water_density=1025.0):
+    """Thesis eq. 5.16-5.17 (imp3_func.m ``F_Max_WM``): bottom-pressure Froude-Krylov moment.
+
+    ``F0 = rho_w g zeta_a L exp(-k T) (-b cos(k b/2)/k + 2 sin(k b/2)/k^2)``, N m, with
+    ``zeta_a = Hs/2`` in the thesis. Arrays broadcast.
+    """
+    k = np.asarray(k, float)
+    b, T = width, draught
+    return (water_density * G * amplitude * length * np.exp(-k * T)
+            * (-b * np.cos(k * b / 2) / k + 2 * np.sin(k * b / 2) / k ** 2))
+
+
+def froude_krylov_moment(k, amplitude, length, width, draught, kg, water_density=1025.0):
+    """Full Froude-Krylov roll moment amplitude of a box about G, N m (physics.md section 3).
+
+    ``M_O = 2 rho g zeta_a L [exp(-kT)(sin(k b2) - k b2 cos(k b2))/k^2
+    + sin(k b2)(exp(-kT)(T/k + 1/k^2) - 1/k^2)]``, ``F_y = -2 rho g zeta_a L (1 - exp(-kT))
+    sin(k b2)/k``, ``M_G = M_O + (KG - T) F_y``; the amplitude multiplies ``sin(w t)`` for an
+    incident ``zeta_a cos(w t - k y)``; long waves give ``rho g V GM k zeta_a``.
+    """
+    k = np.asarray(k, float)
+    b2, T = width / 2, draught
+    e = np.exp(-k * T)
+    scale = 2 * water_density * G * amplitude * length
+    M_O = scale * (e * (np.sin(k * b2) - k * b2 * np.cos(k * b2)) / k ** 2
+                   + np.sin(k * b2) * (e * (T / k + 1 / k ** 2) - 1 / k ** 2))
+    F_y = -scale * (1 - e) * np.sin(k * b2) / k
+    return M_O + (kg - T) * F_y
+
+
+def ittc_spectrum(omega, hs, tz):
+    """ITTC two-parameter spectrum S(w) = A w^-5 exp(-B w^-4), m^2 s (physics.md section 3).
+
+    ``A = 4 pi^3 Hs^2 / Tz^4``, ``B = 16 pi^3 / Tz^4``.
+    """
+    omega = np.asarray(omega, float)
+    A = 4 * math.pi ** 3 * hs ** 2 / tz ** 4
+    B = 16 * math.pi ** 3 / tz ** 4
+    return A * omega ** -5 * np.exp(-B * omega ** -4)
+
+
+def irregular_components(hs, tz, n, seed, band=(0.5, 5.0)):
+    """Amplitudes a_i = sqrt(2 S(w_i) dw), frequencies jittered in their bins, random phases.
+
+    The band is in multiples of the spectral peak ``w_p = (4 B / 5)^(1/4)`` of the ITTC
+    spectrum; returns ``(a, w, phase)`` arrays (m, rad/s, rad), reproducible from ``seed``.
+    """
+    B = 16 * math.pi ** 3 / tz ** 4
+    wp = (0.8 * B) ** 0.25
+    edges = np.linspace(band[0] * wp, band[1] * wp, n + 1)
+    dw = edges[1] - edges[0]
+    rng = np.random.default_rng(seed)
+    w = edges[:-1] + rng.uniform(0.0, 1.0, n) * dw
+    a = np.sqrt(2 * ittc_spectrum(w, hs, tz) * dw)
+    phase = rng.uniform(0.0, 2 * math.pi, n)
+    return a, w, phase
+
+
+@dataclass(frozen=True)
+class Disturbance:
+    """``d(t) = [M_wave(t), F_w(t) dW]`` as a sum of harmonics plus steady parts.
+
+    ``M_wave(t) = wave_steady + sum(wave_amp * cos(wave_freq t + wave_phase))`` and
+    ``F_w dW (t) = wind_steady + wind_amp cos(wind_freq t)``; units N m and rad/s.
+    """
+
+    wave_steady: float = 0.0
+    wave_amp: tuple = ()
+    wave_freq: tuple = ()
+    wave_phase: tuple = ()
+    wind_steady: float = 0.0
+    wind_amp: float = 0.0
+    wind_freq: float = 0.0
+
+    def __call__(self, t) -> np.ndarray:
+        """The disturbance at times ``t`` (array, s): shape ``(2,) + t.shape``, N m."""
+        t = np.asarray(t, float)
+        wave = np.full(t.shape, self.wave_steady)
+        if self.wave_amp:
+            a = np.asarray(self.wave_amp)
+            w = np.asarray(self.wave_freq)
+            ph = np.asarray(self.wave_phase)
+            flat = t.reshape(-1)
+            # Chunked to bound memory for long irregular series.
+            out = np.empty_like(flat)
+            for i in range(0, flat.size, 20000):
+                tt = flat[i:i + 20000]
+                out[i:i + 20000] = np.cos(np.outer(tt, w) + ph) @ a
+            wave = wave + out.reshape(t.shape)
+        wind = self.wind_steady + self.wind_amp * np.cos(self.wind_freq * t)
+        return np.stack([wave, wind])
+
+    @property
+    def is_zero(self) -> bool:
+        return (self.wave_steady == 0 and not any(self.wave_amp) and self.wind_steady == 0
+                and self.wind_amp == 0)
+
+    @property
+    def longest_period(self) -> float:
+        """The longest period among the harmonic parts, s (0 when all are steady)."""
+        freqs = [w for w, a in zip(self.wave_freq, self.wave_amp) if a and w > 0]
+        if self.wind_amp and self.wind_freq > 0:
+            freqs.append(self.wind_freq)
+        return 2 * math.pi / min(freqs) if freqs else 0.0
+
+
+def wave_moment_per_amplitude(scenario: Scenario, omega):
+    """Roll moment per metre of wave amplitude at frequencies ``omega``, N m / m."""
+    v, w = scenario.vessel, scenario.wave
+    k = wave_number(omega)
+    if w.model == "thesis":
+        return thesis_wave_moment(k, 1.0, v.length, v.width, v.draught, w.water_density)
+    return froude_krylov_moment(k, 1.0, v.length, v.width, v.draught, v.kg, w.water_density)
+
+
+def disturbance_for(scenario: Scenario) -> Disturbance:
+    """The wave and wind disturbance of a scenario (none in land mode's wave part)."""
+    wave, wind = scenario.wave, scenario.wind
+    kw: dict = {}
+    if scenario.mode == "water" and wave.kind != "none" and wave.height > 0:
+        omega_z = 2 * math.pi / wave.period
+        amplitude = wave.height / 2  # thesis eq. 5.16: zeta_a = Hs / 2
+        if wave.kind in ("constant", "regular"):
+            m0 = float(amplitude * wave_moment_per_amplitude(scenario, omega_z))
+            if wave.kind == "constant":
+                kw["wave_steady"] = m0                       # thesis 5.3.1: M_wave = F0
+            else:
+                kw.update(wave_amp=(m0,), wave_freq=(omega_z,), wave_phase=(0.0,))  # eq. 5.19
+        else:
+            a, w_i, ph = irregular_components(wave.height, wave.period, wave.components, wave.seed)
+            m = a * wave_moment_per_amplitude(scenario, w_i)
+            kw.update(wave_amp=tuple(m), wave_freq=tuple(w_i), wave_phase=tuple(ph))
+    if wind.kind != "none":
+        arm_force = wind.force * wind.arm                   # thesis eq. 5.14, 5.18
+        if wind.kind == "constant":
+            kw["wind_steady"] = arm_force
+        else:
+            kw.update(wind_amp=arm_force, wind_freq=2 * math.pi / wind.period)
+    return Disturbance(**kw)

@@ -1,0 +1,336 @@
+"""Scenario parameters: frozen, validated dataclasses for vessel, gyro, environment and run.
+
+Every field carries its unit and meaning in ``metadata`` (``unit``, ``doc``); the scenario TOML
+writer prints them as comments. SI units throughout; angles in degrees only where the key ends
+in ``_deg``. Defaults are the thesis's water-mode code (Zhang 2014, Appendix D, ``imp3_func.m``).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from typing import Optional
+
+from models.errors import ParameterError
+
+
+def _f(default, unit: str, doc: str, **kw):
+    """A dataclass field with its unit and meaning recorded for the TOML writer."""
+    return field(default=default, metadata={"unit": unit, "doc": doc, **kw})
+
+
+def _positive(section: str, obj, *names: str) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise ParameterError(f"{section}.{name}", value, "a finite number > 0")
+
+
+def _non_negative(section: str, obj, *names: str) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+            raise ParameterError(f"{section}.{name}", value, "a finite number >= 0")
+
+
+def _finite(section: str, obj, *names: str) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        if not (isinstance(value, (int, float)) and math.isfinite(value)):
+            raise ParameterError(f"{section}.{name}", value, "a finite number")
+
+
+def _choice(section: str, obj, name: str, allowed: tuple[str, ...]) -> None:
+    value = getattr(obj, name)
+    if value not in allowed:
+        raise ParameterError(f"{section}.{name}", value, "one of " + ", ".join(map(repr, allowed)))
+
+
+def _in_range(section: str, obj, name: str, lo: float, hi: float, lo_open=False) -> None:
+    value = getattr(obj, name)
+    ok = isinstance(value, (int, float)) and math.isfinite(value)
+    ok = ok and (value > lo if lo_open else value >= lo) and value <= hi
+    if not ok:
+        bracket = "(" if lo_open else "["
+        raise ParameterError(f"{section}.{name}", value, f"a number in {bracket}{lo}, {hi}]")
+
+
+@dataclass(frozen=True)
+class Vessel:
+    """The hull and its loads (thesis Tables 5.1.1-5.3.1 and ``imp3_func.m``)."""
+
+    body_mass: float = _f(290.0, "kg", "mB, hull body whose box inertia counts in the roll inertia")
+    point_mass: float = _f(140.0, "kg", "mP, pilots and engine, counted in the displacement")
+    point_mass_in_inertia: bool = _f(False, "-", "whether mP counts in the roll inertia "
+                                                 "(thesis code: false)")
+    point_mass_height: float = _f(0.0, "m", "height of mP above the pivot (used when counted)")
+    width: float = _f(1.0, "m", "wB, beam of the box hull")
+    height: float = _f(1.3, "m", "hB, depth of the box hull")
+    length: float = _f(2.5, "m", "L, length of the hull")
+    kg: float = _f(0.4, "m", "KG, centre of gravity above the keel")
+    gm0: float = _f(0.1, "m", "GM0, upright metacentric height (restoring = 'gm0')")
+    draught: float = _f(0.166, "m", "T, draught (thesis code Td)")
+    body_cg_height: float = _f(0.2, "m", "dB, body CG above the pivot (water: waterline; "
+                                         "land: wheel contact)")
+    restoring: str = _f("gm0", "-", "restoring moment: 'gm0' (thesis, m g GM0 sin(roll)) or "
+                                    "'gz' (large-angle GZ curve of the hull)")
+    hull: str = _f("box", "-", "hull for restoring = 'gz': 'box' (length x width x height), "
+                               "a shipped hull name, or a path to a .bri or offsets .csv file")
+    lcg: float = _f(-1.0, "m", "LCG from the aft end for the GZ curve; negative: mid-length")
+
+    def __post_init__(self):
+        s = "vessel"
+        _positive(s, self, "body_mass", "width", "height", "length", "draught")
+        _non_negative(s, self, "point_mass", "point_mass_height")
+        _finite(s, self, "kg", "gm0", "body_cg_height", "lcg")
+        if not isinstance(self.point_mass_in_inertia, bool):
+            raise ParameterError(f"{s}.point_mass_in_inertia", self.point_mass_in_inertia,
+                                 "true or false")
+        _choice(s, self, "restoring", ("gm0", "gz"))
+        if not (0.0 < self.kg < self.height):
+            raise ParameterError(f"{s}.kg", self.kg, f"a height inside the hull, (0, {self.height}) m")
+        if self.draught >= self.height:
+            raise ParameterError(f"{s}.draught", self.draught,
+                                 f"less than vessel.height = {self.height} m")
+        if not isinstance(self.hull, str) or not self.hull:
+            raise ParameterError(f"{s}.hull", self.hull, "'box', a shipped hull name or a file path")
+        if self.lcg > self.length:
+            raise ParameterError(f"{s}.lcg", self.lcg, f"at most vessel.length = {self.length} m")
+
+
+@dataclass(frozen=True)
+class Gyro:
+    """The flywheel (solid cylinder, physics.md section 1) and its gimbal."""
+
+    mass: float = _f(20.0, "kg", "mG, flywheel mass")
+    radius: float = _f(0.2, "m", "rG, flywheel radius")
+    thickness: float = _f(0.03, "m", "tG, flywheel thickness")
+    spin: float = _f(1047.0, "rad/s", "Omega, flywheel spin (1047 rad/s = 10000 rpm)")
+    cg_height: float = _f(0.3, "m", "dG, gyro CG above the pivot")
+    precession_limit_deg: float = _f(90.0, "deg", "precession angle where the gyro counts as lost "
+                                                  "(thesis: 90)")
+
+    def __post_init__(self):
+        s = "gyro"
+        _positive(s, self, "mass", "radius", "thickness")
+        _non_negative(s, self, "spin")
+        _finite(s, self, "cg_height")
+        _in_range(s, self, "precession_limit_deg", 0.0, 180.0, lo_open=True)
+
+    @property
+    def angular_momentum(self) -> float:
+        """H = IG33 Omega = mG rG^2 / 2 * Omega, N m s (physics.md section 1)."""
+        return 0.5 * self.mass * self.radius ** 2 * self.spin
+
+
+@dataclass(frozen=True)
+class Wave:
+    """Beam-sea wave roll moment (thesis eq. 5.16-5.17, 5.19-5.20; physics.md section 3)."""
+
+    kind: str = _f("none", "-", "'none', 'constant', 'regular' or 'irregular'")
+    height: float = _f(0.2, "m", "Hs, significant wave height (regular: twice the amplitude)")
+    period: float = _f(1.6, "s", "Tz, mean zero-crossing period (regular: the wave period)")
+    seed: int = _f(1, "-", "random seed of the irregular sea's phases and frequencies")
+    model: str = _f("thesis", "-", "'thesis' (eq. 5.16-5.17, bottom pressure) or "
+                                   "'froude-krylov' (full box form about G)")
+    components: int = _f(200, "-", "number of harmonic components of an irregular sea")
+    water_density: float = _f(1025.0, "kg/m^3", "sea water density")
+
+    def __post_init__(self):
+        s = "wave"
+        _choice(s, self, "kind", ("none", "constant", "regular", "irregular"))
+        _choice(s, self, "model", ("thesis", "froude-krylov"))
+        _non_negative(s, self, "height")
+        _positive(s, self, "period", "water_density")
+        if not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0:
+            raise ParameterError(f"{s}.seed", self.seed, "an integer >= 0")
+        if not isinstance(self.components, int) or not (1 <= self.components <= 5000):
+            raise ParameterError(f"{s}.components", self.components, "an integer in [1, 5000]")
+
+
+@dataclass(frozen=True)
+class Wind:
+    """Beam wind heeling moment F_w dW cos(roll), F_w = 0.5 rho_air v^2 A (thesis eq. 5.18)."""
+
+    kind: str = _f("none", "-", "'none', 'constant' or 'periodic' (times cos(2 pi t / period))")
+    speed: float = _f(5.0, "m/s", "v, wind speed")
+    area: float = _f(3.25, "m^2", "A, lateral windage area")
+    arm: float = _f(0.8, "m", "dW, heeling arm of the wind force")
+    period: float = _f(5.0, "s", "Tw, period of a periodic wind")
+    air_density: float = _f(1.225, "kg/m^3", "air density")
+
+    def __post_init__(self):
+        s = "wind"
+        _choice(s, self, "kind", ("none", "constant", "periodic"))
+        _non_negative(s, self, "speed", "area")
+        _finite(s, self, "arm")
+        _positive(s, self, "period", "air_density")
+
+    @property
+    def force(self) -> float:
+        """F_w = 0.5 rho_air v^2 A, N (thesis eq. 5.18)."""
+        return 0.5 * self.air_density * self.speed ** 2 * self.area
+
+
+@dataclass(frozen=True)
+class Initial:
+    """Initial state, in degrees for people; the model converts to radians."""
+
+    roll_deg: float = _f(0.0, "deg", "initial roll angle rho")
+    precession_deg: float = _f(0.0, "deg", "initial precession angle theta")
+    roll_rate_deg_s: float = _f(0.0, "deg/s", "initial roll rate")
+    precession_rate_deg_s: float = _f(0.0, "deg/s", "initial precession rate")
+
+    def __post_init__(self):
+        _finite("initial", self, "roll_deg", "precession_deg", "roll_rate_deg_s",
+                "precession_rate_deg_s")
+        for name in ("roll_deg", "precession_deg"):
+            _in_range("initial", self, name, -180.0, 180.0)
+
+    @property
+    def state(self) -> tuple[float, float, float, float]:
+        """x0 = [theta, theta_dot, rho, rho_dot] in rad and rad/s (thesis state order)."""
+        r = math.radians
+        return (r(self.precession_deg), r(self.precession_rate_deg_s),
+                r(self.roll_deg), r(self.roll_rate_deg_s))
+
+
+CONTROLLER_KINDS = ("pole", "lqr", "lqr-sat", "none", "locked", "nmpc")
+
+
+@dataclass(frozen=True)
+class ControllerSpec:
+    """Which controller runs, and its options (u = -K x for the linear laws)."""
+
+    kind: str = _f("pole", "-", "'pole', 'lqr', 'lqr-sat', 'locked', 'nmpc' or 'none'")
+    gains: Optional[tuple] = _f(None, "N m per state unit", "explicit K of u = -K x, "
+                                "x = [theta, theta_dot, rho, rho_dot] (rad, rad/s)")
+    poles: Optional[tuple] = _f(None, "1/s", "closed-loop poles to place (thesis: all -20)")
+    torque_limit: float = _f(0.0, "N m", "gimbal motor torque limit; 0: unlimited "
+                                         "(nmpc: 0 means 2 H x precession_rate_limit)")
+    lqr_weights: tuple = _f((1.0, 0.1, 100.0, 10.0), "-", "LQR state weights on "
+                            "[theta, theta_dot, rho, rho_dot]")
+    lqr_input_weight: float = _f(1e-4, "1/(N m)^2", "LQR weight on the motor torque")
+    # NMPC options (mpc/nmpc.py)
+    horizon: float = _f(0.0, "s", "NMPC prediction horizon; 0: half the longest disturbance "
+                                  "period, at least 1 s")
+    prediction_step: float = _f(0.0, "s", "NMPC prediction grid step; 0: automatic (>= dt)")
+    integrator: str = _f("rk4", "-", "NMPC integrator: 'rk4', 'rk2', 'euler' or 'collocation'")
+    solver: str = _f("osqp-rti", "-", "NMPC solver: 'osqp-rti', 'qrqp-rti' or 'ipopt'")
+    disturbance: str = _f("preview", "-", "NMPC disturbance knowledge: 'preview' or 'estimated'")
+    precession_limit_deg: float = _f(70.0, "deg", "NMPC bound on |theta| (soft)")
+    precession_rate_limit: float = _f(10.0, "rad/s", "NMPC bound on |theta_dot| (soft)")
+    weights: tuple = _f((1.0, 0.1, 100.0, 10.0), "-", "NMPC stage weights on "
+                        "[theta, theta_dot, rho, rho_dot] (scaled units)")
+    torque_weight: float = _f(0.01, "-", "NMPC stage weight on the scaled torque")
+    soft_l1_weight: float = _f(1000.0, "-", "NMPC exact-penalty weight on constraint slack")
+    soft_l2_weight: float = _f(10.0, "-", "NMPC quadratic weight on constraint slack")
+    hessian: str = _f("projected", "-", "NMPC RTI Hessian: 'projected' (exact, each stage "
+                                        "block projected onto the PSD cone) or 'gauss-newton'")
+    observer_frequency: str = _f("known", "-", "NMPC 'estimated' disturbance: wave frequency "
+                                               "'known' (from the scenario) or 'estimated'")
+
+    def __post_init__(self):
+        s = "controller"
+        _choice(s, self, "kind", CONTROLLER_KINDS)
+        for name in ("gains", "poles"):
+            value = getattr(self, name)
+            if value is not None:
+                if not (isinstance(value, (list, tuple)) and len(value) == 4
+                        and all(isinstance(v, (int, float)) and math.isfinite(v) for v in value)):
+                    raise ParameterError(f"{s}.{name}", value, "a list of 4 finite numbers")
+                object.__setattr__(self, name, tuple(float(v) for v in value))
+        if self.poles is not None and any(p >= 0 for p in self.poles):
+            raise ParameterError(f"{s}.poles", list(self.poles), "4 numbers < 0 (stable poles)")
+        _non_negative(s, self, "torque_limit", "horizon", "prediction_step",
+                      "lqr_input_weight", "torque_weight", "soft_l1_weight", "soft_l2_weight")
+        _positive(s, self, "precession_rate_limit")
+        _in_range(s, self, "precession_limit_deg", 0.0, 90.0, lo_open=True)
+        _choice(s, self, "integrator", ("rk4", "rk2", "euler", "collocation"))
+        _choice(s, self, "solver", ("osqp-rti", "qrqp-rti", "ipopt"))
+        _choice(s, self, "disturbance", ("preview", "estimated"))
+        _choice(s, self, "hessian", ("projected", "gauss-newton"))
+        _choice(s, self, "observer_frequency", ("known", "estimated"))
+        for name in ("lqr_weights", "weights"):
+            value = getattr(self, name)
+            if not (isinstance(value, (list, tuple)) and len(value) == 4
+                    and all(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0
+                            for v in value)):
+                raise ParameterError(f"{s}.{name}", value, "a list of 4 finite numbers >= 0")
+            object.__setattr__(self, name, tuple(float(v) for v in value))
+        if self.lqr_input_weight <= 0:
+            raise ParameterError(f"{s}.lqr_input_weight", self.lqr_input_weight, "a number > 0")
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """Run settings: duration, control period, inner integration and the loss limits."""
+
+    duration: float = _f(10.0, "s", "simulated time")
+    dt: float = _f(0.01, "s", "control period; the torque is held between samples (thesis 0.01)")
+    substeps: int = _f(8, "-", "fixed RK4 steps of the plant inside each control period")
+    roll_limit_deg: float = _f(60.0, "deg", "roll beyond which the vehicle counts as lost")
+
+    def __post_init__(self):
+        s = "simulation"
+        _positive(s, self, "duration", "dt")
+        if self.dt > self.duration:
+            raise ParameterError(f"{s}.dt", self.dt, f"at most simulation.duration = {self.duration} s")
+        if self.duration / self.dt > 2e6:
+            raise ParameterError(f"{s}.duration", self.duration,
+                                 f"at most 2e6 control periods ({2e6 * self.dt:g} s at dt = {self.dt})")
+        if not isinstance(self.substeps, int) or isinstance(self.substeps, bool) \
+                or not (1 <= self.substeps <= 1000):
+            raise ParameterError(f"{s}.substeps", self.substeps, "an integer in [1, 1000]")
+        _in_range(s, self, "roll_limit_deg", 0.0, 180.0, lo_open=True)
+
+    @property
+    def steps(self) -> int:
+        """Number of control periods in the run."""
+        return int(round(self.duration / self.dt))
+
+
+SECTIONS = {
+    "vessel": Vessel, "gyro": Gyro, "wave": Wave, "wind": Wind,
+    "initial": Initial, "controller": ControllerSpec, "simulation": Simulation,
+}
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One study case: the mode, the craft, its environment, the controller and the run."""
+
+    name: str = "custom"
+    description: str = ""
+    mode: str = "water"
+    vessel: Vessel = field(default_factory=Vessel)
+    gyro: Gyro = field(default_factory=Gyro)
+    wave: Wave = field(default_factory=Wave)
+    wind: Wind = field(default_factory=Wind)
+    initial: Initial = field(default_factory=Initial)
+    controller: ControllerSpec = field(default_factory=ControllerSpec)
+    simulation: Simulation = field(default_factory=Simulation)
+
+    def __post_init__(self):
+        if self.mode not in ("water", "land"):
+            raise ParameterError("mode", self.mode, "'water' or 'land'")
+        g = self.gyro
+        # The flywheel must fit in the hull: its diameter within the beam, its thickness
+        # within the depth (physics.md section 6, "radius within the space the hull offers").
+        if 2.0 * g.radius > self.vessel.width:
+            raise ParameterError("gyro.radius", g.radius,
+                                 f"at most vessel.width / 2 = {self.vessel.width / 2:g} m "
+                                 "(the flywheel must fit in the hull)")
+        if g.thickness > self.vessel.height:
+            raise ParameterError("gyro.thickness", g.thickness,
+                                 f"at most vessel.height = {self.vessel.height:g} m")
+        if self.mode == "water" and self.wave.kind != "none" \
+                and self.vessel.draught >= self.vessel.height:
+            raise ParameterError("vessel.draught", self.vessel.draught, "less than vessel.height")
+
+    def to_dict(self) -> dict:
+        out = {"name": self.name, "description": self.description, "mode": self.mode}
+        for section in SECTIONS:
+            obj = getattr(self, section)
+            out[section] = {f.name: (list(v) if isinstance(v := getattr(obj, f.name), tuple) else v)
+                            for f in fields(obj)}
+        return out

@@ -1,0 +1,220 @@
+"""Scenarios as TOML: the built-in presets, reading a file, ``--set`` overrides, writing back."""
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+import typing
+from importlib import resources
+from pathlib import Path
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
+
+from models.errors import InputFileError, ParameterError
+from models.params import SECTIONS, Scenario
+
+PRESET_PACKAGE = "models.presets"
+TOP_KEYS = ("name", "description", "mode")
+
+
+def preset_names() -> list[str]:
+    """Names of the built-in presets (the TOML files shipped in ``models/presets``)."""
+    files = resources.files(PRESET_PACKAGE).iterdir()
+    return sorted(f.name[:-5] for f in files if f.name.endswith(".toml"))
+
+
+def preset_text(name: str) -> str:
+    """The TOML text of a built-in preset."""
+    if name not in preset_names():
+        raise ParameterError("scenario", name, "a preset (" + ", ".join(preset_names())
+                             + ") or a path to a .toml file")
+    return resources.files(PRESET_PACKAGE).joinpath(f"{name}.toml").read_text()
+
+
+def _parse_toml(text: str, origin: str) -> dict:
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        line = getattr(exc, "lineno", None)
+        if line is None:  # Python < 3.14: the line is only in the message
+            found = re.search(r"line (\d+)", str(exc))
+            line = int(found.group(1)) if found else None
+        raise InputFileError(origin, line, f"valid TOML ({exc})") from None
+
+
+def _field_types(section_cls) -> dict[str, typing.Any]:
+    hints = typing.get_type_hints(section_cls)
+    return {f.name: hints[f.name] for f in dataclasses.fields(section_cls)}
+
+
+def _coerce(key: str, value, hint):
+    """Check ``value`` against the field's type ``hint``; convert ints to floats where due."""
+    origin = typing.get_origin(hint)
+    args = typing.get_args(hint)
+    if origin is typing.Union:  # Optional[X]
+        if value is None:
+            return None
+        hint = next(a for a in args if a is not type(None))
+        return _coerce(key, value, hint)
+    if hint is bool:
+        if not isinstance(value, bool):
+            raise ParameterError(key, value, "true or false")
+        return value
+    if hint is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ParameterError(key, value, "an integer")
+        return value
+    if hint is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParameterError(key, value, "a number")
+        return float(value)
+    if hint is str:
+        if not isinstance(value, str):
+            raise ParameterError(key, value, "a string")
+        return value
+    if hint is tuple or origin is tuple:
+        if not isinstance(value, (list, tuple)):
+            raise ParameterError(key, value, "a list of numbers, e.g. [1, 2, 3, 4]")
+        return tuple(value)
+    return value
+
+
+def scenario_from_dict(data: dict, origin: str = "scenario") -> Scenario:
+    """Build and validate a :class:`Scenario` from a nested dict (as read from TOML)."""
+    unknown = [k for k in data if k not in TOP_KEYS and k not in SECTIONS]
+    if unknown:
+        raise ParameterError(unknown[0], data[unknown[0]],
+                             "top-level keys " + ", ".join(TOP_KEYS + tuple(SECTIONS)),
+                             reason=f"unknown key in {origin}")
+    kwargs = {}
+    for key in TOP_KEYS:
+        if key in data:
+            kwargs[key] = _coerce(key, data[key], str)
+    for section, cls in SECTIONS.items():
+        values = data.get(section, {})
+        if not isinstance(values, dict):
+            raise ParameterError(section, values, f"a [{section}] table")
+        types = _field_types(cls)
+        for key in values:
+            if key not in types:
+                raise ParameterError(f"{section}.{key}", values[key],
+                                     f"keys of [{section}]: " + ", ".join(types),
+                                     reason=f"unknown key in {origin}")
+        clean = {k: _coerce(f"{section}.{k}", v, types[k]) for k, v in values.items()}
+        kwargs[section] = cls(**clean)
+    return Scenario(**kwargs)
+
+
+def _parse_override(text: str) -> tuple[str, str, object]:
+    """Split ``section.key=value``; the value is read as TOML, or else as a bare string."""
+    if "=" not in text:
+        raise ParameterError("--set", text, "SECTION.KEY=VALUE, e.g. gyro.mass=10")
+    path, raw = text.split("=", 1)
+    path, raw = path.strip(), raw.strip()
+    parts = path.split(".")
+    if len(parts) == 1 and parts[0] in TOP_KEYS:
+        section, key = "", parts[0]
+    elif len(parts) == 2 and parts[0] in SECTIONS:
+        section, key = parts
+        if key not in _field_types(SECTIONS[section]):
+            raise ParameterError(f"--set {path}", raw, f"keys of [{section}]: "
+                                 + ", ".join(_field_types(SECTIONS[section])),
+                                 reason="unknown key")
+    else:
+        raise ParameterError(f"--set {path}", raw, "mode, name, description or SECTION.KEY with "
+                             "SECTION one of " + ", ".join(SECTIONS), reason="unknown key")
+    if raw.lower() in ("none", "null"):
+        return section, key, None
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return section, key, value
+
+
+def apply_overrides(data: dict, overrides: typing.Iterable[str]) -> dict:
+    """A copy of the scenario dict with each ``section.key=value`` override applied."""
+    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
+    for text in overrides:
+        section, key, value = _parse_override(text)
+        if section:
+            out.setdefault(section, {})[key] = value
+        else:
+            out[key] = value
+    return out
+
+
+def read_scenario_data(spec: str | None) -> tuple[dict, str]:
+    """The raw dict of a preset name or TOML path, and where it came from."""
+    if spec is None:
+        spec = "thesis-water-a"
+    path = Path(spec)
+    if spec in preset_names():
+        return _parse_toml(preset_text(spec), f"preset {spec}"), f"preset {spec}"
+    if path.suffix == ".toml" or path.exists():
+        if not path.is_file():
+            raise ParameterError("scenario", spec, "a preset (" + ", ".join(preset_names())
+                                 + ") or an existing .toml file", reason="file not found")
+        data = _parse_toml(path.read_text(), str(path))
+        data.setdefault("name", path.stem)
+        return data, str(path)
+    raise ParameterError("scenario", spec, "a preset (" + ", ".join(preset_names())
+                         + ") or a path to a .toml file")
+
+
+def load_scenario(spec: str | None, overrides: typing.Iterable[str] = ()) -> Scenario:
+    """The validated scenario of a preset name or TOML file, with ``--set`` overrides."""
+    data, origin = read_scenario_data(spec)
+    return scenario_from_dict(apply_overrides(data, overrides), origin)
+
+
+def with_overrides(scenario: Scenario, overrides: typing.Iterable[str]) -> Scenario:
+    """A copy of ``scenario`` with ``section.key=value`` overrides applied and validated."""
+    return scenario_from_dict(apply_overrides(scenario.to_dict(), overrides))
+
+
+def replace(scenario: Scenario, **sections) -> Scenario:
+    """A copy with some section fields replaced: ``replace(s, gyro={"mass": 10.0})``."""
+    data = scenario.to_dict()
+    for section, values in sections.items():
+        if isinstance(values, dict):
+            data.setdefault(section, {}).update(values)
+        else:
+            data[section] = values
+    return scenario_from_dict(data)
+
+
+def _toml_value(value) -> str:
+    if value is None:
+        return '"none"'
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(value, float):
+        return repr(value) if math.isfinite(value) else '"nan"'
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    return str(value)
+
+
+def scenario_to_toml(scenario: Scenario) -> str:
+    """The full scenario as TOML, every key with its unit and meaning in a comment."""
+    lines = [f"name = {_toml_value(scenario.name)}",
+             f"description = {_toml_value(scenario.description)}",
+             f"mode = {_toml_value(scenario.mode)}  # 'water' or 'land'"]
+    for section in SECTIONS:
+        obj = getattr(scenario, section)
+        lines += ["", f"[{section}]"]
+        for f in dataclasses.fields(obj):
+            value = getattr(obj, f.name)
+            meta = f.metadata
+            comment = f"  # [{meta.get('unit', '-')}] {meta.get('doc', '')}"
+            if value is None:  # an unset optional key (e.g. controller.gains): shown, commented
+                lines.append(f"# {f.name} = [0.0, 0.0, 0.0, 0.0]{comment} (unset)")
+                continue
+            lines.append(f"{f.name} = {_toml_value(value)}{comment}")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,289 @@
+"""Closed-loop simulation: the controller sampled every ``dt`` and held, the plant by RK4.
+
+The thesis restarts ``ode45`` at every control period (Appendix D, ``imp3.m``); here the plant
+is integrated by the model's fixed-step RK4 inside each period (``simulation.substeps`` steps),
+with the supplied work integrated alongside so that the energy identity of physics.md
+section 2 can be checked. A run ends at its duration, or when ``|theta|`` reaches the
+precession limit or ``|rho|`` the roll limit, whichever comes first.
+
+Controllers are duck-typed (no import of ``mpc``): ``setup(plant)``, ``reset()``,
+``__call__(t, x) -> torque`` and, for pure state feedback ``u = sat(-K x)``, a
+``state_feedback`` attribute ``(K, torque_limit)`` that lets the whole run go to CasADi in one
+call.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from models.disturbances import Disturbance, disturbance_for
+from models.dynamics import GyroRollModel, model_for, parameter_vector
+from models.params import Scenario
+
+RECOVERY_BAND_DEG = 1.0  # |roll| below this counts as recovered (issue 2)
+
+
+@dataclass(frozen=True)
+class Plant:
+    """What a controller may know of the plant it is set up for."""
+
+    scenario: Scenario
+    model: GyroRollModel
+    p: np.ndarray
+    disturbance: Disturbance
+    dt: float
+
+
+@dataclass
+class SimulationResult:
+    """Time series at the control instants and the run's metrics.
+
+    ``t`` (n+1) s; ``x`` (n+1, 4) rad, rad/s; ``u`` (n) N m held over each period;
+    ``gyro_torque`` (n+1) N m, the counter torque ``-H cos(theta) theta_dot`` on the hull;
+    ``energy`` and ``work`` (n+1) J; ``disturbance`` (n+1, 2) N m.
+    """
+
+    scenario: str
+    controller: str
+    gains: list | None
+    t: np.ndarray
+    x: np.ndarray
+    u: np.ndarray
+    gyro_torque: np.ndarray
+    energy: np.ndarray
+    work: np.ndarray
+    disturbance: np.ndarray
+    dt: float
+    duration: float
+    stop_reason: str
+    endurance_s: float | None
+    precession_limit_deg: float
+    roll_limit_deg: float
+    controller_stats: dict = field(default_factory=dict)
+    metrics: dict = field(default_factory=dict)
+
+    def to_dict(self, series: bool = False) -> dict:
+        out = {"scenario": self.scenario, "controller": self.controller, "gains": self.gains,
+               "duration_s": self.duration, "dt_s": self.dt, **self.metrics}
+        if self.controller_stats:
+            out["controller_stats"] = self.controller_stats
+        if series:
+            out["series"] = self.series()
+        return out
+
+    def series(self) -> dict:
+        """Columns for CSV and JSON: time, angles in degrees, torques in N m."""
+        u = np.append(self.u, np.nan)
+        return {
+            "t_s": self.t, "precession_deg": np.degrees(self.x[:, 0]),
+            "precession_rate_deg_s": np.degrees(self.x[:, 1]),
+            "roll_deg": np.degrees(self.x[:, 2]), "roll_rate_deg_s": np.degrees(self.x[:, 3]),
+            "motor_torque_Nm": u, "gyro_torque_Nm": self.gyro_torque,
+            "wave_moment_Nm": self.disturbance[:, 0],
+            "wind_moment_Nm": self.disturbance[:, 1] * np.cos(self.x[:, 2]),
+            "energy_J": self.energy, "work_J": self.work,
+        }
+
+
+def first_crossings(t, values, limit) -> tuple[np.ndarray, np.ndarray]:
+    """Per row of ``values`` (runs x samples): the first sample index where ``|value| >=
+    limit`` or is non-finite (-1 if none), and the crossing time interpolated linearly
+    between that sample and the one before (NaN if none)."""
+    mag = np.abs(np.atleast_2d(values))
+    bad = ~np.isfinite(mag) | (mag >= limit)
+    hit = bad.any(axis=1)
+    k = np.where(hit, np.argmax(bad, axis=1), -1)
+    rows = np.arange(mag.shape[0])
+    kk = np.maximum(k, 1)
+    a, b = mag[rows, kk - 1], mag[rows, kk]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        frac = np.where(np.isfinite(b) & (b != a), (limit - a) / (b - a), 1.0)
+    time = t[kk - 1] + np.clip(frac, 0.0, 1.0) * (t[kk] - t[kk - 1])
+    time = np.where(k == 0, t[0], time)
+    return k, np.where(hit, time, np.nan)
+
+
+def stop_of(t, theta, rho, theta_limit, rho_limit):
+    """Per run: (stop_reason, endurance time or NaN, last sample index kept)."""
+    k_th, t_th = first_crossings(t, theta, theta_limit)
+    k_rho, t_rho = first_crossings(t, rho, rho_limit)
+    n_last = np.atleast_2d(theta).shape[1] - 1
+    theta_first = (k_th >= 0) & ((k_rho < 0) | (t_th <= np.where(k_rho >= 0, t_rho, np.inf)))
+    reason = np.where(theta_first, "precession_limit", np.where(k_rho >= 0, "roll_limit", "duration"))
+    endurance = np.where(theta_first, t_th, np.where(k_rho >= 0, t_rho, np.nan))
+    k_end = np.where(theta_first, k_th, np.where(k_rho >= 0, k_rho, n_last))
+    return reason, endurance, k_end
+
+
+def run_metrics(t, x, u, gyro_torque, energy, work, stop_reason, endurance) -> dict:
+    """The metrics of issue 2 from a run's time series (SI in, degrees out where named)."""
+    roll = x[:, 2]
+    finite = np.isfinite(x).all(axis=1)
+    rollf = roll[finite]
+    recovery = None
+    if stop_reason == "duration":
+        outside = np.abs(np.degrees(roll)) >= RECOVERY_BAND_DEG
+        if not outside.any():
+            recovery = 0.0
+        elif not outside[-1]:
+            recovery = float(t[int(np.nonzero(outside)[0][-1]) + 1])
+    # Energy identity, physics.md section 2: E(t) - E(0) = integral of supplied power.
+    de = energy[finite] - energy[0]
+    wk = work[finite]
+    scale = max(float(np.max(np.abs(de), initial=0.0)), float(np.max(np.abs(wk), initial=0.0)),
+                1e-12)
+    residual = float(np.max(np.abs(de - wk), initial=0.0))
+    return {
+        "endurance_s": endurance,
+        "stop_reason": stop_reason,
+        "max_abs_precession_deg": float(np.degrees(np.max(np.abs(x[finite, 0]), initial=0.0))),
+        "max_abs_roll_deg": float(np.degrees(np.max(np.abs(rollf), initial=0.0))),
+        "rms_roll_deg": float(np.degrees(np.sqrt(np.mean(rollf ** 2)))) if rollf.size else None,
+        "max_abs_gyro_torque_Nm": float(np.max(np.abs(gyro_torque[finite]), initial=0.0)),
+        "max_abs_motor_torque_Nm": float(np.max(np.abs(u[np.isfinite(u)]), initial=0.0)),
+        "recovery_time_s": recovery,
+        "energy_balance_rel_error": residual / scale,
+    }
+
+
+def _stage_times(t0: float, dt: float, substeps: int, steps: int) -> np.ndarray:
+    """RK4 stage times ``t_k + i h / 2`` (steps x (2 substeps + 1))."""
+    offsets = np.arange(2 * substeps + 1) * (dt / (2 * substeps))
+    return t0 + dt * np.arange(steps)[:, None] + offsets[None, :]
+
+
+class Simulator:
+    """Closed-loop simulator of one scenario; build once, run many controllers or states."""
+
+    def __init__(self, scenario: Scenario, model: GyroRollModel | None = None,
+                 disturbance: Disturbance | None = None):
+        self.scenario = scenario
+        self.model = model or model_for(scenario)
+        self.p = parameter_vector(scenario)
+        self.disturbance = disturbance if disturbance is not None else disturbance_for(scenario)
+        sim = scenario.simulation
+        self.dt, self.substeps = sim.dt, sim.substeps
+        self.theta_limit = math.radians(scenario.gyro.precession_limit_deg)
+        self.rho_limit = math.radians(sim.roll_limit_deg)
+        self._dist_cache: dict = {}
+
+    @property
+    def plant(self) -> Plant:
+        return Plant(self.scenario, self.model, self.p, self.disturbance, self.dt)
+
+    def disturbance_samples(self, steps: int) -> np.ndarray:
+        """Disturbance at every RK4 stage time: (2, steps, 2 substeps + 1), N m (cached)."""
+        if steps not in self._dist_cache:
+            times = _stage_times(0.0, self.dt, self.substeps, steps)
+            self._dist_cache = {steps: self.disturbance(times)}
+        return self._dist_cache[steps]
+
+    # ------------------------------------------------------------------------------------
+    def run(self, controller, duration: float | None = None, x0=None,
+            name: str | None = None) -> SimulationResult:
+        """Simulate ``controller`` from ``x0`` (the scenario's initial state by default)."""
+        duration = self.scenario.simulation.duration if duration is None else float(duration)
+        steps = int(round(duration / self.dt))
+        x0 = np.asarray(self.scenario.initial.state if x0 is None else x0, float)
+        D = self.disturbance_samples(steps)
+        if hasattr(controller, "setup"):
+            controller.setup(self.plant)
+        controller.reset()
+        feedback = getattr(controller, "state_feedback", None)
+        wall = time.perf_counter()
+        if feedback is not None:
+            X, U, W = self._run_feedback(feedback, x0, D, steps)
+        else:
+            X, U, W = self._run_loop(controller, x0, D, steps)
+        wall = time.perf_counter() - wall
+        t = self.dt * np.arange(X.shape[0])
+        return self._result(controller, name, t, X, U, W, D, steps, wall)
+
+    def _run_feedback(self, feedback, x0, D, steps):
+        K, umax = feedback
+        sim = self.model.feedback_simulator(self.dt, self.substeps, steps)
+        # Column k is D[:, k, :] flattened column-major, as CasADi's reshape reads it.
+        Dflat = D.transpose(2, 0, 1).reshape(-1, steps)
+        X, U, W = sim(x0, Dflat, self.p, np.asarray(K, float).reshape(1, 4), umax or 0.0)
+        X = np.vstack([x0, np.array(X).T])
+        return X, np.array(U).ravel(), np.array(W).ravel()
+
+    def _run_loop(self, controller, x0, D, steps):
+        step = self.model.step_function(self.dt, self.substeps)
+        X = np.empty((steps + 1, 4))
+        U = np.empty(steps)
+        W = np.empty(steps)
+        X[0] = x0
+        x = x0
+        for k in range(steps):
+            u = float(controller(k * self.dt, x))
+            xn, w = step(x, u, D[:, k, :], self.p)
+            x = np.array(xn).ravel()
+            X[k + 1], U[k], W[k] = x, u, float(w)
+            if not (np.isfinite(x).all() and abs(x[0]) < self.theta_limit
+                    and abs(x[2]) < self.rho_limit):
+                return X[:k + 2], U[:k + 1], W[:k + 1]
+        return X, U, W
+
+    def _result(self, controller, name, t, X, U, W, D, steps, wall) -> SimulationResult:
+        sc = self.scenario
+        reason, end, k = stop_of(t, X[:, 0], X[:, 2], self.theta_limit, self.rho_limit)
+        stop, k_end = str(reason[0]), int(k[0])
+        endurance = None if np.isnan(end[0]) else float(end[0])
+        X, t = X[:k_end + 1], t[:k_end + 1]
+        U, W = U[:k_end], W[:k_end]
+        work = np.concatenate([[0.0], np.cumsum(W)])
+        good = np.isfinite(X).all(axis=1)
+        Xg = np.where(good[:, None], X, 0.0).T
+        energy = np.where(good, np.array(self.model.energy(Xg, self.p)).ravel(), np.nan)
+        tau = np.where(good, np.array(self.model.counter_torque(Xg, self.p)).ravel(), np.nan)
+        dist = np.vstack([D[:, :, 0].T, D[:, -1:, -1].T])[:k_end + 1]
+        metrics = run_metrics(t, X, U, tau, energy, work, stop, endurance)
+        # Motor energy: integral of |u theta_dot| (trapezoid on theta_dot, u held), J.
+        metrics["motor_energy_J"] = float(np.sum(
+            np.abs(U * 0.5 * (X[:-1, 1] + X[1:, 1]))) * self.dt) if U.size else 0.0
+        metrics["wall_time_s"] = wall
+        stats = controller.stats() if hasattr(controller, "stats") else {}
+        K = getattr(controller, "gains", None)
+        return SimulationResult(
+            scenario=sc.name, controller=name or getattr(controller, "name", type(controller).__name__),
+            gains=None if K is None else [float(k) for k in np.ravel(K)],
+            t=t, x=X, u=U, gyro_torque=tau, energy=energy, work=work, disturbance=dist,
+            dt=self.dt, duration=float(steps * self.dt), stop_reason=stop, endurance_s=endurance,
+            precession_limit_deg=sc.gyro.precession_limit_deg,
+            roll_limit_deg=sc.simulation.roll_limit_deg, controller_stats=stats, metrics=metrics)
+
+    # ------------------------------------------------------------------------------------
+    def run_batch(self, K, torque_limit: float, x0s, duration: float | None = None) -> dict:
+        """Many runs of the state feedback ``u = sat(-K x)`` from the rows of ``x0s``.
+
+        One mapped CasADi call; returns arrays ``endurance_s`` (NaN where held to the end),
+        ``max_abs_roll_deg``, ``max_abs_precession_deg`` and the final states.
+        """
+        duration = self.scenario.simulation.duration if duration is None else float(duration)
+        steps = int(round(duration / self.dt))
+        x0s = np.atleast_2d(np.asarray(x0s, float))
+        n = x0s.shape[0]
+        D = self.disturbance_samples(steps)
+        Dflat = D.transpose(2, 0, 1).reshape(-1, steps)
+        batch = self.model.feedback_batch_simulator(self.dt, self.substeps, steps, n)
+        X = batch(x0s.T, Dflat, self.p, np.asarray(K, float).reshape(1, 4), torque_limit or 0.0)
+        X = np.array(X).reshape(4, steps, n).transpose(0, 2, 1)  # period-major -> per run
+        X = np.concatenate([x0s.T[:, :, None], X], axis=2)
+        t = self.dt * np.arange(steps + 1)
+        theta, rho = X[0], X[2]
+        reason, endurance, k_end = stop_of(t, theta, rho, self.theta_limit, self.rho_limit)
+        mask = np.arange(steps + 1)[None, :] <= k_end[:, None]
+        with np.errstate(invalid="ignore"):
+            max_roll = np.degrees(np.nanmax(np.where(mask, np.abs(rho), 0.0), axis=1))
+            max_prec = np.degrees(np.nanmax(np.where(mask, np.abs(theta), 0.0), axis=1))
+        return {"endurance_s": endurance, "stop_reason": reason, "max_abs_roll_deg": max_roll,
+                "max_abs_precession_deg": max_prec, "final_state": X[:, :, -1].T}
+
+
+def simulate(scenario: Scenario, controller, duration: float | None = None) -> SimulationResult:
+    """One closed-loop run of ``controller`` on ``scenario``."""
+    return Simulator(scenario).run(controller, duration)

@@ -1,0 +1,53 @@
+"""The `gyrostab` command line: one sub-command per module in `studies.commands`."""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from models.errors import GyrostabError
+
+#: Sub-command modules, in the order `gyrostab --help` lists them. Each has
+#: ``register(subparsers)`` that adds its parser and sets ``func(args) -> int``.
+COMMAND_MODULES = (
+    "scenario", "simulate", "compare", "gz", "size", "pareto", "sweep",
+    "study", "replicate", "bench",
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="gyrostab",
+        description="Active gyroscopic roll stabilisation of small, slender craft: "
+                    "simulate, compare controllers, size the flywheel, run studies.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for name in COMMAND_MODULES:
+        try:
+            module = importlib.import_module(f"studies.commands.{name}")
+        except ModuleNotFoundError as exc:  # a command whose module is not installed
+            if exc.name != f"studies.commands.{name}":
+                raise
+            continue
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except GyrostabError as exc:
+        print(f"gyrostab {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"gyrostab {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

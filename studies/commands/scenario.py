@@ -1,0 +1,47 @@
+"""`gyrostab scenario list|show`: the built-in presets and their full TOML."""
+from __future__ import annotations
+
+import argparse
+
+from studies.common import print_json, print_table
+
+
+def register(sub) -> None:
+    p = sub.add_parser("scenario", help="list the built-in scenarios or show one as TOML",
+                       description="List the built-in scenario presets, or print one "
+                                   "(or a TOML file, with --set overrides) in full, every key "
+                                   "with its unit in a comment.")
+    inner = p.add_subparsers(dest="action", metavar="ACTION")
+    inner.required = True
+    lst = inner.add_parser("list", help="list the presets")
+    lst.add_argument("--json", action="store_true", help="print as JSON")
+    lst.set_defaults(func=run_list)
+    show = inner.add_parser("show", help="print a preset or file as full TOML")
+    show.add_argument("name", metavar="NAME|FILE")
+    show.add_argument("--set", dest="overrides", action="append", default=[],
+                      metavar="SECTION.KEY=VALUE", help="override one key; may be repeated")
+    show.add_argument("--json", action="store_true", help="print as JSON instead of TOML")
+    show.set_defaults(func=run_show)
+
+
+def run_list(args: argparse.Namespace) -> int:
+    from models.scenario import load_scenario, preset_names
+
+    rows = [{"name": n, "mode": (s := load_scenario(n)).mode, "description": s.description}
+            for n in preset_names()]
+    if args.json:
+        print_json(rows)
+    else:
+        print_table(rows, ["name", "mode", "description"])
+    return 0
+
+
+def run_show(args: argparse.Namespace) -> int:
+    from models.scenario import load_scenario, scenario_to_toml
+
+    scenario = load_scenario(args.name, args.overrides)
+    if args.json:
+        print_json(scenario.to_dict())
+    else:
+        print(scenario_to_toml(scenario), end="")
+    return 0
