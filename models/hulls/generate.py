@@ -1,0 +1,28 @@
+"""Regenerate the shipped hull files (run: ``python models/hulls/generate.py``).
+
+- ``thesis_box.bri``: the thesis's box, 2.5 x 1.0 x 1.3 m (chapter 4, Table 4.2.1), as a Britfair
+  file with the bilge knuckle (physics.md section 5 format).
+- ``newt_round_bilge.bri``: :func:`models.hull.round_bilge_hull` with its defaults, 40 sections of
+  NEWT's main dimensions (2.5 m, 1.0 m, 1.3 m): a stand-in for the thesis's NEWT.bri, which is
+  not available.
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parents[1]))
+
+from models.britfair import write_britfair  # noqa: E402
+from models.hull import Hull, box_hull, round_bilge_hull  # noqa: E402
+
+
+def main() -> None:
+    box = box_hull(2.5, 1.0, 1.3)
+    write_britfair(Hull("NEWTBX", box.x, box.halves, box.knuckles), HERE / "thesis_box.bri")
+    write_britfair(round_bilge_hull(), HERE / "newt_round_bilge.bri")
+
+
+if __name__ == "__main__":
+    main()
