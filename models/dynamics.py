@@ -281,11 +281,9 @@ class GyroRollModel:
 def _cached_model(mode: str, restoring: str, gz_key) -> GyroRollModel:
     gz = None
     if restoring == "gz" and mode == "water":
-        from models.hydrostatics import vessel_gz_curve
-        from models.gz_restoring import gz_restoring
+        from models.hydrostatics import vessel_gz_restoring
 
-        curve = vessel_gz_curve(*gz_key)
-        gz = gz_restoring(curve.angles_rad, curve.gz_m)
+        gz = vessel_gz_restoring(*gz_key)
     return GyroRollModel(mode, restoring if mode == "water" else "gm0", gz)
 
 

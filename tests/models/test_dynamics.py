@@ -94,3 +94,24 @@ def test_gyro_parameters_are_symbolic(preset):
     assert dH[i["spin"]] == pytest.approx(20 * 0.2 ** 2 / 2)
     assert dH[i["gyro_mass"]] == pytest.approx(0.2 ** 2 / 2 * 1047)
     assert dH[i["gyro_radius"]] == pytest.approx(20 * 0.2 * 1047)
+
+
+@pytest.mark.parametrize("hull", ["box", "newt-round-bilge"])
+def test_gz_restoring_linearises_to_the_hull_gm0(preset, hull):
+    """With restoring = 'gz' the upright stiffness is m_all g GM0 of the hull's own curve."""
+    from models.hydrostatics import vessel_gz_curve
+
+    s = preset("thesis-water-a", "vessel.restoring='gz'", f"vessel.hull='{hull}'")
+    v = s.vessel
+    m_all = v.body_mass + v.point_mass + s.gyro.mass
+    curve = vessel_gz_curve(hull, v.length, v.width, v.height, m_all, v.kg, None)
+    A, _ = model_for(s).linearise(parameter_vector(s))
+    a3_gm0 = model_for(preset("thesis-water-a", f"vessel.gm0={curve.gm0_m}")).linearise(
+        parameter_vector(preset("thesis-water-a", f"vessel.gm0={curve.gm0_m}")))[0][3, 2]
+    # Within the curve's 1-degree sampling and spline fit (the round-bilge hull trims).
+    assert A[3, 2] == pytest.approx(a3_gm0, rel=5e-3)
+    # Large angles differ from the GM0 sine law: the moment follows the curve.
+    x = [0.0, 0.0, math.radians(60), 0.0]
+    M = float(model_for(s).restoring_moment(x, parameter_vector(s)))
+    gz60 = float(np.interp(60.0, curve.angles_deg, curve.gz_m))
+    assert M == pytest.approx(-m_all * G * gz60, rel=2e-3)

@@ -143,3 +143,12 @@ def test_land_mode_falls_as_the_inverted_pendulum(preset):
                     [math.radians(5), 0], events=hit, rtol=1e-11, atol=1e-12)
     assert r.stop_reason == "roll_limit"
     assert r.endurance_s == pytest.approx(ref.t_events[0][0], abs=2e-4)
+
+
+@pytest.mark.parametrize("name", ["thesis-water-a", "thesis-disturbed-periodic"])
+def test_energy_identity_with_gz_restoring(preset, name):
+    """The identity still holds with the hull's GZ curve as the restoring moment (issue 4)."""
+    s = preset(name, "vessel.restoring='gz'", "vessel.hull='newt-round-bilge'",
+               "simulation.duration=10", "gyro.precession_limit_deg=180")
+    r = Simulator(s).run(make_controller(s))
+    assert r.metrics["energy_balance_rel_error"] < 1e-5
