@@ -202,13 +202,15 @@ class GyroRollModel:
     # -- discrete plant ------------------------------------------------------------------
     @functools.lru_cache(maxsize=16)
     def step_function(self, dt: float, substeps: int) -> ca.Function:
-        """Plant over one control period: ``(x, u, D, p) -> (x_next, work)``.
+        """Plant over one control period: ``(x, u, D, p) -> (x_next, q)``.
 
         Classic RK4 with ``substeps`` steps of ``h = dt / substeps``, the torque ``u`` held
         (zero-order hold, as the thesis's restarted ode45). ``D`` (2 x (2 substeps + 1)) holds
-        the disturbance at the RK4 stage times ``t + i h / 2``. ``work`` is the integral of
-        the supplied power over the period, integrated with the same scheme so the energy
-        identity closes to integrator accuracy.
+        the disturbance at the RK4 stage times ``t + i h / 2``. ``q = [work, impulse]``: the
+        integrals over the period of the supplied power (J) and of the gyro's counter torque
+        (N m s), by the same scheme, so the energy identity and the stroke impulse identity
+        ``integral(tau) = -H (sin theta_2 - sin theta_1)`` (physics.md section 6) close to
+        integrator accuracy.
         """
         x = ca.SX.sym("x", NX)
         u = ca.SX.sym("u")
@@ -216,8 +218,9 @@ class GyroRollModel:
         p = ca.SX.sym("p", NP)
         h = dt / substeps
         f = self.f
-        pw = self.power
-        xk, work = x, 0
+        quad = ca.Function("quadratures", [x, u, self.d, p],
+                           [ca.vertcat(self.power(x, u, self.d, p), self.counter_torque(x, p))])
+        xk, q = x, 0
         for j in range(substeps):
             d0, d1, d2 = D[:, 2 * j], D[:, 2 * j + 1], D[:, 2 * j + 2]
             k1 = f(xk, u, d0, p)
@@ -227,25 +230,26 @@ class GyroRollModel:
             k3 = f(x3, u, d1, p)
             x4 = xk + h * k3
             k4 = f(x4, u, d2, p)
-            work += h / 6 * (pw(xk, u, d0, p) + 2 * pw(x2, u, d1, p) + 2 * pw(x3, u, d1, p)
-                             + pw(x4, u, d2, p))
+            q += h / 6 * (quad(xk, u, d0, p) + 2 * quad(x2, u, d1, p)
+                          + 2 * quad(x3, u, d1, p) + quad(x4, u, d2, p))
             xk = xk + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        return compiled(ca.Function("plant_step", [x, u, D, p], [xk, work],
-                                    ["x", "u", "D", "p"], ["x_next", "work"]))
+        return compiled(ca.Function("plant_step", [x, u, D, p], [xk, q],
+                                    ["x", "u", "D", "p"], ["x_next", "q"]))
 
     @functools.lru_cache(maxsize=16)
     def feedback_simulator(self, dt: float, substeps: int, steps: int) -> ca.Function:
         """Whole closed loop under ``u = sat(-K x)`` as one CasADi call (``mapaccum``).
 
-        ``(x0, D, p, K, umax) -> (X, U, W)``: ``D`` is (2 (2 substeps + 1)) x steps, one
+        ``(x0, D, p, K, umax) -> (X, U, Q)``: ``D`` is (2 (2 substeps + 1)) x steps, one
         column per period; ``K`` is 1 x 4; ``umax`` <= 0 means unlimited. ``X`` holds the
-        states after each period, ``U`` the held torques, ``W`` the work per period.
+        states after each period, ``U`` the held torques, ``Q`` (2 x steps) the work and the
+        counter-torque impulse of each period.
         """
         return self._closed_loop_step(dt, substeps).mapaccum("closed_loop", steps)
 
     @functools.lru_cache(maxsize=16)
     def _closed_loop_step(self, dt: float, substeps: int) -> ca.Function:
-        """One period of ``u = sat(-K x)``: ``(x, Dcol, p, K, umax) -> (x_next, u, work)``."""
+        """One period of ``u = sat(-K x)``: ``(x, Dcol, p, K, umax) -> (x_next, u, q)``."""
         step = self.step_function(dt, substeps)
         x = ca.SX.sym("x", NX)
         Dcol = ca.SX.sym("D", ND * (2 * substeps + 1))
@@ -254,9 +258,8 @@ class GyroRollModel:
         umax = ca.SX.sym("umax")
         raw = -ca.mtimes(K, x)
         u = ca.if_else(umax > 0, ca.fmin(ca.fmax(raw, -umax), umax), raw)
-        x_next, work = step(x, u, ca.reshape(Dcol, ND, 2 * substeps + 1), p)
-        return compiled(ca.Function("closed_loop_step", [x, Dcol, p, K, umax],
-                                    [x_next, u, work]))
+        x_next, q = step(x, u, ca.reshape(Dcol, ND, 2 * substeps + 1), p)
+        return compiled(ca.Function("closed_loop_step", [x, Dcol, p, K, umax], [x_next, u, q]))
 
     @functools.lru_cache(maxsize=16)
     def feedback_batch_simulator(self, dt: float, substeps: int, steps: int,

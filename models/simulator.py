@@ -43,7 +43,8 @@ class SimulationResult:
 
     ``t`` (n+1) s; ``x`` (n+1, 4) rad, rad/s; ``u`` (n) N m held over each period;
     ``gyro_torque`` (n+1) N m, the counter torque ``-H cos(theta) theta_dot`` on the hull;
-    ``energy`` and ``work`` (n+1) J; ``disturbance`` (n+1, 2) N m.
+    ``energy`` and ``work`` (n+1) J; ``impulse`` (n+1) N m s, the running integral of the
+    counter torque; ``disturbance`` (n+1, 2) N m.
     """
 
     scenario: str
@@ -55,6 +56,7 @@ class SimulationResult:
     gyro_torque: np.ndarray
     energy: np.ndarray
     work: np.ndarray
+    impulse: np.ndarray
     disturbance: np.ndarray
     dt: float
     duration: float
@@ -84,7 +86,7 @@ class SimulationResult:
             "motor_torque_Nm": u, "gyro_torque_Nm": self.gyro_torque,
             "wave_moment_Nm": self.disturbance[:, 0],
             "wind_moment_Nm": self.disturbance[:, 1] * np.cos(self.x[:, 2]),
-            "energy_J": self.energy, "work_J": self.work,
+            "energy_J": self.energy, "work_J": self.work, "impulse_Nms": self.impulse,
         }
 
 
@@ -209,20 +211,20 @@ class Simulator:
         Dflat = D.transpose(2, 0, 1).reshape(-1, steps)
         X, U, W = sim(x0, Dflat, self.p, np.asarray(K, float).reshape(1, 4), umax or 0.0)
         X = np.vstack([x0, np.array(X).T])
-        return X, np.array(U).ravel(), np.array(W).ravel()
+        return X, np.array(U).ravel(), np.array(W).T
 
     def _run_loop(self, controller, x0, D, steps):
         step = self.model.step_function(self.dt, self.substeps)
         X = np.empty((steps + 1, 4))
         U = np.empty(steps)
-        W = np.empty(steps)
+        W = np.empty((steps, 2))
         X[0] = x0
         x = x0
         for k in range(steps):
             u = float(controller(k * self.dt, x))
             xn, w = step(x, u, D[:, k, :], self.p)
             x = np.array(xn).ravel()
-            X[k + 1], U[k], W[k] = x, u, float(w)
+            X[k + 1], U[k], W[k] = x, u, np.array(w).ravel()
             if not (np.isfinite(x).all() and abs(x[0]) < self.theta_limit
                     and abs(x[2]) < self.rho_limit):
                 return X[:k + 2], U[:k + 1], W[:k + 1]
@@ -235,7 +237,8 @@ class Simulator:
         endurance = None if np.isnan(end[0]) else float(end[0])
         X, t = X[:k_end + 1], t[:k_end + 1]
         U, W = U[:k_end], W[:k_end]
-        work = np.concatenate([[0.0], np.cumsum(W)])
+        work = np.concatenate([[0.0], np.cumsum(W[:, 0])])
+        impulse = np.concatenate([[0.0], np.cumsum(W[:, 1])])
         good = np.isfinite(X).all(axis=1)
         Xg = np.where(good[:, None], X, 0.0).T
         energy = np.where(good, np.array(self.model.energy(Xg, self.p)).ravel(), np.nan)
@@ -251,7 +254,8 @@ class Simulator:
         return SimulationResult(
             scenario=sc.name, controller=name or getattr(controller, "name", type(controller).__name__),
             gains=None if K is None else [float(k) for k in np.ravel(K)],
-            t=t, x=X, u=U, gyro_torque=tau, energy=energy, work=work, disturbance=dist,
+            t=t, x=X, u=U, gyro_torque=tau, energy=energy, work=work, impulse=impulse,
+            disturbance=dist,
             dt=self.dt, duration=float(steps * self.dt), stop_reason=stop, endurance_s=endurance,
             precession_limit_deg=sc.gyro.precession_limit_deg,
             roll_limit_deg=sc.simulation.roll_limit_deg, controller_stats=stats, metrics=metrics)

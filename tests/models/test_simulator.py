@@ -152,3 +152,18 @@ def test_energy_identity_with_gz_restoring(preset, name):
                "simulation.duration=10", "gyro.precession_limit_deg=180")
     r = Simulator(s).run(make_controller(s))
     assert r.metrics["energy_balance_rel_error"] < 1e-5
+
+
+@pytest.mark.parametrize("name", ["thesis-disturbed-constant", "thesis-disturbed-periodic",
+                                  "thesis-water-b"])
+def test_stroke_impulse_identity(preset, name):
+    """integral of the counter torque over a stroke = -H (sin theta_2 - sin theta_1): the
+    bound on what a gyro can give (physics.md section 6), to integrator accuracy."""
+    s = preset(name, "simulation.duration=10")
+    r = Simulator(s).run(make_controller(s))
+    H = s.gyro.angular_momentum
+    closed = -H * (np.sin(r.x[:, 0]) - np.sin(r.x[0, 0]))
+    assert np.max(np.abs(r.impulse - closed)) < 1e-6 * H
+    # A whole stroke from the start to the largest precession reached, at most H.
+    k = int(np.argmax(np.abs(r.x[:, 0])))
+    assert abs(r.impulse[k]) <= H * 1.000001
