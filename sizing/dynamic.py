@@ -1,0 +1,440 @@
+"""Dynamic co-design: the flywheel and one period of gimbal torque that hold the boat in the wave.
+
+Beyond the thesis (issue 5). Decision variables: flywheel mass m, radius r, spin Omega (as in
+:mod:`sizing.static`) and a piecewise-constant gimbal motor torque ``u_k`` on N intervals over one
+period T of the scenario's regular wave (with its steady wind if any). The dynamics are the core
+model's ``model.f(x, u, d, p)`` (:func:`models.dynamics.model_for`) with the parameter vector
+symbolic in the gyro's mass, radius, thickness (``m / (rho pi r^2)``) and spin; they are
+transcribed by direct multiple shooting (classic RK4, ``substeps`` steps per interval, the
+disturbance sampled at the RK4 stage times as in the simulator) with the periodic boundary
+condition ``x_N = x_0``. Constraints on the orbit, at the shooting nodes:
+
+- roll amplitude ``|rho_k - rho_c| <= roll_target`` (``rho_c`` a free centre: a steady wind heels
+  the craft by an angle no gyro changes, since ``integral H cos(theta) theta_dot dt = 0`` over a
+  periodic precession);
+- ``|theta| <= precession_limit`` (default 70 deg) and ``|theta_dot| <= theta_dot_max`` (the
+  static problem's ``precession_rate_max_rad_s``, thesis 10 rad/s) at the nodes and at the RK4
+  step ends inside each interval (without the rate bound the optimum flips the gimbal within one
+  interval and overshoots the angle bound between nodes); ``|u_k| <= motor_torque_limit``;
+- the flywheel's limits of :func:`sizing.static.limit_rows` and the mass, radius (hull fit) and
+  spin bounds.
+
+Objective: mass, power, or mass + w power, with power = windage + mean bearing friction (load =
+weight + 2 |H cos(theta) theta_dot| / span, smoothed) + mean gimbal motor power
+``mean(|u theta_dot|)`` (smoothed; no regeneration credited), plus a tiny torque regularisation.
+
+:func:`verify_in_simulator` runs the design in :class:`models.simulator.Simulator` under
+:class:`PeriodicTorqueController` (the optimal periodic torque plus an LQR correction towards the
+optimal orbit) for several periods and reports roll amplitude and precession.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from models.disturbances import disturbance_for
+from models.dynamics import G, NX, model_for
+from models.errors import ParameterError
+from models.params import Scenario
+from mpc.base import Controller
+from sizing.flywheel import (bearing_friction_torque, design_parameter_vector, flywheel_design,
+                             flywheel_quantities)
+from sizing.options import DynamicOptions, SizingOptions
+from sizing.static import (M_REF, M_S, P_REF, R_S, VAR_NAMES, W_S, build_context,
+                           limit_rows, objective_weights)
+
+X_SCALE = np.array([1.0, 5.0, 0.1, 0.5])   # rad, rad/s, rad, rad/s
+
+
+@dataclass(frozen=True)
+class DynamicSizingResult:
+    """Outcome of the co-design. ``t_s`` (N+1), ``x`` (N+1, 4) the optimal orbit at the nodes
+    (rad, rad/s; ``x[N] = x[0]``), ``u_Nm`` (N) the torque held on each interval."""
+
+    status: str
+    reason: str | None
+    objective: str
+    flywheel: dict | None
+    power_W: dict | None
+    spin_up_time_s: float | None
+    period_s: float
+    intervals: int
+    roll_amplitude_deg: float | None
+    roll_centre_deg: float | None
+    max_abs_roll_deg: float | None
+    max_abs_precession_deg: float | None
+    max_motor_torque_Nm: float | None
+    max_gyro_torque_Nm: float | None
+    active_constraints: list
+    solver: dict
+    options: dict
+    dynamic_options: dict
+    t_s: np.ndarray | None = None
+    x: np.ndarray | None = None
+    u_Nm: np.ndarray | None = None
+
+    def to_dict(self, series: bool = False) -> dict:
+        keys = ("status", "reason", "objective", "flywheel", "power_W", "spin_up_time_s",
+                "period_s", "intervals", "roll_amplitude_deg", "roll_centre_deg",
+                "max_abs_roll_deg", "max_abs_precession_deg", "max_motor_torque_Nm",
+                "max_gyro_torque_Nm", "active_constraints", "solver", "options",
+                "dynamic_options")
+        out = {k: getattr(self, k) for k in keys}
+        if series and self.x is not None:
+            out["series"] = {"t_s": self.t_s, "precession_deg": np.degrees(self.x[:, 0]),
+                             "precession_rate_rad_s": self.x[:, 1],
+                             "roll_deg": np.degrees(self.x[:, 2]),
+                             "roll_rate_rad_s": self.x[:, 3],
+                             "motor_torque_Nm": np.append(self.u_Nm, self.u_Nm[0])}
+        return out
+
+    @property
+    def mass_kg(self) -> float | None:
+        return None if self.flywheel is None else self.flywheel["mass_kg"]
+
+
+def _check_scenario(scenario: Scenario, dyn: DynamicOptions):
+    if scenario.mode != "water":
+        raise ParameterError("mode", scenario.mode, "'water' (the co-design holds the boat in a wave)")
+    if scenario.wave.kind != "regular" or scenario.wave.height <= 0:
+        raise ParameterError("wave.kind", scenario.wave.kind,
+                             "'regular' with wave.height > 0 (the co-design is over one period "
+                             "of the design regular wave)")
+    if dyn.include_wind and scenario.wind.kind == "periodic":
+        raise ParameterError("wind.kind", scenario.wind.kind, "'none' or 'constant' (a periodic "
+                             "wind breaks the one-period orbit; set include_wind = false)")
+
+
+def _disturbance_samples(scenario: Scenario, dyn: DynamicOptions, T: float) -> np.ndarray:
+    """Disturbance at the RK4 stage times of every interval: (N, 2, 2 substeps + 1), N m."""
+    dist = disturbance_for(scenario)
+    if not dyn.include_wind:
+        from dataclasses import replace as dc_replace
+
+        dist = dc_replace(dist, wind_steady=0.0, wind_amp=0.0)
+    N, S = dyn.intervals, dyn.substeps
+    h = T / N
+    times = h * np.arange(N)[:, None] + (h / (2 * S)) * np.arange(2 * S + 1)[None, :]
+    return np.moveaxis(dist(times), 0, 1)   # (N, 2, 2S+1)
+
+
+def interval_function(model, h: float, substeps: int) -> ca.Function:
+    """One shooting interval: ``(x, u, D, p) -> x_next`` by classic RK4 on ``model.f`` with
+    ``substeps`` steps of ``h / substeps``, ``D`` (2 x (2 substeps + 1)) the disturbance at the
+    stage times (the layout of :meth:`models.dynamics.GyroRollModel.step_function`), and the
+    states after each inner step ``(x_1 .. x_{S-1})`` as a second output (4 x (S - 1))."""
+    x = ca.SX.sym("x", NX)
+    u = ca.SX.sym("u")
+    D = ca.SX.sym("D", 2, 2 * substeps + 1)
+    p = ca.SX.sym("p", model.p.shape[0])
+    hs = h / substeps
+    f = model.f
+    xk, inner = x, []
+    for j in range(substeps):
+        d0, d1, d2 = D[:, 2 * j], D[:, 2 * j + 1], D[:, 2 * j + 2]
+        k1 = f(xk, u, d0, p)
+        k2 = f(xk + hs / 2 * k1, u, d1, p)
+        k3 = f(xk + hs / 2 * k2, u, d1, p)
+        k4 = f(xk + hs * k3, u, d2, p)
+        xk = xk + hs / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        if j < substeps - 1:
+            inner.append(xk)
+    inner_m = ca.horzcat(*inner) if inner else ca.SX.zeros(NX, 0)
+    return ca.Function("interval", [x, u, D, p], [xk, inner_m], ["x", "u", "D", "p"],
+                       ["x_next", "x_inner"])
+
+
+class _Transcription:
+    """The multiple-shooting NLP (built once per scenario, options)."""
+
+    def __init__(self, scenario: Scenario, options: SizingOptions, dyn: DynamicOptions):
+        _check_scenario(scenario, dyn)
+        self.ctx = ctx = build_context(scenario, options.replace(required_gz_added_m=0.0))
+        self.scenario, self.options, self.dyn = scenario, options, dyn
+        self.model = model = model_for(scenario)
+        N, S = dyn.intervals, dyn.substeps
+        self.T = T = scenario.wave.period
+        h = T / N
+        D = _disturbance_samples(scenario, dyn, T)
+        u_s = dyn.motor_torque_limit_Nm
+
+        wd = ca.SX.sym("design", 3)
+        Xs = ca.SX.sym("X", NX, N)
+        Us = ca.SX.sym("U", N)
+        rc = ca.SX.sym("rho_c")
+        par = ca.SX.sym("par", 4)   # w_mass, w_power, w_slack(unused), w_momentum(unused)
+        m, r, om = wd[0] * M_S, wd[1] * R_S, wd[2] * W_S
+        q = flywheel_quantities(m, r, om, ctx.p_base, options, ctx.displacement(m))
+        p = design_parameter_vector(ctx.p_base, m, r, q["thickness_m"], om)
+        Sx = ca.DM(X_SCALE)
+        X = [Sx * Xs[:, k] for k in range(N)]
+        U = [u_s * Us[k] for k in range(N)]
+        self.step = step = interval_function(model, h, S)
+        self.D = D
+        g, lbg, ubg, kinds = [], [], [], []
+
+        def add(expr, lo, hi, kind):
+            n = expr.shape[0]
+            g.append(expr)
+            lbg.extend([lo] * n)
+            ubg.extend([hi] * n)
+            kinds.extend([kind] * n)
+
+        theta_lim = math.radians(dyn.precession_limit_deg)
+        rate_lim = options.precession_rate_max_rad_s
+        bearing, motor = 0, 0
+        eps = dyn.motor_power_smoothing_W
+        tau_eps = 1.0  # N m, smoothing of |gyro torque| in the bearing load
+        for k in range(N):
+            xk, inner = step(X[k], U[k], ca.DM(D[k]), p)
+            for j in range(S - 1):  # the limits inside the interval too, at the RK4 step ends
+                add(inner[0, j] / theta_lim, -1.0, 1.0, "precession_limit")
+                add(inner[1, j] / rate_lim, -1.0, 1.0, "precession_rate_limit")
+            nxt = X[(k + 1) % N]
+            add((xk - nxt) / Sx, 0.0, 0.0, "defect")
+            tau = model.counter_torque(X[k], p)
+            load = m * G + (2 * ca.sqrt(tau ** 2 + tau_eps ** 2) / options.bearing_span_m
+                               if options.bearing_gyro_load else 0)
+            bearing += bearing_friction_torque(options.bearing_mu, load,
+                                               options.bearing_bore_m) * om / N
+            wdot = 0.5 * (X[k][1] + nxt[1])
+            motor += (ca.sqrt((U[k] * wdot) ** 2 + eps ** 2) - eps) / N
+            add((X[k][2] - rc) / math.radians(dyn.roll_target_deg), -1.0, 1.0, "roll_amplitude")
+            add(X[k][0] / theta_lim, -1.0, 1.0, "precession_limit")
+            add(X[k][1] / rate_lim, -1.0, 1.0, "precession_rate_limit")
+        for name, expr, lo, hi in limit_rows(q, options):
+            add(expr, lo, hi, name)
+        power = q["windage_W"] + bearing + motor
+        reg = dyn.torque_regularisation * ca.sumsqr(Us) / N
+        obj = par[0] * m / M_REF + par[1] * power / P_REF + reg
+        w = ca.vertcat(wd, ca.vec(Xs), Us, rc)
+        self.nw = w.shape[0]
+        ipopt = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
+                 "ipopt.tol": 1e-8, "ipopt.max_iter": 1000, "ipopt.constr_viol_tol": 1e-8}
+        self.solver = ca.nlpsol("codesign", "ipopt",
+                                {"x": w, "p": par, "f": obj, "g": ca.vertcat(*g)}, ipopt)
+        self.lbg, self.ubg, self.kinds = np.array(lbg), np.array(ubg), kinds
+        self.report = ca.Function("report", [w], [m, r, om, power, q["windage_W"], bearing, motor,
+                                                  q["spin_up_time_s"], q["H_Nms"]])
+        b = ctx.bounds
+        lbx = np.full(self.nw, -np.inf)
+        ubx = np.full(self.nw, np.inf)
+        for i, (n, sc) in enumerate(zip(VAR_NAMES, (M_S, R_S, W_S))):
+            lbx[i], ubx[i] = b[n][0] / sc, b[n][1] / sc
+        nU = 3 + NX * N
+        lbx[nU:nU + N], ubx[nU:nU + N] = -1.0, 1.0
+        self.lbx, self.ubx = lbx, ubx
+        self.bound_names = [(b[n][2], b[n][3]) for n in VAR_NAMES]
+        self.N, self.h, self.u_s = N, h, u_s
+
+    def initial_guess(self) -> np.ndarray:
+        opt = self.options
+        mat = opt.material_data
+        r = min(self.ubx[1] * R_S, 0.8 * self.ctx.radius_hull_max_m)
+        r = max(r, self.lbx[1] * R_S)
+        vmax = math.sqrt(8 * mat.allowable_stress_Pa / opt.safety_factor
+                         / ((3 + mat.poisson_ratio) * mat.density_kg_m3))
+        om = min(0.9 * vmax / r, self.ubx[2] * W_S)
+        t = max(opt.thickness_min_m * 2, 0.01)
+        m = mat.density_kg_m3 * math.pi * r ** 2 * t
+        w0 = np.zeros(self.nw)
+        w0[:3] = np.clip([m / M_S, r / R_S, om / W_S], self.lbx[:3], self.ubx[:3])
+        return w0
+
+    def solve(self, weights, w0=None):
+        w0 = self.initial_guess() if w0 is None else w0
+        t0 = time.perf_counter()
+        sol = self.solver(x0=w0, p=np.array(list(weights[:2]) + [0.0, 0.0]), lbx=self.lbx,
+                          ubx=self.ubx, lbg=self.lbg, ubg=self.ubg)
+        return sol, self.solver.stats(), time.perf_counter() - t0
+
+
+def solve_dynamic(scenario: Scenario, options: SizingOptions | None = None,
+                  dynamic: DynamicOptions | None = None) -> DynamicSizingResult:
+    """The co-design of flywheel and periodic gimbal torque (module docstring)."""
+    options = options or SizingOptions()
+    dyn = dynamic or DynamicOptions()
+    tr = _Transcription(scenario, options, dyn)
+    sol, st, wall = tr.solve(objective_weights(options))
+    w = np.array(sol["x"]).ravel()
+    g = np.array(sol["g"]).ravel()
+    status_raw = st.get("return_status", "unknown")
+    viol = float(np.max(np.maximum(tr.lbg - g, 0) + np.maximum(g - tr.ubg, 0), initial=0.0))
+    solver = {"return_status": status_raw, "iterations": int(st.get("iter_count", -1)),
+              "time_s": wall, "max_violation": viol}
+    N = tr.N
+    if not (st.get("success", False) and viol < 1e-6):
+        status = "infeasible" if status_raw in ("Infeasible_Problem_Detected",
+                                                "Restoration_Failed") else status_raw
+        excess = np.maximum(tr.lbg - g, 0) + np.maximum(g - tr.ubg, 0)
+        violated = list(dict.fromkeys(k for k, e in zip(tr.kinds, excess) if e > 1e-6))
+        at_bounds = [lo if abs(w[i] - tr.lbx[i]) <= 1e-6 * max(1, abs(tr.lbx[i])) else hi
+                     for i, (lo, hi) in enumerate(tr.bound_names)
+                     if abs(w[i] - tr.lbx[i]) <= 1e-6 * max(1, abs(tr.lbx[i]))
+                     or abs(w[i] - tr.ubx[i]) <= 1e-6 * max(1, abs(tr.ubx[i]))]
+        if np.any(np.abs(w[3 + NX * N:3 + NX * N + N]) >= 1 - 1e-6):
+            at_bounds.append("motor_torque_limit")
+        reason = ("no flywheel within the limits holds the periodic orbit; at the last iterate "
+                  f"violated: {', '.join(violated) or 'none'}; at their bounds: "
+                  f"{', '.join(at_bounds) or 'none'} (IPOPT: {status_raw})")
+        return DynamicSizingResult(status, reason, options.objective, None, None, None, tr.T, N,
+                                   None, None, None, None, None, None, [], solver,
+                                   options.to_dict(), dyn.to_dict())
+    m, r, om, power, windage, bearing, motor, t_su, H = (float(v) for v in tr.report(w))
+    Xs = w[3:3 + NX * N].reshape(N, NX) * X_SCALE
+    U = w[3 + NX * N:3 + NX * N + N] * tr.u_s
+    rc = float(w[-1])
+    X = np.vstack([Xs, Xs[:1]])
+    t = tr.h * np.arange(N + 1)
+    active = []
+    for i, kind in enumerate(tr.kinds):
+        if kind == "defect":
+            continue
+        for b in (tr.lbg[i], tr.ubg[i]):
+            if np.isfinite(b) and abs(g[i] - b) <= 1e-6 * max(1.0, abs(b)) and kind not in active:
+                active.append(kind)
+    for i, (lo_name, hi_name) in enumerate(tr.bound_names):
+        if tr.lbx[i] == tr.ubx[i]:
+            active.append(lo_name)
+        elif abs(w[i] - tr.lbx[i]) <= 1e-6 * max(1, abs(tr.lbx[i])):
+            active.append(lo_name)
+        elif abs(w[i] - tr.ubx[i]) <= 1e-6 * max(1, abs(tr.ubx[i])):
+            active.append(hi_name)
+    if np.any(np.abs(U) >= tr.u_s * (1 - 1e-6)):
+        active.append("motor_torque_limit")
+    fw = flywheel_design(m, r, om, options.material_data).to_dict()
+    p = np.array(design_parameter_vector(tr.ctx.p_base, m, r, fw["thickness_m"], om)).ravel()
+    tau = np.array(tr.model.counter_torque(X.T, p)).ravel()
+    return DynamicSizingResult(
+        "optimal", None, options.objective, fw,
+        {"windage": windage, "bearing": bearing, "gimbal_motor": motor, "total": power},
+        t_su, tr.T, N, math.degrees(float(np.max(np.abs(X[:, 2] - rc)))), math.degrees(rc),
+        math.degrees(float(np.max(np.abs(X[:, 2])))),
+        math.degrees(float(np.max(np.abs(X[:, 0])))), float(np.max(np.abs(U))),
+        float(np.max(np.abs(tau))), active, solver, options.to_dict(), dyn.to_dict(), t, X, U)
+
+
+# ============================================================================ verification
+class PeriodicTorqueController(Controller):
+    """The co-design's periodic torque with a correction towards its orbit, sampled at the
+    shooting nodes and held over each interval: at ``t = k h`` (mod T),
+    ``u = u*_k - K_k (x - x*_k)``; ``K`` (N x 4, or 4 for one gain, or None for the pure
+    feed-forward) from :func:`periodic_lqr_gains`."""
+
+    name = "periodic-torque"
+
+    def __init__(self, t_nodes, x_nodes, u, K=None, torque_limit: float = 0.0):
+        self.x = np.asarray(x_nodes, float)
+        self.u = np.asarray(u, float)
+        self.N = len(self.u)
+        self.T = float(np.asarray(t_nodes, float)[-1])
+        self.h = self.T / self.N
+        K = np.zeros((self.N, NX)) if K is None else np.asarray(K, float)
+        self.K = np.broadcast_to(K.reshape(-1, NX), (self.N, NX))
+        self.limit = torque_limit
+        self.reset()
+
+    def reset(self) -> None:
+        self._interval, self._held = None, 0.0
+
+    def __call__(self, t: float, x: np.ndarray) -> float:
+        j = int(math.floor(t / self.h + 1e-6))
+        if j != self._interval:
+            k = j % self.N
+            u = self.u[k] - float(self.K[k] @ (np.asarray(x, float) - self.x[k]))
+            if self.limit > 0:
+                u = float(np.clip(u, -self.limit, self.limit))
+            self._interval, self._held = j, u
+        return self._held
+
+
+def periodic_lqr_gains(result: DynamicSizingResult, scenario: Scenario,
+                       weights=None) -> np.ndarray:
+    """Gains K_k (N x 4) of the periodic discrete LQR along the optimal orbit (Jacobians of the
+    shooting map by CasADi; Riccati recursion iterated backwards over periods until it repeats).
+    Default weights: states by [precession limit, 5 rad/s, roll target, 0.5 rad/s], torque by
+    the motor limit."""
+    dyn = DynamicOptions(**result.dynamic_options)
+    fw = result.flywheel
+    model = model_for(scenario)
+    from models.dynamics import parameter_vector
+
+    p = np.array(design_parameter_vector(parameter_vector(scenario), fw["mass_kg"], fw["radius_m"],
+                                         fw["thickness_m"], fw["spin_rad_s"])).ravel()
+    N = result.intervals
+    h = result.period_s / N
+    step = interval_function(model, h, dyn.substeps)
+    x, u, D, pp = step.mx_in()
+    xn = step(x, u, D, pp)[0]
+    jac = ca.Function("shooting_jacobians", [x, u, D, pp], [ca.jacobian(xn, x), ca.jacobian(xn, u)])
+    Dk = _disturbance_samples(scenario, dyn, result.period_s)
+    F, Gm = [], []
+    for k in range(N):
+        a, b = jac(result.x[k], result.u_Nm[k], Dk[k], p)
+        F.append(np.array(a))
+        Gm.append(np.array(b))
+    if weights is None:
+        sx = np.array([math.radians(dyn.precession_limit_deg), 5.0,
+                       math.radians(dyn.roll_target_deg), 0.5])
+        Q = np.diag(1.0 / sx ** 2)
+        R = np.array([[1.0 / dyn.motor_torque_limit_Nm ** 2]])
+    else:
+        Q, R = np.diag(weights[0]), np.atleast_2d(weights[1])
+    P = Q.copy()
+    K = np.zeros((N, NX))
+    for _ in range(200):
+        P_start = P.copy()
+        for k in range(N - 1, -1, -1):
+            A_, B_ = F[k], Gm[k]
+            Kk = np.linalg.solve(R + B_.T @ P @ B_, B_.T @ P @ A_)
+            P = Q + A_.T @ P @ (A_ - B_ @ Kk)
+            P = 0.5 * (P + P.T)
+            K[k] = Kk.ravel()
+        if np.max(np.abs(P - P_start)) <= 1e-9 * max(1.0, np.max(np.abs(P))):
+            break
+    return K
+
+
+def verify_in_simulator(result: DynamicSizingResult, scenario: Scenario, periods: int = 5,
+                        feedback: bool = True) -> dict:
+    """Simulate the co-designed flywheel in :class:`models.simulator.Simulator` (its fixed-step
+    RK4 plant) under :class:`PeriodicTorqueController` from the orbit's first node for
+    ``periods`` wave periods (control period a divisor of the shooting interval).
+
+    Returns ``roll_amplitude_deg`` (half the roll range over the run), ``max_abs_roll_deg``,
+    ``max_abs_precession_deg``, ``max_motor_torque_Nm``, the ``stop_reason`` and whether
+    roll amplitude and precession stayed within the targets (``within_targets``, 2 % margin
+    on the roll amplitude for the sampling between nodes).
+    """
+    from models.scenario import replace
+    from models.simulator import Simulator
+
+    if result.status != "optimal":
+        raise ParameterError("result.status", result.status, "'optimal'")
+    fw = result.flywheel
+    dyn = result.dynamic_options
+    h = result.period_s / result.intervals
+    sub = max(1, int(math.ceil(h / scenario.simulation.dt - 1e-9)))
+    changes = {"gyro": {"mass": fw["mass_kg"], "radius": fw["radius_m"],
+                        "thickness": fw["thickness_m"], "spin": fw["spin_rad_s"]},
+               "simulation": {"dt": h / sub, "duration": periods * result.period_s}}
+    if not dyn["include_wind"]:
+        changes["wind"] = {"kind": "none"}
+    sc = replace(scenario, **changes)
+    K = periodic_lqr_gains(result, scenario) if feedback else None
+    ctrl = PeriodicTorqueController(result.t_s, result.x, result.u_Nm, K,
+                                    dyn["motor_torque_limit_Nm"])
+    res = Simulator(sc).run(ctrl, x0=result.x[0])
+    roll = np.degrees(res.x[:, 2])
+    amp = float(0.5 * (roll.max() - roll.min()))
+    prec = float(np.degrees(np.max(np.abs(res.x[:, 0]))))
+    return {"roll_amplitude_deg": amp, "max_abs_roll_deg": float(np.max(np.abs(roll))),
+            "max_abs_precession_deg": prec, "max_motor_torque_Nm": float(np.max(np.abs(res.u))),
+            "stop_reason": res.stop_reason, "duration_s": res.duration,
+            "within_targets": bool(res.stop_reason == "duration"
+                                   and amp <= dyn["roll_target_deg"] * 1.02
+                                   and prec <= dyn["precession_limit_deg"] * 1.02)}

@@ -1,0 +1,203 @@
+"""Flywheel physics for sizing: inertia and momentum (from the core model), rim stress, windage,
+bearing friction and spin-up. Every formula names its source; SI units.
+
+The formulas take CasADi symbols or numbers alike, so the NLPs of :mod:`sizing.static` and
+:mod:`sizing.dynamic` and the numeric reports use the same expressions. The flywheel is a solid
+cylinder (physics.md section 1): its inertias and the angular momentum ``H = IG33 Omega`` are
+those of :func:`models.dynamics.inertias`, evaluated on the model's parameter vector with the
+design's mass, radius, thickness and spin put in (:func:`design_parameter_vector`).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from models.dynamics import G, PARAM_NAMES, inertias
+from sizing.materials import Material
+
+_IDX = {name: i for i, name in enumerate(PARAM_NAMES)}
+
+
+# ------------------------------------------------------------------ the core model's inertia
+def design_parameter_vector(p_base, mass, radius, thickness, spin):
+    """The model's parameter vector (order :data:`models.dynamics.PARAM_NAMES`) with the gyro
+    entries replaced by ``mass`` (kg), ``radius`` (m), ``thickness`` (m), ``spin`` (rad/s),
+    which may be CasADi symbols."""
+    entries = [p_base[i] for i in range(len(PARAM_NAMES))]
+    entries[_IDX["gyro_mass"]] = mass
+    entries[_IDX["gyro_radius"]] = radius
+    entries[_IDX["gyro_thickness"]] = thickness
+    entries[_IDX["spin"]] = spin
+    return ca.vertcat(*entries)
+
+
+def disk_thickness(mass, radius, density):
+    """Thickness of a solid disk, m: ``t = m / (rho pi r^2)`` (solid cylinder, physics.md sec. 1)."""
+    return mass / (density * math.pi * radius ** 2)
+
+
+def disk_mass(radius, thickness, density):
+    """Mass of a solid disk, kg: ``m = rho pi r^2 t``."""
+    return density * math.pi * radius ** 2 * thickness
+
+
+# ------------------------------------------------------------------------------- strength
+def rim_speed(radius, spin):
+    """Rim speed ``v = r Omega``, m/s."""
+    return radius * spin
+
+
+def rim_stress(density, radius, spin, poisson_ratio):
+    """Largest stress of a spinning solid disk, Pa, at its centre (sigma_t = sigma_r there):
+    ``sigma = rho (r Omega)^2 (3 + nu) / 8`` (physics.md section 6; Mechanical Engineer's Data
+    Handbook section 1.2.7, notes/gyro.md section 3)."""
+    return density * (radius * spin) ** 2 * (3.0 + poisson_ratio) / 8.0
+
+
+def rim_speed_limit(material: Material, safety_factor: float) -> float:
+    """Rim speed at which :func:`rim_stress` reaches allowable / safety factor, m/s:
+    ``v_max = sqrt(8 sigma / ((3 + nu) rho))`` (notes/gyro.md section 3)."""
+    sigma = material.allowable_stress_Pa / safety_factor
+    return math.sqrt(8.0 * sigma / ((3.0 + material.poisson_ratio) * material.density_kg_m3))
+
+
+# -------------------------------------------------------------------------------- windage
+def gas_density(pressure_Pa, temperature_K=293.15, gas_constant=287.05):
+    """Ideal gas density ``rho = p / (R T)``, kg/m^3 (a partial vacuum lowers it in proportion
+    to pressure, physics.md section 6)."""
+    return pressure_Pa / (gas_constant * temperature_K)
+
+
+def windage_reynolds(gas_density_kg_m3, spin, radius, viscosity_Pa_s):
+    """Disk Reynolds number ``Re = rho Omega r^2 / mu`` (Daily and Nece 1960; physics.md sec. 6)."""
+    return gas_density_kg_m3 * spin * radius ** 2 / viscosity_Pa_s
+
+
+def windage_moment_coefficient(reynolds, gap_ratio):
+    """Daily and Nece (1960) enclosed disk, both faces, turbulent flow with separate boundary
+    layers (their regime IV): ``C_M = 0.102 (s/r)^0.1 Re^-0.2`` (physics.md section 6).
+
+    Validity: turbulent flow (Re of order 1e5 and above); at deep vacuum the flow becomes
+    laminar or rarefied and this correlation is an extrapolation (notes/gyro.md section 3).
+    """
+    return 0.102 * gap_ratio ** 0.1 * reynolds ** -0.2
+
+
+def windage_torque(gas_density_kg_m3, spin, radius, gap_m, viscosity_Pa_s):
+    """Windage torque of both faces, N m: ``C_M 1/2 rho_gas Omega^2 r^5`` (Daily and Nece
+    1960; physics.md section 6). The rim's own drag is not included."""
+    re = windage_reynolds(gas_density_kg_m3, spin, radius, viscosity_Pa_s)
+    cm = windage_moment_coefficient(re, gap_m / radius)
+    return cm * 0.5 * gas_density_kg_m3 * spin ** 2 * radius ** 5
+
+
+def windage_power(gas_density_kg_m3, spin, radius, gap_m, viscosity_Pa_s):
+    """Windage power, W: :func:`windage_torque` times Omega (physics.md section 6)."""
+    return windage_torque(gas_density_kg_m3, spin, radius, gap_m, viscosity_Pa_s) * spin
+
+
+# ------------------------------------------------------------------------------- bearings
+def bearing_load(mass, gyro_moment_Nm=0.0, span_m=0.15, g=G):
+    """Total load on the two spin bearings, N: the flywheel's weight ``m g`` (axial, spin axis
+    vertical) plus the gyroscopic reaction moment carried as a couple, ``M / span`` on each
+    bearing (notes/gyro.md section 3: "model it as mu (|K_g phi_dot cos alpha| / span) d/2 omega")."""
+    return mass * g + 2.0 * gyro_moment_Nm / span_m
+
+
+def bearing_friction_torque(mu, load_N, bore_m):
+    """Rolling-bearing friction torque, N m: ``mu F d / 2`` (SKF simplified model; mu about
+    0.0015 deep groove, 0.0020 angular contact; physics.md section 6, notes/gyro.md sec. 3)."""
+    return mu * load_N * bore_m / 2.0
+
+
+def bearing_power(mu, load_N, bore_m, spin):
+    """Bearing friction power, W: torque times Omega (physics.md section 6)."""
+    return bearing_friction_torque(mu, load_N, bore_m) * spin
+
+
+# -------------------------------------------------------------------------------- spin-up
+def spin_up_energy(IG33, spin):
+    """Kinetic energy of the spinning wheel, J: ``1/2 IG33 Omega^2`` (physics.md section 6)."""
+    return 0.5 * IG33 * spin ** 2
+
+
+def spin_up_time(energy_J, motor_power_W):
+    """Spin-up time, s: energy / motor power (physics.md section 6; losses during the run-up
+    are neglected, so this is a lower bound)."""
+    return energy_J / motor_power_W
+
+
+# ------------------------------------------------------------------------ all quantities
+def flywheel_quantities(mass, radius, spin, p_base, options, displacement_kg) -> dict:
+    """Every sized quantity of a design as CasADi expressions (or numbers): ``mass`` kg,
+    ``radius`` m, ``spin`` rad/s, ``p_base`` the scenario's parameter vector, ``options`` a
+    :class:`sizing.options.SizingOptions`, ``displacement_kg`` the displacement (expression).
+
+    Keys: thickness_m, H_Nms (models.dynamics.inertias), IG33_kgm2, rim_speed_m_s,
+    rim_stress_Pa, gyro_torque_Nm (``H theta_dot_max cos(theta_design)``, thesis eq. 4.1),
+    gz_added_m (``gyro_torque / (displacement g)``, thesis eq. 4.4), windage_W, bearing_W,
+    power_W, spin_up_energy_J, spin_up_time_s, bearing_load_N, windage_reynolds.
+    """
+    mat = options.material_data
+    thickness = disk_thickness(mass, radius, mat.density_kg_m3)
+    p = design_parameter_vector(p_base, mass, radius, thickness, spin)
+    J = inertias(p)
+    g = p[_IDX["g"]]
+    torque = J.H * options.precession_rate_max_rad_s * math.cos(math.radians(options.theta_design_deg))
+    rho_gas = options.gas_density_kg_m3
+    windage = windage_power(rho_gas, spin, radius, options.gap_m, options.gas_viscosity_Pa_s)
+    load = bearing_load(mass, torque if options.bearing_gyro_load else 0.0,
+                        options.bearing_span_m, g)
+    bearing = bearing_power(options.bearing_mu, load, options.bearing_bore_m, spin)
+    energy = spin_up_energy(J.IG33, spin)
+    return {
+        "thickness_m": thickness, "H_Nms": J.H, "IG33_kgm2": J.IG33, "IG11_kgm2": J.IG11,
+        "rim_speed_m_s": rim_speed(radius, spin),
+        "rim_stress_Pa": rim_stress(mat.density_kg_m3, radius, spin, mat.poisson_ratio),
+        "gyro_torque_Nm": torque, "gz_added_m": torque / (displacement_kg * g),
+        "windage_W": windage, "bearing_W": bearing, "power_W": windage + bearing,
+        "spin_up_energy_J": energy, "spin_up_time_s": spin_up_time(energy, options.motor_power_W),
+        "bearing_load_N": load,
+        "windage_reynolds": windage_reynolds(rho_gas, spin, radius, options.gas_viscosity_Pa_s),
+    }
+
+
+@dataclass(frozen=True)
+class FlywheelDesign:
+    """A solid-disk flywheel and its derived figures (SI; rpm and MPa where named)."""
+
+    mass_kg: float
+    radius_m: float
+    thickness_m: float
+    spin_rad_s: float
+    angular_momentum_Nms: float
+    rim_speed_m_s: float
+    rim_stress_MPa: float
+    material: str
+
+    @property
+    def spin_rpm(self) -> float:
+        return self.spin_rad_s * 30.0 / math.pi
+
+    def to_dict(self) -> dict:
+        return {"mass_kg": self.mass_kg, "radius_m": self.radius_m,
+                "thickness_m": self.thickness_m, "spin_rad_s": self.spin_rad_s,
+                "spin_rpm": self.spin_rpm, "angular_momentum_Nms": self.angular_momentum_Nms,
+                "rim_speed_m_s": self.rim_speed_m_s, "rim_stress_MPa": self.rim_stress_MPa,
+                "material": self.material}
+
+
+def flywheel_design(mass_kg: float, radius_m: float, spin_rad_s: float,
+                    material: Material) -> FlywheelDesign:
+    """The :class:`FlywheelDesign` of a solid disk of the material (H via models.dynamics)."""
+    t = disk_thickness(mass_kg, radius_m, material.density_kg_m3)
+    p = design_parameter_vector(np.zeros(len(PARAM_NAMES)), mass_kg, radius_m, t, spin_rad_s)
+    H = float(inertias(p).H)
+    return FlywheelDesign(
+        float(mass_kg), float(radius_m), float(t), float(spin_rad_s), H,
+        float(radius_m * spin_rad_s),
+        float(rim_stress(material.density_kg_m3, radius_m, spin_rad_s,
+                         material.poisson_ratio)) / 1e6, material.name)

@@ -1,0 +1,278 @@
+"""Sizing options: a frozen, validated dataclass; every field has its unit and meaning in metadata.
+
+:class:`SizingOptions` holds everything the static problem, the Pareto front and
+:func:`sizing.static.max_momentum_design` need (material, limits, loss models, the criteria
+source); :class:`DynamicOptions` adds the co-design's targets and its transcription. Errors name
+the field: ``ParameterError("sizing.<field>", value, allowed)``. SI units throughout; angles in
+degrees only where the name ends in ``_deg``.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field, fields
+
+from models.errors import ParameterError
+from sizing.materials import MATERIALS, Material, material
+
+OBJECTIVES = ("mass", "power", "weighted")
+#: Names accepted by ``fixed`` (and ``--fix``): the three decision variables.
+DESIGN_VARIABLES = ("mass", "radius", "spin")
+_FIX_ALIASES = {"mass": "mass", "gyro.mass": "mass", "radius": "radius", "gyro.radius": "radius",
+                "spin": "spin", "gyro.spin": "spin"}
+
+
+def _f(default, unit: str, doc: str):
+    return field(default=default, metadata={"unit": unit, "doc": doc})
+
+
+def _num(key, value, lo=None, hi=None, lo_open=False, hi_open=False, optional=False):
+    if value is None and optional:
+        return
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    if ok and lo is not None:
+        ok = value > lo if lo_open else value >= lo
+    if ok and hi is not None:
+        ok = value < hi if hi_open else value <= hi
+    if not ok:
+        lo_s = "-inf" if lo is None else f"{lo:g}"
+        hi_s = "inf" if hi is None else f"{hi:g}"
+        br = ("(" if lo_open or lo is None else "[") + f"{lo_s}, {hi_s}" + \
+             (")" if hi_open or hi is None else "]")
+        raise ParameterError(f"sizing.{key}", value, f"a finite number in {br}"
+                             + (" or none" if optional else ""))
+
+
+def parse_fixed(items) -> tuple[tuple[str, float], ...]:
+    """``["gyro.radius=0.2", ("spin", 151.5)]`` -> ``(("radius", 0.2), ("spin", 151.5))``.
+
+    ``gyro.spin_rpm=...`` is accepted and converted to rad/s.
+    """
+    out: dict[str, float] = {}
+    for item in items or ():
+        if isinstance(item, str):
+            key, sep, raw = item.partition("=")
+            key = key.strip()
+            if not sep:
+                raise ParameterError("--fix", item, "NAME=VALUE with NAME one of gyro.mass, "
+                                     "gyro.radius, gyro.spin, gyro.spin_rpm")
+            try:
+                value = float(raw)
+            except ValueError:
+                raise ParameterError(f"--fix {key}", raw, "a number") from None
+        else:
+            key, value = item
+        key = str(key)
+        if key in ("spin_rpm", "gyro.spin_rpm"):
+            key, value = "spin", float(value) * math.pi / 30.0
+        if key not in _FIX_ALIASES:
+            raise ParameterError("--fix", key, "gyro.mass, gyro.radius, gyro.spin or gyro.spin_rpm")
+        v = float(value)
+        if not (math.isfinite(v) and v > 0):
+            raise ParameterError(f"--fix {key}", value, "a finite number > 0")
+        out[_FIX_ALIASES[key]] = v
+    return tuple(sorted(out.items()))
+
+
+@dataclass(frozen=True)
+class SizingOptions:
+    """Options of the static sizing problem (issue 5; physics.md sections 5-6)."""
+
+    # -- material and strength ---------------------------------------------------------
+    material: str = _f("steel", "-", "flywheel material: " + ", ".join(MATERIALS))
+    density_kg_m3: float | None = _f(None, "kg/m^3", "override of the material's density")
+    allowable_stress_MPa: float | None = _f(None, "MPa", "override of the allowable stress")
+    poisson_ratio: float | None = _f(None, "-", "override of the Poisson ratio")
+    safety_factor: float = _f(2.0, "-", "the rim stress must stay below allowable / this")
+    # -- geometry limits -----------------------------------------------------------------
+    clearance_m: float = _f(0.05, "m", "radial clearance between the rim and each hull side: "
+                                       "r <= beam / 2 - clearance")
+    radius_min_m: float = _f(0.02, "m", "least flywheel radius")
+    radius_max_m: float | None = _f(None, "m", "largest radius; none: what the hull allows")
+    thickness_min_m: float = _f(0.002, "m", "least disk thickness")
+    thickness_max_m: float = _f(0.3, "m", "largest disk thickness (at most the hull depth)")
+    mass_min_kg: float = _f(0.1, "kg", "least flywheel mass")
+    mass_max_kg: float = _f(200.0, "kg", "largest flywheel mass")
+    spin_min_rad_s: float = _f(10.0, "rad/s", "least spin speed")
+    spin_max_rad_s: float = _f(1100.0, "rad/s", "bearing speed limit (1100 rad/s = 10500 rpm)")
+    # -- spin-up -------------------------------------------------------------------------
+    motor_power_W: float = _f(500.0, "W", "spin motor power (spin-up time = energy / power)")
+    spin_up_time_max_s: float = _f(1800.0, "s", "longest acceptable spin-up time")
+    # -- windage (Daily and Nece 1960) ----------------------------------------------------
+    enclosure_pressure_Pa: float = _f(101325.0, "Pa", "gas pressure in the flywheel enclosure "
+                                                      "(Seakeeper services its vacuum at 20 torr "
+                                                      "= 2666 Pa)")
+    gas_temperature_K: float = _f(293.15, "K", "enclosure gas temperature")
+    gas_constant_J_kgK: float = _f(287.05, "J/(kg K)", "specific gas constant (air)")
+    gas_viscosity_Pa_s: float = _f(1.81e-5, "Pa s", "dynamic viscosity of the gas (air, 20 C)")
+    gap_m: float = _f(0.01, "m", "axial gap s between each disk face and the enclosure")
+    # -- bearings ------------------------------------------------------------------------
+    bearing_mu: float = _f(0.0015, "-", "bearing friction coefficient (SKF deep groove 0.0015)")
+    bearing_bore_m: float = _f(0.03, "m", "bearing bore diameter d")
+    bearing_span_m: float = _f(0.15, "m", "distance between the two spin bearings")
+    bearing_gyro_load: bool = _f(True, "-", "count the gyroscopic reaction H theta_dot_max / "
+                                            "span on each bearing (else the weight only)")
+    power_max_W: float | None = _f(None, "W", "cap on the spin-loss power; none: no cap")
+    # -- gyro torque and the criteria ------------------------------------------------------
+    precession_rate_max_rad_s: float = _f(10.0, "rad/s", "theta_dot_max of GZ_added = H "
+                                                         "theta_dot_max cos(theta_design) / "
+                                                         "(displacement g) (thesis 10)")
+    theta_design_deg: float = _f(0.0, "deg", "precession angle of the design point (thesis 0)")
+    criteria: str = _f("msa-small-workboat", "-", "criteria set (models.criteria.CRITERIA_SETS)")
+    required_gz_added_m: float | None = _f(None, "m", "given least added lever instead of a GZ "
+                                                      "curve (thesis replication: 0.1374)")
+    gz_table: str | None = _f(None, "-", "tabulated GZ curve CSV (heel_deg, gz_m) instead of "
+                                         "the hull geometry")
+    count_gyro_mass: bool = _f(True, "-", "true: displacement = body + point + flywheel mass and "
+                                          "KG includes the flywheel at its height (vessel.kg is "
+                                          "then the craft without the flywheel); false: the "
+                                          "scenario's displacement and KG as given (thesis)")
+    gyro_height_above_keel_m: float | None = _f(None, "m", "flywheel CG above the keel; none: "
+                                                           "vessel.draught + gyro.cg_height")
+    # -- objective -------------------------------------------------------------------------
+    objective: str = _f("mass", "-", "'mass', 'power' or 'weighted' (mass + weight x power)")
+    power_weight_kg_per_W: float = _f(0.01, "kg/W", "weight of power in the weighted objective")
+    fixed: tuple = _f((), "-", "decision variables held fixed: ((name, value), ...), names "
+                               "mass [kg], radius [m], spin [rad/s]")
+    tolerance: float = _f(1e-8, "-", "IPOPT tolerance")
+
+    def __post_init__(self):
+        if not isinstance(self.material, str) or self.material.lower() not in MATERIALS:
+            raise ParameterError("sizing.material", self.material, "one of " + ", ".join(MATERIALS))
+        _num("density_kg_m3", self.density_kg_m3, 0, None, lo_open=True, optional=True)
+        _num("allowable_stress_MPa", self.allowable_stress_MPa, 0, None, lo_open=True,
+             optional=True)
+        _num("poisson_ratio", self.poisson_ratio, -1, 0.5, lo_open=True, hi_open=True,
+             optional=True)
+        _num("safety_factor", self.safety_factor, 1.0, None)
+        _num("clearance_m", self.clearance_m, 0, None)
+        for key in ("radius_min_m", "thickness_min_m", "thickness_max_m", "mass_min_kg",
+                    "mass_max_kg", "spin_min_rad_s", "spin_max_rad_s", "motor_power_W",
+                    "spin_up_time_max_s", "enclosure_pressure_Pa", "gas_temperature_K",
+                    "gas_constant_J_kgK", "gas_viscosity_Pa_s", "gap_m", "bearing_bore_m",
+                    "bearing_span_m", "precession_rate_max_rad_s", "tolerance"):
+            _num(key, getattr(self, key), 0, None, lo_open=True)
+        _num("radius_max_m", self.radius_max_m, 0, None, lo_open=True, optional=True)
+        _num("power_max_W", self.power_max_W, 0, None, lo_open=True, optional=True)
+        _num("required_gz_added_m", self.required_gz_added_m, 0, None, optional=True)
+        _num("gyro_height_above_keel_m", self.gyro_height_above_keel_m, optional=True)
+        _num("bearing_mu", self.bearing_mu, 0, 1)
+        _num("theta_design_deg", self.theta_design_deg, 0, 90, hi_open=True)
+        _num("power_weight_kg_per_W", self.power_weight_kg_per_W, 0, None)
+        for lo, hi in (("radius_min_m", "radius_max_m"), ("thickness_min_m", "thickness_max_m"),
+                       ("mass_min_kg", "mass_max_kg"), ("spin_min_rad_s", "spin_max_rad_s")):
+            a, b = getattr(self, lo), getattr(self, hi)
+            if b is not None and a > b:
+                raise ParameterError(f"sizing.{hi}", b, f">= sizing.{lo} = {a:g}")
+        if self.objective not in OBJECTIVES:
+            raise ParameterError("sizing.objective", self.objective, "one of " + ", ".join(OBJECTIVES))
+        for key in ("count_gyro_mass", "bearing_gyro_load"):
+            if not isinstance(getattr(self, key), bool):
+                raise ParameterError(f"sizing.{key}", getattr(self, key), "true or false")
+        if self.required_gz_added_m is None:
+            from models.criteria import CRITERIA_SETS
+
+            if self.criteria not in CRITERIA_SETS:
+                raise ParameterError("sizing.criteria", self.criteria,
+                                     "one of " + ", ".join(CRITERIA_SETS))
+        if self.gz_table is not None and (not isinstance(self.gz_table, str) or not self.gz_table):
+            raise ParameterError("sizing.gz_table", self.gz_table, "a path to a CSV file")
+        object.__setattr__(self, "fixed", parse_fixed(self.fixed))
+        bounds = {"mass": (self.mass_min_kg, self.mass_max_kg, "mass_min_kg", "mass_max_kg"),
+                  "radius": (self.radius_min_m, self.radius_max_m, "radius_min_m", "radius_max_m"),
+                  "spin": (self.spin_min_rad_s, self.spin_max_rad_s, "spin_min_rad_s",
+                           "spin_max_rad_s")}
+        for name, value in self.fixed:
+            lo, hi, klo, khi = bounds[name]
+            if value < lo * (1 - 1e-12):
+                raise ParameterError(f"--fix gyro.{name}", value, f">= sizing.{klo} = {lo:g}")
+            if hi is not None and value > hi * (1 + 1e-12):
+                raise ParameterError(f"--fix gyro.{name}", value, f"<= sizing.{khi} = {hi:g}")
+
+    # ------------------------------------------------------------------------------------
+    @property
+    def material_data(self) -> Material:
+        """The material with the overrides applied."""
+        return material(self.material, self.density_kg_m3,
+                        None if self.allowable_stress_MPa is None else self.allowable_stress_MPa * 1e6,
+                        self.poisson_ratio)
+
+    @property
+    def fixed_dict(self) -> dict[str, float]:
+        return dict(self.fixed)
+
+    @property
+    def gas_density_kg_m3(self) -> float:
+        """Ideal gas, rho = p / (R T) (physics.md section 6: proportional to pressure)."""
+        return self.enclosure_pressure_Pa / (self.gas_constant_J_kgK * self.gas_temperature_K)
+
+    def replace(self, **changes) -> "SizingOptions":
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        out["fixed"] = {k: v for k, v in self.fixed}
+        return out
+
+
+def options_from_items(items, base: SizingOptions | None = None) -> SizingOptions:
+    """``base`` with ``KEY=VALUE`` strings applied (``--option``); values parsed as numbers,
+    true/false, none or strings. Unknown keys name the allowed ones."""
+    base = base or SizingOptions()
+    names = {f.name: f for f in fields(SizingOptions)}
+    changes = {}
+    for item in items or ():
+        key, sep, raw = str(item).partition("=")
+        key = key.strip().replace("-", "_")
+        if not sep or key not in names or key == "fixed":
+            raise ParameterError("--option", item, "KEY=VALUE with KEY one of "
+                                 + ", ".join(n for n in names if n != "fixed"))
+        raw = raw.strip()
+        if raw.lower() in ("none", "null"):
+            value = None
+        elif raw.lower() in ("true", "false"):
+            value = raw.lower() == "true"
+        else:
+            try:
+                value = float(raw)
+            except ValueError:
+                value = raw
+        changes[key] = value
+    return dataclasses.replace(base, **changes)
+
+
+@dataclass(frozen=True)
+class DynamicOptions:
+    """Targets and transcription of the dynamic co-design (issue 5, beyond the thesis)."""
+
+    roll_target_deg: float = _f(3.0, "deg", "|roll| bound over the periodic orbit")
+    precession_limit_deg: float = _f(70.0, "deg", "|precession| bound over the orbit")
+    motor_torque_limit_Nm: float = _f(300.0, "N m", "|gimbal motor torque| bound")
+    intervals: int = _f(40, "-", "shooting intervals over one wave period (piecewise-constant "
+                                 "torque on each)")
+    substeps: int = _f(4, "-", "RK4 steps inside each shooting interval")
+    include_wind: bool = _f(True, "-", "include the scenario's wind (steady only; a periodic wind "
+                                       "would break the one-period orbit)")
+    motor_power_smoothing_W: float = _f(1.0, "W", "epsilon of the smooth |u theta_dot| of the "
+                                                   "mean gimbal motor power")
+    torque_regularisation: float = _f(1e-6, "-", "weight of the mean squared scaled torque in "
+                                                 "the objective (makes the optimum unique)")
+
+    def __post_init__(self):
+        _num("roll_target_deg", self.roll_target_deg, 0, 90, lo_open=True, hi_open=True)
+        _num("precession_limit_deg", self.precession_limit_deg, 0, 90, lo_open=True, hi_open=True)
+        _num("motor_torque_limit_Nm", self.motor_torque_limit_Nm, 0, None, lo_open=True)
+        _num("motor_power_smoothing_W", self.motor_power_smoothing_W, 0, None, lo_open=True)
+        _num("torque_regularisation", self.torque_regularisation, 0, None)
+        for key, lo, hi in (("intervals", 4, 2000), ("substeps", 1, 50)):
+            v = getattr(self, key)
+            if not isinstance(v, int) or isinstance(v, bool) or not lo <= v <= hi:
+                raise ParameterError(f"sizing.{key}", v, f"an integer in [{lo}, {hi}]")
+        if not isinstance(self.include_wind, bool):
+            raise ParameterError("sizing.include_wind", self.include_wind, "true or false")
+
+    def replace(self, **changes) -> "DynamicOptions":
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        return {f.name: getattr(self, f.name) for f in fields(self)}

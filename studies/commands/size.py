@@ -1,0 +1,210 @@
+"""`gyrostab size`: optimal flywheel mass, radius and spin (static criteria sizing, the mass-power
+Pareto front, or the dynamic co-design in the design wave). Issue 5; see :mod:`sizing.static`.
+
+Examples::
+
+    gyrostab size --scenario thesis-water-a --json
+    gyrostab size --required-gz-added 0.1374 --thesis-displacement \\
+        --fix gyro.radius=0.2 --fix gyro.spin=151.5 --option thickness_min_m=0.001
+    gyrostab size --pareto mass-power --points 20 --csv front.csv --plot front.png
+    gyrostab size --mode dynamic --scenario thesis-disturbed-periodic-wave --verify --json
+"""
+from __future__ import annotations
+
+import argparse
+
+from models.errors import ParameterError
+from studies.common import add_scenario_args, print_json, print_table, scenario_from_args
+
+DEFAULT_SCENARIO = {"static": "thesis-water-a", "dynamic": "thesis-disturbed-periodic-wave"}
+
+
+def register(sub) -> None:
+    p = sub.add_parser("size", help="size the flywheel (criteria, Pareto front, co-design)",
+                       description="Optimal flywheel mass, radius and spin: for the GZ-area "
+                                   "criteria at least mass or power (static), the mass-power "
+                                   "Pareto front, or the co-design that holds the boat in the "
+                                   "design regular wave (dynamic).")
+    add_scenario_args(p)
+    p.add_argument("--mode", choices=("static", "dynamic"), default="static",
+                   help="static criteria sizing (default) or dynamic co-design")
+    p.add_argument("--criteria", metavar="SET", help="criteria set (default msa-small-workboat)")
+    p.add_argument("--objective", choices=("mass", "power", "weighted"), default="mass")
+    p.add_argument("--power-weight", type=float, metavar="KG_PER_W",
+                   help="weight of power in --objective weighted, kg/W (default 0.01)")
+    p.add_argument("--fix", action="append", default=[], metavar="gyro.NAME=VALUE",
+                   help="hold gyro.mass [kg], gyro.radius [m], gyro.spin [rad/s] or "
+                        "gyro.spin_rpm fixed; may be repeated")
+    p.add_argument("--precession-rate", type=float, metavar="RAD_S",
+                   help="theta_dot_max of the added lever, rad/s (default 10)")
+    p.add_argument("--theta-design", type=float, metavar="DEG",
+                   help="precession angle of the design point, deg (default 0)")
+    p.add_argument("--required-gz-added", type=float, metavar="M",
+                   help="size for this least added lever instead of the hull's GZ curve, m")
+    p.add_argument("--gz-table", metavar="FILE", help="tabulated GZ curve CSV (heel_deg, gz_m)")
+    p.add_argument("--thesis-displacement", action="store_true",
+                   help="keep the scenario's displacement and KG whatever the flywheel weighs "
+                        "(thesis Table 4.3.2)")
+    p.add_argument("--material", help="steel, maraging-steel, titanium or cfrp (default steel)")
+    p.add_argument("--safety-factor", type=float, help="on the allowable stress (default 2)")
+    p.add_argument("--enclosure-pressure", type=float, metavar="PA",
+                   help="gas pressure around the flywheel, Pa (default 101325)")
+    p.add_argument("--motor-power", type=float, metavar="W", help="spin motor power, W")
+    p.add_argument("--spin-up-limit", type=float, metavar="S", help="longest spin-up time, s")
+    p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
+                   help="any sizing option (sizing.options.SizingOptions field); may be repeated")
+    p.add_argument("--roll-target", type=float, metavar="DEG",
+                   help="dynamic: roll amplitude bound, deg (default 3)")
+    p.add_argument("--precession-limit", type=float, metavar="DEG",
+                   help="dynamic: precession bound, deg (default 70)")
+    p.add_argument("--torque-limit", type=float, metavar="NM",
+                   help="dynamic: gimbal motor torque bound, N m (default 300)")
+    p.add_argument("--intervals", type=int, help="dynamic: shooting intervals (default 40)")
+    p.add_argument("--verify", action="store_true",
+                   help="dynamic: simulate the design in the core simulator and report")
+    p.add_argument("--pareto", choices=("mass-power",), help="compute the Pareto front")
+    p.add_argument("--points", type=int, default=20, help="points of the front (default 20)")
+    p.add_argument("--csv", metavar="FILE", help="write the front as CSV")
+    p.add_argument("--json-out", metavar="FILE", help="write the result (or front) as JSON")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("--plot", metavar="FILE",
+                   help="PNG: GZ with and without the gyro, the front, or the orbit")
+    p.set_defaults(func=run)
+
+
+def options_from_args(args: argparse.Namespace):
+    """The :class:`sizing.options.SizingOptions` of the command line (validated)."""
+    from sizing.options import SizingOptions, options_from_items
+
+    kw = {"objective": args.objective, "fixed": tuple(args.fix)}
+    for flag, key in (("criteria", "criteria"), ("power_weight", "power_weight_kg_per_W"),
+                      ("precession_rate", "precession_rate_max_rad_s"),
+                      ("theta_design", "theta_design_deg"),
+                      ("required_gz_added", "required_gz_added_m"), ("gz_table", "gz_table"),
+                      ("material", "material"), ("safety_factor", "safety_factor"),
+                      ("enclosure_pressure", "enclosure_pressure_Pa"),
+                      ("motor_power", "motor_power_W"), ("spin_up_limit", "spin_up_time_max_s")):
+        value = getattr(args, flag)
+        if value is not None:
+            kw[key] = value
+    if args.thesis_displacement:
+        kw["count_gyro_mass"] = False
+    base = SizingOptions(**{k: v for k, v in kw.items() if k != "fixed"})
+    opts = options_from_items(args.option, base)
+    return opts.replace(fixed=kw["fixed"] + opts.fixed)
+
+
+def dynamic_options_from_args(args: argparse.Namespace):
+    from sizing.options import DynamicOptions
+
+    kw = {}
+    for flag, key in (("roll_target", "roll_target_deg"),
+                      ("precession_limit", "precession_limit_deg"),
+                      ("torque_limit", "motor_torque_limit_Nm"), ("intervals", "intervals")):
+        value = getattr(args, flag)
+        if value is not None:
+            kw[key] = value
+    return DynamicOptions(**kw)
+
+
+def _write_json(obj, path) -> None:
+    from studies.common import to_json
+
+    with open(path, "w") as fh:
+        fh.write(to_json(obj) + "\n")
+
+
+def _print_static(res) -> None:
+    print(f"status: {res.status}" + (f" ({res.reason})" if res.reason else ""))
+    if res.flywheel is None:
+        if res.active_constraints:
+            print("binding: " + ", ".join(res.active_constraints))
+        return
+    fw = res.flywheel
+    rows = [{"quantity": k, "value": v} for k, v in fw.items()]
+    rows += [{"quantity": "gz_added_m", "value": res.gz_added_m},
+             {"quantity": "required_gz_added_m", "value": res.required_gz_added_m},
+             {"quantity": "max_gyro_torque_Nm", "value": res.max_gyro_torque_Nm},
+             {"quantity": "power_windage_W", "value": res.power_W["windage"]},
+             {"quantity": "power_bearing_W", "value": res.power_W["bearing"]},
+             {"quantity": "power_total_W", "value": res.power_W["total"]},
+             {"quantity": "spin_up_time_s", "value": res.spin_up_time_s},
+             {"quantity": "displacement_kg", "value": res.displacement_kg},
+             {"quantity": "kg_m", "value": res.kg_m}]
+    print_table(rows, ["quantity", "value"])
+    print(f"criteria {res.criteria_set} with the gyro:")
+    print_table(res.criteria, ["name", "value", "required", "unit", "margin", "pass"])
+    print("active constraints: " + ", ".join(res.active_constraints))
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.points is not None and not 2 <= args.points <= 500:
+        raise ParameterError("--points", args.points, "an integer in [2, 500]")
+    if args.scenario is None:
+        args.scenario = DEFAULT_SCENARIO[args.mode]
+    scenario = scenario_from_args(args)
+    options = options_from_args(args)
+    if args.mode == "dynamic":
+        if args.pareto:
+            raise ParameterError("--pareto", args.pareto, "only with --mode static")
+        from sizing.dynamic import solve_dynamic, verify_in_simulator
+
+        res = solve_dynamic(scenario, options, dynamic_options_from_args(args))
+        out = res.to_dict()
+        if args.verify and res.status == "optimal":
+            out["simulation"] = verify_in_simulator(res, scenario)
+        if args.plot:
+            from sizing.plots import plot_orbit
+
+            plot_orbit(res, args.plot)
+        if args.json_out:
+            _write_json(res.to_dict(series=True), args.json_out)
+        if args.json:
+            print_json(out)
+        else:
+            print(f"status: {res.status}" + (f" ({res.reason})" if res.reason else ""))
+            if res.flywheel:
+                print_table([{"quantity": k, "value": v} for k, v in res.flywheel.items()]
+                            + [{"quantity": f"power_{k}_W", "value": v}
+                               for k, v in res.power_W.items()]
+                            + [{"quantity": k, "value": out[k]} for k in (
+                                "roll_amplitude_deg", "roll_centre_deg",
+                                "max_abs_precession_deg", "max_motor_torque_Nm",
+                                "max_gyro_torque_Nm", "spin_up_time_s")],
+                            ["quantity", "value"])
+                print("active constraints: " + ", ".join(res.active_constraints))
+            if "simulation" in out:
+                print("simulated: " + ", ".join(f"{k} {v}" for k, v in out["simulation"].items()))
+        return 0 if res.status == "optimal" else 1
+    if args.pareto:
+        from sizing.pareto import pareto_front
+
+        front = pareto_front(scenario, options, args.points)
+        if args.csv:
+            front.write_csv(args.csv)
+        if args.json_out:
+            front.write_json(args.json_out)
+        if args.plot:
+            from sizing.plots import plot_front
+
+            plot_front(front, args.plot)
+        if args.json:
+            print_json(front.to_dict())
+        else:
+            print_table(front.rows(), ["index", "status", "mass_kg", "power_W", "radius_m",
+                                       "spin_rpm", "angular_momentum_Nms", "active_constraints"])
+        return 0
+    from sizing.static import solve_static
+
+    res = solve_static(scenario, options)
+    if args.plot:
+        from sizing.plots import plot_gz
+
+        plot_gz(res, args.plot)
+    if args.json_out:
+        _write_json(res, args.json_out)
+    if args.json:
+        print_json(res)
+    else:
+        _print_static(res)
+    return 0 if res.status == "optimal" else 1

@@ -1,0 +1,116 @@
+"""Flywheel physics: closed forms of inertia, stress, windage, bearings, spin-up; materials; options."""
+import math
+
+import numpy as np
+import pytest
+
+from models.errors import ParameterError
+from models.scenario import load_scenario
+from sizing import flywheel as fw
+from sizing.materials import MATERIALS, material
+from sizing.options import DynamicOptions, SizingOptions, options_from_items, parse_fixed
+
+
+def test_design_momentum_is_the_core_models():
+    from models.dynamics import GyroRollModel, parameter_vector
+    from models.scenario import replace
+
+    steel = material("steel")
+    d = fw.flywheel_design(20.0, 0.2, 1047.0, steel)
+    assert d.angular_momentum_Nms == pytest.approx(0.5 * 20.0 * 0.2 ** 2 * 1047.0, rel=1e-12)
+    assert d.thickness_m == pytest.approx(20.0 / (7850 * math.pi * 0.04), rel=1e-12)
+    sc = replace(load_scenario("thesis-water-a"), gyro={"thickness": d.thickness_m})
+    H = float(GyroRollModel().angular_momentum(parameter_vector(sc)))
+    assert d.angular_momentum_Nms == pytest.approx(H, rel=1e-12)
+    assert d.spin_rpm == pytest.approx(1047.0 * 30 / math.pi)
+    assert d.rim_speed_m_s == pytest.approx(209.4)
+
+
+def test_rim_stress_closed_form_and_speed_limit():
+    steel = material("steel")
+    s = fw.rim_stress(7850.0, 0.2, 1047.0, 0.3)
+    assert s == pytest.approx(7850 * 209.4 ** 2 * 3.3 / 8, rel=1e-12)   # ~142 MPa
+    v = fw.rim_speed_limit(steel, 2.0)
+    assert fw.rim_stress(7850.0, 1.0, v, 0.3) == pytest.approx(150e6, rel=1e-12)
+    # notes/gyro.md: 304 m/s at 300 MPa for steel
+    assert fw.rim_speed_limit(steel, 1.0) == pytest.approx(304.0, abs=0.5)
+
+
+def test_windage_daily_nece_scaling_and_value():
+    rho, mu = 1.2, 1.81e-5
+    p1 = fw.windage_power(rho, 1000.0, 0.2, 0.01, mu)
+    re = rho * 1000 * 0.04 / mu
+    cm = 0.102 * (0.05) ** 0.1 * re ** -0.2
+    assert p1 == pytest.approx(cm * 0.5 * rho * 1000.0 ** 3 * 0.2 ** 5, rel=1e-12)
+    assert fw.windage_power(rho, 2000.0, 0.2, 0.01, mu) / p1 == pytest.approx(2 ** 2.8, rel=1e-12)
+    # pressure enters through rho (and Re): P ~ p^0.8
+    assert fw.windage_power(rho / 10, 1000.0, 0.2, 0.01, mu) / p1 == pytest.approx(0.1 ** 0.8)
+    assert fw.gas_density(101325.0) == pytest.approx(1.204, abs=1e-3)
+
+
+def test_bearing_and_spin_up():
+    load = fw.bearing_load(20.0, 606.0, 0.15)
+    assert load == pytest.approx(20 * 9.81 + 2 * 606 / 0.15)
+    assert fw.bearing_friction_torque(0.0015, load, 0.03) == pytest.approx(0.0015 * load * 0.015)
+    assert fw.bearing_power(0.0015, 1000.0, 0.03, 100.0) == pytest.approx(2.25)
+    e = fw.spin_up_energy(0.5 * 20 * 0.04, 1047.0)
+    assert e == pytest.approx(0.25 * 20 * 0.04 * 1047.0 ** 2)
+    assert fw.spin_up_time(e, 500.0) == pytest.approx(e / 500.0)
+
+
+def test_quantities_are_symbolic_and_numeric_alike():
+    import casadi as ca
+    from models.dynamics import parameter_vector
+
+    sc = load_scenario("thesis-water-a")
+    opt = SizingOptions()
+    m, r, w = ca.SX.sym("m"), ca.SX.sym("r"), ca.SX.sym("w")
+    q = fw.flywheel_quantities(m, r, w, parameter_vector(sc), opt, 430.0 + m)
+    f = ca.Function("q", [m, r, w], [q["gz_added_m"], q["power_W"]])
+    gz, pw = (float(v) for v in f(5.0, 0.3, 800.0))
+    H = 0.5 * 5.0 * 0.09 * 800.0
+    assert gz == pytest.approx(H * 10.0 / (435.0 * 9.81), rel=1e-12)
+    qn = fw.flywheel_quantities(5.0, 0.3, 800.0, parameter_vector(sc), opt, 435.0)
+    assert float(qn["power_W"]) == pytest.approx(pw, rel=1e-12)
+
+
+def test_materials_table_has_sources_and_overrides():
+    for name, mat in MATERIALS.items():
+        assert mat.source and mat.density_kg_m3 > 0 and mat.allowable_stress_Pa > 0
+    m = material("cfrp", allowable_stress_Pa=500e6)
+    assert m.allowable_stress_MPa == pytest.approx(500) and "overridden" in m.source
+    with pytest.raises(ParameterError) as e:
+        material("unobtainium")
+    assert e.value.key == "material"
+
+
+@pytest.mark.parametrize("key,value", [
+    ("mass_min_kg", 0.0), ("mass_max_kg", -1.0), ("radius_min_m", -0.1),
+    ("thickness_min_m", 0.0), ("spin_max_rad_s", 0.0), ("safety_factor", 0.5),
+    ("motor_power_W", -5.0), ("gap_m", 0.0), ("precession_rate_max_rad_s", 0.0),
+    ("material", "unobtainium"), ("criteria", "no-such-set"), ("objective", "cost"),
+    ("radius_max_m", 0.0)])
+def test_options_reject_bad_input_naming_the_parameter(key, value):
+    with pytest.raises(ParameterError) as e:
+        SizingOptions(**{key: value})
+    assert e.value.key == f"sizing.{key}"
+
+
+def test_options_order_of_bounds_and_fixed():
+    with pytest.raises(ParameterError) as e:
+        SizingOptions(mass_min_kg=10.0, mass_max_kg=5.0)
+    assert e.value.key == "sizing.mass_max_kg"
+    assert parse_fixed(["gyro.radius=0.2", "gyro.spin_rpm=10000"]) == (
+        ("radius", 0.2), ("spin", pytest.approx(1047.1975511965977)))
+    with pytest.raises(ParameterError):
+        parse_fixed(["gyro.colour=3"])
+    with pytest.raises(ParameterError) as e:
+        SizingOptions(fixed=(("spin", 5000.0),))
+    assert "gyro.spin" in e.value.key
+    o = options_from_items(["enclosure_pressure_Pa=2666", "material=titanium"])
+    assert o.enclosure_pressure_Pa == 2666 and o.material == "titanium"
+    with pytest.raises(ParameterError):
+        options_from_items(["colour=blue"])
+    with pytest.raises(ParameterError) as e:
+        DynamicOptions(intervals=2)
+    assert e.value.key == "sizing.intervals"

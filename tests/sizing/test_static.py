@@ -1,0 +1,207 @@
+"""Static sizing: thesis Table 4.3.2, closed forms, global optimality on a grid, perturbation of the
+optimum, monotonicity, infeasible requests and bad input."""
+import math
+
+import numpy as np
+import pytest
+
+from models.errors import ParameterError
+from models.scenario import load_scenario, replace
+from sizing.flywheel import rim_speed_limit
+from sizing.options import SizingOptions
+from sizing.static import (M_S, R_S, W_S, StaticProblem, build_context, max_momentum_design,
+                           objective_weights, solve_static)
+from studies.replication.sizing import thesis_options
+
+
+@pytest.fixture(scope="module")
+def water_a():
+    return load_scenario("thesis-water-a")
+
+
+@pytest.mark.parametrize("spin,mass", [(151.5, 20.0), (1047.0, 2.9)])
+def test_thesis_table_4_3_2_masses(water_a, spin, mass):
+    res = solve_static(water_a, thesis_options(spin))
+    assert res.status == "optimal"
+    assert res.mass_kg == pytest.approx(mass, rel=0.02)
+    # closed form: m = 2 L Delta g / (theta_dot r^2 Omega)
+    assert res.mass_kg == pytest.approx(2 * 0.1374 * 450 * 9.81 / (10 * 0.04 * spin), rel=1e-7)
+    assert res.max_gyro_torque_Nm == pytest.approx(606.6, abs=0.1)
+    assert "required_gz_added" in res.active_constraints
+
+
+def test_closed_form_stress_and_fit_limited_optimum(water_a):
+    # Thickness and spin not binding: m* = 2 H / (r_max v_max), H = L Delta g / theta_dot.
+    opt = SizingOptions(required_gz_added_m=0.1, count_gyro_mass=False, thickness_min_m=1e-4,
+                        spin_max_rad_s=5000.0)
+    res = solve_static(water_a, opt)
+    v = rim_speed_limit(opt.material_data, opt.safety_factor)
+    H = 0.1 * 450 * 9.81 / 10.0
+    assert res.status == "optimal"
+    assert res.flywheel["radius_m"] == pytest.approx(0.45, rel=1e-7)
+    assert res.flywheel["rim_speed_m_s"] == pytest.approx(v, rel=1e-7)
+    assert res.mass_kg == pytest.approx(2 * H / (0.45 * v), rel=1e-6)
+    assert {"required_gz_added", "rim_stress", "radius_hull_fit"} <= set(res.active_constraints)
+
+
+def test_max_momentum_design_closed_form(water_a):
+    opt = SizingOptions(thickness_min_m=1e-4, spin_max_rad_s=5000.0)
+    res = max_momentum_design(10.0, water_a, opt)
+    v = rim_speed_limit(opt.material_data, opt.safety_factor)
+    assert res.status == "optimal"
+    assert res.flywheel["angular_momentum_Nms"] == pytest.approx(0.5 * 10 * 0.45 * v, rel=1e-6)
+    assert {"rim_stress", "radius_hull_fit"} <= set(res.active_constraints)
+    more = max_momentum_design(20.0, water_a, opt)
+    assert more.flywheel["angular_momentum_Nms"] > res.flywheel["angular_momentum_Nms"]
+
+
+def _grid_check(scenario, opt, n=50):
+    """No grid point of the box is feasible and better than the optimum (beyond tolerance)."""
+    prob = StaticProblem(build_context(scenario, opt))
+    res = solve_static(scenario, opt)
+    assert res.status == "optimal"
+    lo, hi = prob.lbx0[:3], prob.ubx0[:3]
+    axes = [np.linspace(lo[i], hi[i], n) if hi[i] > lo[i] else np.array([lo[i]]) for i in range(3)]
+    W = np.array(np.meshgrid(*axes, indexing="ij")).reshape(3, -1)
+    W = np.vstack([W, np.zeros(W.shape[1])])
+    par = np.array(list(objective_weights(opt)) + [0.0])
+    G = np.array(prob.g_fun(W, par))
+    ok = np.all((G >= prob.lbg0[:, None] - 1e-9) & (G <= prob.ubg0[:, None] + 1e-9), axis=0)
+    Q = np.array(prob.q_fun(W)[prob.q_names.index("power_W")]).ravel()
+    m = W[0] * M_S
+    wm, wp = par[0], par[1]
+    f = wm * m / 10.0 + wp * Q / 100.0
+    f_opt = wm * res.mass_kg / 10.0 + wp * res.total_power_W / 100.0
+    assert ok.any()
+    assert f[ok].min() >= f_opt * (1 - 1e-6) - 1e-9
+    return prob, res
+
+
+@pytest.mark.parametrize("objective", ["mass", "power", "weighted"])
+def test_optimum_not_beaten_on_a_dense_grid(water_a, objective):
+    _grid_check(water_a, SizingOptions(objective=objective), n=45)
+
+
+def test_grid_check_required_lever_path(water_a):
+    _grid_check(water_a, SizingOptions(required_gz_added_m=0.12, objective="weighted",
+                                       power_weight_kg_per_W=0.005), n=45)
+
+
+def test_perturbing_the_optimum_makes_it_infeasible_or_worse(water_a):
+    opt = SizingOptions(objective="weighted")
+    prob, res = _grid_check(water_a, opt, n=5)
+    x = np.array([res.mass_kg / M_S, res.flywheel["radius_m"] / R_S,
+                  res.flywheel["spin_rad_s"] / W_S, 0.0])
+    par = np.array(list(objective_weights(opt)) + [0.0])
+    rng = np.random.default_rng(5)
+    f_opt = res.mass_kg / 10 + par[1] * res.total_power_W / 100
+    n_feasible = 0
+    for step in (1e-3, 1e-2):
+        for _ in range(300):
+            d = rng.normal(size=3)
+            xp = x.copy()
+            xp[:3] *= 1 + step * d / np.linalg.norm(d)
+            g = np.array(prob.g_fun(xp, par)).ravel()
+            feas = np.all(g >= prob.lbg0 - 1e-12) and np.all(g <= prob.ubg0 + 1e-12) and \
+                np.all(xp[:3] >= prob.lbx0[:3]) and np.all(xp[:3] <= prob.ubx0[:3])
+            if feas:
+                n_feasible += 1
+                q = prob.quantities(xp)
+                f = xp[0] * M_S / 10 + par[1] * q["power_W"] / 100
+                assert f >= f_opt * (1 - 1e-7)
+    assert n_feasible > 0
+    # Along each active row: relaxing it would help (positive multiplier), so the row binds.
+    for c in res.constraints:
+        if c["active"] and c["name"].startswith("criteria"):
+            assert abs(c["multiplier"]) > 1e-8
+
+
+def test_exact_criteria_hold_at_the_optimum(water_a):
+    res = solve_static(water_a, SizingOptions())
+    assert res.status == "optimal" and res.criteria_pass
+    binding = [c for c in res.criteria if c["name"] == "area_30_40"][0]
+    assert binding["margin"] == pytest.approx(0.0, abs=1e-8)
+    assert not all(c["pass"] for c in res.criteria_without_gyro)   # the hull alone fails
+    assert res.gz_added_m == pytest.approx(res.required_gz_added_m, rel=1e-6)
+    assert res.displacement_kg == pytest.approx(430 + res.mass_kg)
+
+
+def test_monotone_in_criteria_vessel_and_stress(water_a):
+    base = solve_static(water_a, SizingOptions()).mass_kg
+    # tighter criteria: IMO adds GM0 >= 0.15 m (passes here), MCA GM0 >= 0.35 m (no lever helps)
+    imo = solve_static(water_a, SizingOptions(criteria="imo-is2008-general"))
+    assert imo.status == "optimal" and imo.mass_kg >= base * (1 - 1e-7)
+    mca = solve_static(water_a, SizingOptions(criteria="mca-workboat-12b38"))
+    assert mca.status == "infeasible" and "gm0" in mca.reason
+    m1 = solve_static(water_a, SizingOptions(required_gz_added_m=0.08)).mass_kg
+    m2 = solve_static(water_a, SizingOptions(required_gz_added_m=0.10)).mass_kg
+    assert m2 > m1
+    # higher KG (hull curve)
+    high = replace(water_a, vessel={"kg": 0.45})
+    assert solve_static(high, SizingOptions()).mass_kg > base
+    # heavier vessel (given lever: the moment grows with the displacement)
+    heavy = replace(water_a, vessel={"body_mass": 350.0})
+    o = SizingOptions(required_gz_added_m=0.1)
+    assert solve_static(heavy, o).mass_kg > solve_static(water_a, o).mass_kg
+    # lower allowable stress
+    weak = solve_static(water_a, SizingOptions(allowable_stress_MPa=150.0)).mass_kg
+    assert weak >= base * (1 - 1e-7)
+    weaker = solve_static(water_a, SizingOptions(allowable_stress_MPa=60.0)).mass_kg
+    assert weaker > weak
+
+
+def test_curve_with_maximum_below_25_deg_is_infeasible(water_a, tmp_path):
+    path = tmp_path / "low_max.csv"
+    a = np.arange(0, 91, 5.0)
+    gz = 0.3 * np.sin(np.radians(a) * 4) * (a <= 45)     # max at 22.5 deg
+    path.write_text("heel_deg,gz_m\n" + "\n".join(f"{x:g},{y:.6f}" for x, y in zip(a, gz)))
+    res = solve_static(water_a, SizingOptions(gz_table=str(path)))
+    assert res.status == "infeasible"
+    assert "angle_of_max_gz" in res.reason
+    assert res.to_dict()["flywheel"] is None
+
+
+def test_lever_beyond_the_limits_is_infeasible_naming_them(water_a):
+    res = solve_static(water_a, SizingOptions(required_gz_added_m=3.0, mass_max_kg=10.0))
+    assert res.status == "infeasible"
+    assert "required_gz_added" in res.reason and "rim_stress" in res.reason
+    assert "mass_max" in res.reason
+
+
+def test_inconsistent_limits_are_infeasible(water_a):
+    res = solve_static(water_a, SizingOptions(mass_max_kg=0.5, radius_min_m=0.3,
+                                              thickness_min_m=0.01))
+    assert res.status == "infeasible" and "thickness_min" in res.reason
+
+
+def test_table_path_matches_the_hull_path(water_a, tmp_path):
+    from models.hull import load_hull
+    from models.hydrostatics import gz_curve
+
+    c = gz_curve(load_hull("box"), 450.0, 0.4, angles_deg=np.arange(0, 181, 1.0))
+    path = tmp_path / "box.csv"
+    path.write_text(f"# gm0_m = {c.gm0_m}\n" + "\n".join(
+        f"{a:g},{g:.12f}" for a, g in zip(c.angles_deg, c.gz_m)))
+    hull = solve_static(water_a, SizingOptions(count_gyro_mass=False))
+    table = solve_static(water_a, SizingOptions(gz_table=str(path), count_gyro_mass=False))
+    assert hull.status == table.status == "optimal"
+    assert table.mass_kg == pytest.approx(hull.mass_kg, rel=1e-6)
+
+
+def test_bad_input_is_rejected_before_solving(water_a):
+    with pytest.raises(ParameterError) as e:
+        build_context(water_a, SizingOptions(radius_max_m=0.6))
+    assert e.value.key == "sizing.radius_max_m"
+    with pytest.raises(ParameterError) as e:
+        build_context(water_a, SizingOptions(fixed=(("radius", 0.48),)))
+    assert "gyro.radius" in e.value.key
+    with pytest.raises(ParameterError) as e:
+        build_context(water_a, SizingOptions(clearance_m=0.5))
+    assert e.value.key == "sizing.clearance_m"
+    with pytest.raises(ParameterError) as e:
+        build_context(water_a, SizingOptions(thickness_max_m=2.0))
+    assert e.value.key == "sizing.thickness_max_m"
+    land = load_scenario("thesis-land")
+    with pytest.raises(ParameterError) as e:
+        build_context(land, SizingOptions())
+    assert e.value.key == "mode"
