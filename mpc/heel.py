@@ -1,0 +1,64 @@
+"""The steady heel a steady heeling moment produces, with the gimbal centred and at rest.
+
+Cost design of issue 3: a steady moment (the wind, a constant wave moment) is left to the
+hull's own stability. The NMPC's reference is the equilibrium of the model itself,
+``x_ref = [0, 0, rho_ref, 0]``, ``u_ref = 0``, with ``rho_ref`` the root of the roll
+equation ``rho_ddot(x_ref, 0, d_steady) = 0`` (the restoring moment balances the heeling
+moment: ``m g GM0 sin(rho) = M_wave + F_w dW cos(rho)`` in the thesis form, thesis eq.
+5.12-5.14; any restoring law the model holds, GZ included). At ``x_ref`` the precession
+equation gives ``theta_ddot = u / IG22 = 0``, so it is an exact equilibrium and a cost that
+regulates to it keeps the gimbal centred on average instead of spending its stroke on a
+moment it can only hold for ``2 H sin(theta_max) / M`` seconds (physics.md section 6).
+"""
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+import numpy as np
+
+from models.dynamics import ND, NX, GyroRollModel
+
+MAX_HEEL = math.radians(80.0)
+
+
+class SteadyHeel:
+    """``rho_ref(d)`` by Newton's method on the model's roll equation (rad)."""
+
+    def __init__(self, model: GyroRollModel, p):
+        rho = ca.SX.sym("rho")
+        d = ca.SX.sym("d", ND)
+        x = ca.vertcat(0, 0, rho, 0)
+        acc = model.f(x, 0, d, ca.DM(p))[3]
+        self._fn = ca.Function("heel_residual", [rho, d], [acc, ca.jacobian(acc, rho)])
+        self._table = None
+
+    def __call__(self, d_steady, guess: float = 0.0) -> float:
+        """The heel (rad) under the steady disturbance ``d_steady = [M_wave, F_w dW]``, N m;
+        0 where no equilibrium within +-80 deg is found (e.g. a capsizing moment)."""
+        d = np.asarray(d_steady, float)
+        if not np.any(d):
+            return 0.0
+        rho = float(guess)
+        for _ in range(30):
+            r, dr = (float(v) for v in self._fn(rho, d))
+            if dr == 0 or not math.isfinite(r):
+                return 0.0
+            step = -r / dr
+            rho += float(np.clip(step, -0.2, 0.2))
+            if abs(step) < 1e-12:
+                break
+        if not (math.isfinite(rho) and abs(rho) < MAX_HEEL) or abs(float(self._fn(rho, d)[0])) > 1e-6:
+            return 0.0
+        return rho
+
+    def table(self, moments: np.ndarray) -> np.ndarray:
+        """``rho_ref`` for a grid of steady roll moments entering as ``d = [M, 0]``."""
+        return np.array([self(np.array([m, 0.0])) for m in np.asarray(moments, float)])
+
+
+def reference_state(rho_ref: float) -> np.ndarray:
+    """``x_ref = [0, 0, rho_ref, 0]`` (rad, rad/s)."""
+    x = np.zeros(NX)
+    x[2] = rho_ref
+    return x

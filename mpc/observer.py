@@ -1,0 +1,132 @@
+"""Disturbance observer: the roll moment's steady part and harmonics from the measured states.
+
+Model of the lumped roll moment (wave plus wind, entering the model as ``d = [M, 0]``):
+
+    M(t) = b + sum_i [ c_i cos(Phi_i(t)) + s_i sin(Phi_i(t)) ],   dPhi_i/dt = omega_i
+
+with ``b, c_i, s_i`` random walks (a Kalman filter on a harmonic disturbance model with
+known frequencies: Bodson & Douglas 1997, "Adaptive algorithms for the rejection of
+sinusoidal disturbances with unknown frequency", Automatica 33(12); the classic
+disturbance-observer idea of Ohnishi 1987). The measurement is the one-step prediction
+residual of the model's own plant step (:meth:`GyroRollModel.step_function`): with
+``x_{k+1}`` measured, ``r = x_{k+1} - F(x_k, u_k, M_hat)`` is ``G dM`` to first order, ``G =
+dF/dM``, and the roll-rate row gives the moment error ``r_3 / G_3`` (N m).
+
+With ``estimate_frequency`` the frequencies adapt: the phasor angle ``psi = atan2(s, c)`` of
+``A cos(Phi - psi)`` drifts at ``omega_hat - omega`` when ``omega_hat`` is wrong, and the
+drift is integrated out (a phase-locked loop; Bodson & Douglas 1997, sec. 3).
+"""
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+import numpy as np
+
+from models.dynamics import ND, NP, NX, GyroRollModel, compiled
+
+#: Default noise levels: moment random walks in N m / sqrt(s), measurement noise in N m.
+BIAS_WALK, HARMONIC_WALK, MOMENT_NOISE = 50.0, 150.0, 5.0
+FREQUENCY_GAIN = 0.01     # per sample, of the phase-drift correction
+OBSERVER_SUBSTEPS = 2
+
+
+class DisturbanceObserver:
+    """Kalman filter on ``[b, c_1, s_1, ...]``; ``frequencies`` in rad/s."""
+
+    def __init__(self, model: GyroRollModel, p, dt: float, frequencies=(),
+                 estimate_frequency: bool = False, bias_walk: float = BIAS_WALK,
+                 harmonic_walk: float = HARMONIC_WALK, moment_noise: float = MOMENT_NOISE):
+        self.p, self.dt = np.asarray(p, float), float(dt)
+        self.omega0 = np.asarray([w for w in frequencies if w > 0], float)
+        self.nh = self.omega0.size
+        self.estimate_frequency = bool(estimate_frequency)
+        n = 1 + 2 * self.nh
+        q = np.full(n, harmonic_walk ** 2 * dt)
+        q[0] = bias_walk ** 2 * dt
+        self._Qn, self._Rn = np.diag(q), moment_noise ** 2
+        ns = 2 * OBSERVER_SUBSTEPS + 1
+        step = model.step_function(dt, OBSERVER_SUBSTEPS)
+        x = ca.SX.sym("x", NX)
+        u = ca.SX.sym("u")
+        m = ca.SX.sym("m", ns)
+        delta = ca.SX.sym("delta")
+        pp = ca.SX.sym("p", NP)
+        D = ca.vertcat((m + delta).T, ca.DM.zeros(ND - 1, ns))
+        xn = step(x, u, D, pp)[0]
+        G = ca.jacobian(xn, delta)
+        self._F = compiled(ca.Function("observer_step", [x, u, m, pp],
+                                       [ca.substitute(ca.vertcat(xn, G), delta, 0)]))
+        self._tau = np.arange(ns) * dt / (ns - 1)
+        self.reset()
+
+    # ------------------------------------------------------------------------------------
+    def reset(self):
+        n = 1 + 2 * self.nh
+        self.theta = np.zeros(n)
+        self.P = np.diag(np.full(n, 300.0 ** 2))
+        self.omega = self.omega0.copy()
+        self.phase = np.zeros(self.nh)
+        self._prev = None
+        self._psi = None
+        self.updates = 0
+
+    def _moment(self, phase_offsets: np.ndarray) -> np.ndarray:
+        """M_hat at phase offsets (nh, n) from the current phases."""
+        b, c, s = self.theta[0], self.theta[1::2], self.theta[2::2]
+        if self.nh == 0:
+            return np.full(phase_offsets.shape[1], b)
+        ph = self.phase[:, None] + phase_offsets
+        return b + c @ np.cos(ph) + s @ np.sin(ph)
+
+    def predict(self, t: float, times: np.ndarray) -> np.ndarray:
+        """Predicted disturbance ``[M, 0]`` (2, n) at ``times`` (s) from the last update at
+        ``t``."""
+        tau = np.asarray(times, float) - t
+        M = self._moment(self.omega[:, None] * tau[None, :])
+        return np.vstack([M, np.zeros_like(M)])
+
+    @property
+    def steady(self) -> float:
+        """The estimated steady roll moment ``b``, N m."""
+        return float(self.theta[0])
+
+    @property
+    def amplitudes(self) -> np.ndarray:
+        """Estimated harmonic amplitudes ``sqrt(c^2 + s^2)``, N m."""
+        return np.hypot(self.theta[1::2], self.theta[2::2])
+
+    def update(self, t: float, x, u_prev: float | None):
+        """Take the measurement ``x`` at ``t``; ``u_prev`` the torque held since the last one."""
+        x = np.asarray(x, float)
+        if self._prev is not None and u_prev is not None:
+            t_prev, x_prev = self._prev
+            m = self._moment(self.omega[:, None] * self._tau[None, :])
+            out = np.array(self._F(x_prev, u_prev, m, self.p)).ravel()
+            xn, G = out[:NX], out[NX:]
+            if abs(G[3]) > 0:
+                innov = (x[3] - xn[3]) / G[3]
+                mid = self.phase + self.omega * self.dt / 2
+                phi = np.concatenate([[1.0], np.column_stack([np.cos(mid), np.sin(mid)]).ravel()])
+                P = self.P + self._Qn
+                Pphi = P @ phi
+                S = phi @ Pphi + self._Rn
+                K = Pphi / S
+                self.theta = self.theta + K * innov
+                self.P = P - np.outer(K, Pphi)
+                self.updates += 1
+            self.phase = self.phase + self.omega * (t - t_prev)
+            if self.estimate_frequency and self.nh:
+                self._adapt_frequency(t - t_prev)
+        self._prev = (t, x)
+
+    def _adapt_frequency(self, dt: float):
+        """Phase-locked loop: remove the phasor's drift rate from ``omega``."""
+        psi = np.arctan2(self.theta[2::2], self.theta[1::2])
+        amp = self.amplitudes
+        if self._psi is not None and dt > 0:
+            drift = np.angle(np.exp(1j * (psi - self._psi))) / dt
+            strong = amp > 3 * math.sqrt(self._Rn)
+            self.omega = np.where(strong, self.omega - FREQUENCY_GAIN * drift, self.omega)
+            self.omega = np.clip(self.omega, 0.3 * self.omega0, 3.0 * self.omega0)
+        self._psi = psi

@@ -1,0 +1,304 @@
+"""Real-time iteration: one SQP step per control period on a shifted warm start.
+
+Scheme: Diehl, Bock & Schloeder 2005, "A real-time iteration scheme for nonlinear
+optimization in optimal feedback control" (SIAM J. Control Optim. 43(5)). At each sample the
+multiple-shooting problem of :mod:`mpc.ocp` is linearised at the shifted previous solution
+and one quadratic program in the step ``dw`` is solved (full step, no line search); the
+QP's dynamics multipliers become the next Lagrangian multipliers.
+
+Hessian (option ``hessian``):
+
+- ``"projected"`` (default): the exact Lagrangian Hessian, block-diagonal per stage
+  (``2 h diag(Q, R) + sum_i lam_i d^2 F_i / dw^2``), each 5 x 5 block projected onto the
+  positive semidefinite cone by clipping its eigenvalues at ``EIG_FLOOR`` (Verschueren et
+  al. 2017, "Sparsity preserving convexification", and acados' ``MIRROR``/``PROJECT``
+  regularisations; CasADi's ``convexify_strategy='eigen-clip'``).
+- ``"gauss-newton"``: the cost Hessian alone (the constraint curvature dropped; Bock 1983).
+
+QP engines: OSQP through osqp-python (set up once, then ``update(Px, Ax, q, l, u)`` on the
+fixed pattern, warm-started primal and dual; Stellato et al. 2020), and CasADi's active-set
+``qrqp`` on the same matrices.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from mpc.ocp import NS, NX, NZ, Layout, QPStructure
+
+EIG_FLOOR = 1e-6          # smallest eigenvalue kept in a projected stage block (scaled units)
+HESSIANS = ("projected", "gauss-newton")
+ENGINES = ("osqp", "qrqp")
+OSQP_OK = ("solved", "solved inaccurate")
+#: OSQP settings: tolerances tight enough for the LQR-equivalence test and the closed-loop
+#: cost, warm start on, a bounded iteration count so one step stays inside the period.
+OSQP_SETTINGS = dict(verbose=False, eps_abs=1e-5, eps_rel=1e-5, max_iter=4000,
+                     polishing=False, warm_starting=True, adaptive_rho=True, check_termination=10)
+
+
+@dataclass(frozen=True)
+class CostData:
+    """Weights of the transcribed cost, all in scaled units (see :mod:`mpc.ocp`)."""
+
+    hk: np.ndarray           # (N,) stage lengths, s
+    M: np.ndarray            # (5, 5) stage weight on [z, v] (mpc.ocp.stage_weight)
+    P: np.ndarray            # (4, 4) terminal weight
+    g: float                 # scaled precession-rate damping of the applied torque
+    l1: float                # exact-penalty weight on each slack
+    l2: float                # quadratic weight on each slack
+    bound: np.ndarray        # (2,) scaled |theta| and |theta_dot| limits
+    umax: float = 1.0        # scaled torque limit
+
+
+@dataclass(frozen=True)
+class SolveOutcome:
+    """One solve: accepted or not, the engine's status, its time and iteration count."""
+
+    ok: bool
+    status: str
+    solve_time_s: float
+    iterations: int
+
+
+class Shift:
+    """Linear interpolation of per-node values from node times ``times`` to ``times + s``,
+    the last value held beyond the end (the shifted warm start of RTI)."""
+
+    def __init__(self, times: np.ndarray, s: float):
+        times = np.asarray(times, float)
+        target = np.minimum(times + s, times[-1])
+        i0 = np.clip(np.searchsorted(times, target, side="right") - 1, 0, len(times) - 1)
+        i1 = np.minimum(i0 + 1, len(times) - 1)
+        span = times[i1] - times[i0]
+        a = np.where(span > 0, (target - times[i0]) / np.where(span > 0, span, 1.0), 0.0)
+        self.i0, self.i1, self.a = i0, i1, a
+
+    def __call__(self, arr: np.ndarray) -> np.ndarray:
+        a = self.a.reshape((-1,) + (1,) * (arr.ndim - 1))
+        return (1 - a) * arr[self.i0] + a * arr[self.i1]
+
+
+class Iterate:
+    """The primal iterate ``w`` and dynamics multipliers ``lam`` (N x 4) with shifting on
+    the grid of stage lengths ``hk``."""
+
+    def __init__(self, layout: Layout, hk: np.ndarray):
+        self.L = layout
+        self.w = np.zeros(layout.nw)
+        self.lam = np.zeros((layout.N, NX))
+        self.node_times = np.concatenate([[0.0], np.cumsum(hk)])
+        self._shifts: dict = {}
+
+    def reset(self, z0: np.ndarray | None = None):
+        self.w[:] = 0.0
+        if z0 is not None:
+            self.w[self.L.z_all.ravel()] = np.tile(z0, self.L.N + 1)
+        self.lam[:] = 0.0
+
+    def shifts(self, s: float) -> tuple:
+        """Interpolators for node values (N+1), stage values (N) and slacks (nodes 1..N)."""
+        key = round(s, 12)
+        if key not in self._shifts:
+            T = self.node_times
+            self._shifts[key] = (Shift(T, s), Shift(T[:-1], s), Shift(T[1:], s))
+        return self._shifts[key]
+
+    def shift(self, s: float):
+        """Advance the iterate by ``s`` seconds."""
+        L = self.L
+        nodes, stages, slacks = self.shifts(s)
+        za, va, sa = L.z_all, L.v_all, L.s_all
+        w = self.w
+        w[za], w[va], w[sa] = nodes(w[za]), stages(w[va]), slacks(w[sa])
+        self.lam = stages(self.lam)
+
+    @property
+    def Z(self) -> np.ndarray:
+        return self.w[self.L.z_all]
+
+    @property
+    def V(self) -> np.ndarray:
+        return self.w[self.L.v_all]
+
+    @property
+    def S(self) -> np.ndarray:
+        return self.w[self.L.s_all]
+
+
+def project_psd(blocks: np.ndarray, floor: float = EIG_FLOOR) -> np.ndarray:
+    """Each symmetric block of ``blocks`` (n, k, k) with its eigenvalues clipped at ``floor``
+    (measured: on this problem nearly every stage block of the exact Hessian is indefinite,
+    smallest eigenvalue about -3.5 against stage weights of 0.1-10, so every block is
+    decomposed)."""
+    sym = 0.5 * (blocks + blocks.transpose(0, 2, 1))
+    lam, vec = np.linalg.eigh(sym)
+    return (vec * np.maximum(lam, floor)[:, None, :]) @ vec.transpose(0, 2, 1)
+
+
+class RTISolver:
+    """RTI on the QP of :mod:`mpc.ocp`: ``solve(z0, D, p, zref)`` updates the iterate.
+
+    ``qp_data`` is the one CasADi Function giving all stage Jacobians, defects and
+    Hessians; the QP pattern never changes, so OSQP is set up once and only updated.
+    """
+
+    def __init__(self, N: int, qp_data: ca.Function, cost: CostData, engine: str = "osqp",
+                 hessian: str = "projected"):
+        if engine not in ENGINES:
+            raise ValueError(f"engine must be one of {ENGINES}")
+        if hessian not in HESSIANS:
+            raise ValueError(f"hessian must be one of {HESSIANS}")
+        self.N, self.engine, self.hessian = N, engine, hessian
+        self.qp_data, self.cost = qp_data, cost
+        self.L = Layout(N)
+        self.it = Iterate(self.L, cost.hk)
+        self.qs = QPStructure(N, upper_only=(engine == "osqp"), bound_rows=(engine == "osqp"),
+                              damping=cost.g)
+        c = cost
+        self._Hc = 2 * np.asarray(c.hk, float)[:, None, None] * c.M[None]
+        self._term = (2 * c.P).ravel()
+        self._slack = np.full(NS * N, max(2 * c.l2, EIG_FLOOR))
+        self._lam_zero = np.zeros((NX, N))
+        self._Hc_gn = project_psd(self._Hc)
+        self._setup_done = False
+        self._y = None
+        self.last_qp_iterations = 0
+
+    # -- iterate management ----------------------------------------------------------------
+    def reset(self, z0=None):
+        self.it.reset(z0)
+        self._y = None
+
+    def shift(self, s: float):
+        """Advance the iterate (and OSQP's dual warm start) by ``s`` seconds."""
+        self.it.shift(s)
+        if self._y is not None and self.engine == "osqp":
+            qs = self.qs
+            y = self._y
+            _, stages, slacks = self.it.shifts(s)
+            for rows, sh in ((qs.dyn_rows.reshape(self.N, NX), stages),
+                             (qs.soft_up_rows.reshape(self.N, NS), slacks),
+                             (qs.soft_lo_rows.reshape(self.N, NS), slacks),
+                             (qs.torque_rows.reshape(self.N, 1), stages),
+                             (qs.s_rows.reshape(self.N, NS), slacks)):
+                y[rows] = sh(y[rows])
+
+    @property
+    def first_input(self) -> float:
+        """Scaled feed-forward input of the first stage of the current iterate."""
+        return float(self.it.w[self.L.v(0)])
+
+    # -- the QP --------------------------------------------------------------------------
+    def build(self, z0, D, p, zref):
+        """The QP in the step ``dw`` at the current iterate: (Pflat, Jflat, q, l, u, lbx, ubx)."""
+        L, N, c, it = self.L, self.N, self.cost, self.it
+        w = it.w
+        W = w[:NZ * N].reshape(N, NZ).T
+        Z = it.Z
+        lam = self._lam_zero if self.hessian == "gauss-newton" else it.lam.T
+        J, dfc, H = self.qp_data(W, Z[1:].T, lam, D, p)
+        Jflat = J.full().ravel(order="F")
+        if self.hessian == "gauss-newton":
+            blocks = self._Hc_gn
+        else:
+            Hn = H.full().reshape(NZ, N, NZ).transpose(1, 0, 2)
+            blocks = project_psd(self._Hc + Hn)
+        Pflat = np.concatenate([blocks.ravel(), self._term, self._slack])
+        # gradient of the cost at w (mpc.ocp cost definition)
+        q = np.empty(L.nw)
+        dW = W.T.copy()
+        dW[:, :NX] -= zref
+        q[L.stage_block] = np.einsum("kij,kj->ki", self._Hc, dW)
+        q[L.z_all[N]] = 2 * c.P @ (Z[N] - zref)
+        S = it.S
+        q[L.s_all] = c.l1 + 2 * c.l2 * S
+        # bounds of the linearised constraints, in dw
+        qs = self.qs
+        m = qs.m
+        lo, up = np.empty(m), np.empty(m)
+        d = -dfc.full().ravel(order="F")
+        lo[qs.dyn_rows], up[qs.dyn_rows] = d, d
+        d0 = z0 - Z[0]
+        lo[qs.init_rows], up[qs.init_rows] = d0, d0
+        zb = Z[1:, :NS]
+        up[qs.soft_up_rows] = (c.bound - zb + S).ravel()
+        lo[qs.soft_up_rows] = -np.inf
+        lo[qs.soft_lo_rows] = (-c.bound - zb - S).ravel()
+        up[qs.soft_lo_rows] = np.inf
+        tq = W[NX] - c.g * W[1]
+        lo[qs.torque_rows], up[qs.torque_rows] = -c.umax - tq, c.umax - tq
+        lbx = np.full(L.nw, -np.inf)
+        ubx = np.full(L.nw, np.inf)
+        lbx[L.s_all.ravel()] = -S.ravel()
+        if qs.bound_rows:
+            lo[qs.s_rows], up[qs.s_rows] = lbx[L.s_all.ravel()], np.inf
+        return Pflat, Jflat, q, lo, up, lbx, ubx
+
+    def solve(self, z0, D, p, zref) -> SolveOutcome:
+        """One RTI step from the current (already shifted) iterate; on success the iterate
+        moves by the full QP step, on failure it is left as it was."""
+        Pflat, Jflat, q, lo, up, lbx, ubx = self.build(z0, D, p, zref)
+        if self.engine == "osqp":
+            return self._solve_osqp(Pflat, Jflat, q, lo, up)
+        return self._solve_qrqp(Pflat, Jflat, q, lo, up, lbx, ubx)
+
+    def _accept(self, dw, y_dyn) -> bool:
+        if not (np.isfinite(dw).all() and np.isfinite(y_dyn).all()):
+            return False
+        self.it.w += dw
+        self.it.lam = y_dyn.reshape(self.N, NX)
+        return True
+
+    def _solve_osqp(self, Pflat, Jflat, q, lo, up) -> SolveOutcome:
+        import osqp
+
+        qs = self.qs
+        Px, Ax = qs.P_values(Pflat), qs.A_values(Jflat)
+        t0 = time.perf_counter()
+        if not self._setup_done:
+            self._osqp = osqp.OSQP()
+            self._osqp.setup(qs.P_matrix(Pflat), q, qs.A_matrix(Jflat), lo, up, **OSQP_SETTINGS)
+            self._setup_done = True
+        else:
+            self._osqp.update(Px=Px, Ax=Ax, q=q, l=lo, u=up)
+        y0 = self._y if self._y is not None else np.zeros(qs.m)
+        self._osqp.warm_start(x=np.zeros(qs.nw), y=y0)
+        res = self._osqp.solve(raise_error=False)
+        elapsed = time.perf_counter() - t0
+        status = str(res.info.status)
+        ok = status in OSQP_OK and res.x is not None
+        if ok:
+            ok = self._accept(np.asarray(res.x), np.asarray(res.y)[qs.dyn_rows])
+            if ok:
+                self._y = np.array(res.y)
+        return SolveOutcome(ok, status, elapsed, int(res.info.iter))
+
+    def _solve_qrqp(self, Pflat, Jflat, q, lo, up, lbx, ubx) -> SolveOutcome:
+        qs = self.qs
+        if not self._setup_done:
+            self._hsp, self._asp = qs.casadi_sparsity("P"), qs.casadi_sparsity("A")
+            opts = {"print_iter": False, "print_header": False, "print_info": False,
+                    "error_on_fail": False, "max_iter": 1000}
+            self._qrqp = ca.conic("rti_qp", "qrqp", {"h": self._hsp, "a": self._asp}, opts)
+            self._lam_a = np.zeros(qs.m)
+            self._lam_x = np.zeros(qs.nw)
+            self._setup_done = True
+        H = ca.DM(self._hsp, qs.P_values(Pflat))
+        A = ca.DM(self._asp, qs.A_values(Jflat))
+        t0 = time.perf_counter()
+        sol = self._qrqp(h=H, g=q, a=A, lba=lo, uba=up, lbx=lbx, ubx=ubx,
+                         x0=np.zeros(qs.nw), lam_a0=self._lam_a, lam_x0=self._lam_x)
+        elapsed = time.perf_counter() - t0
+        st = self._qrqp.stats()
+        status = str(st.get("return_status", "unknown"))
+        ok = bool(st.get("success", False))
+        if ok:
+            lam_a = np.asarray(sol["lam_a"]).ravel()
+            ok = self._accept(np.asarray(sol["x"]).ravel(), lam_a[qs.dyn_rows])
+            if ok:
+                self._lam_a = lam_a
+                self._lam_x = np.asarray(sol["lam_x"]).ravel()
+        return SolveOutcome(ok, status, elapsed, int(st.get("iter_count", 0)))

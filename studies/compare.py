@@ -1,0 +1,158 @@
+"""The controller comparison of issue 3: every controller on the same scenario, one table.
+
+``compare(scenario, controllers, duration)`` runs each named controller through the same
+simulator (same plant, disturbance and initial state) and reports the simulate metrics plus
+the time over the precession limit, the motor energy, the roll reduction against the locked
+gyro, the solver's times and failures, and the NMPC's closed-loop cost.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from models.errors import ParameterError
+from models.params import Scenario
+from models.simulator import SimulationResult, Simulator
+
+#: Controller names of the comparison: (controller kind, [controller] keys replaced).
+CONTROLLERS = {
+    "pole": ("pole", {}),
+    "lqr": ("lqr", {}),
+    "lqr-sat": ("lqr-sat", {}),
+    "locked": ("locked", {}),
+    "none": ("none", {}),
+    "nmpc": ("nmpc", {}),                                   # the scenario's solver (osqp-rti)
+    "nmpc-osqp": ("nmpc", {"solver": "osqp-rti"}),
+    "nmpc-qrqp": ("nmpc", {"solver": "qrqp-rti"}),
+    "nmpc-ipopt": ("nmpc", {"solver": "ipopt"}),
+    "nmpc-preview": ("nmpc", {"disturbance": "preview"}),
+    "nmpc-estimated": ("nmpc", {"disturbance": "estimated"}),
+}
+DEFAULT_CONTROLLERS = ("pole", "lqr", "nmpc", "nmpc-estimated", "nmpc-ipopt", "locked")
+#: Columns of the comparison table, in order.
+TABLE_COLUMNS = ("controller", "stop_reason", "endurance_s", "max_abs_precession_deg",
+                 "time_over_precession_limit_s", "rms_roll_deg", "roll_reduction_pct",
+                 "max_abs_motor_torque_Nm", "motor_energy_J", "closed_loop_cost",
+                 "solve_ms_median", "solve_ms_p99", "solver_failures")
+
+
+def default_controllers(scenario: Scenario) -> tuple:
+    """The default list; ``nmpc`` is the scenario's own setting, the other disturbance
+    knowledge is added so both preview and estimated are reported."""
+    if scenario.controller.disturbance == "estimated":
+        return tuple("nmpc-preview" if c == "nmpc-estimated" else c for c in DEFAULT_CONTROLLERS)
+    return DEFAULT_CONTROLLERS
+
+
+def parse_controllers(text: str | None, scenario: Scenario) -> tuple:
+    """``"pole,lqr,nmpc"`` -> names, each checked against :data:`CONTROLLERS`."""
+    if not text:
+        return default_controllers(scenario)
+    names = tuple(n.strip() for n in text.split(",") if n.strip())
+    for n in names:
+        if n not in CONTROLLERS:
+            raise ParameterError("--controllers", n, "comma-separated names from "
+                                 + ", ".join(CONTROLLERS))
+    if not names:
+        raise ParameterError("--controllers", text, "at least one controller name")
+    return names
+
+
+def build_controller(scenario: Scenario, name: str):
+    """The controller a comparison name stands for, built for ``scenario``."""
+    from mpc.factory import make_controller
+
+    kind, keys = CONTROLLERS[name]
+    if kind == "nmpc":
+        from mpc.nmpc import NMPC
+
+        return NMPC.from_scenario(scenario, name=name, **keys)
+    controller = make_controller(scenario, kind)
+    controller.name = name
+    return controller
+
+
+def time_over_limit(t: np.ndarray, theta: np.ndarray, limit_rad: float) -> float:
+    """Time (s) with ``|theta| > limit``: samples over the limit times the sample period."""
+    if t.size < 2:
+        return 0.0
+    dt = float(t[1] - t[0])
+    return float(np.count_nonzero(np.abs(theta) > limit_rad) * dt)
+
+
+@dataclass(frozen=True)
+class ComparisonResult:
+    """Metrics per controller name; the runs themselves (for plots) are not serialised."""
+
+    scenario: str
+    duration_s: float
+    precession_limit_deg: float
+    controllers: dict
+    runs: dict = field(default_factory=dict, repr=False, compare=False)
+
+    def to_dict(self) -> dict:
+        return {"scenario": self.scenario, "duration_s": self.duration_s,
+                "precession_limit_deg": self.precession_limit_deg,
+                "controllers": self.controllers}
+
+    def rows(self) -> list[dict]:
+        return [{"controller": n, **m} for n, m in self.controllers.items()]
+
+
+def _metrics(scenario: Scenario, run: SimulationResult, limit_rad: float) -> dict:
+    from mpc.nmpc import closed_loop_cost
+
+    m = dict(run.metrics)
+    st = run.controller_stats or {}
+    m["held"] = run.stop_reason == "duration"
+    m["time_over_precession_limit_s"] = time_over_limit(run.t, run.x[:, 0], limit_rad)
+    m["solve_ms_median"] = st.get("solve_ms_median")
+    m["solve_ms_p99"] = st.get("solve_ms_p99")
+    m["step_ms_median"] = st.get("step_ms_median")
+    m["solver_failures"] = int(st.get("solver_failures", 0))
+    m["max_precession_violation_deg"] = max(
+        0.0, m["max_abs_precession_deg"] - math.degrees(limit_rad))
+    m["closed_loop_cost"] = closed_loop_cost(scenario, run.t, run.x, run.u)
+    if st:
+        m["controller_stats"] = st
+    return m
+
+
+def compare(scenario: Scenario, controllers=None, duration: float | None = None) -> ComparisonResult:
+    """Run ``controllers`` (names of :data:`CONTROLLERS`; default
+    :func:`default_controllers`) on ``scenario`` for ``duration`` s (default the scenario's)
+    and collect their metrics. The locked gyro always runs, as the roll-reduction reference:
+    ``roll_reduction_pct = 100 (1 - rms_roll / rms_roll_locked)``."""
+    names = tuple(controllers) if controllers else default_controllers(scenario)
+    for n in names:
+        if n not in CONTROLLERS:
+            raise ParameterError("controllers", n, "names from " + ", ".join(CONTROLLERS))
+    if duration is not None and not (math.isfinite(duration) and duration > 0):
+        raise ParameterError("--duration", duration, "a number of seconds > 0")
+    sim = Simulator(scenario)
+    duration = float(duration or scenario.simulation.duration)
+    limit = math.radians(scenario.controller.precession_limit_deg)
+    runs, metrics = {}, {}
+    for n in dict.fromkeys(names + ("locked",)):
+        run = sim.run(build_controller(scenario, n), duration, name=n)
+        runs[n] = run
+        metrics[n] = _metrics(scenario, run, limit)
+    ref = metrics["locked"]["rms_roll_deg"]
+    for n, m in metrics.items():
+        rms = m["rms_roll_deg"]
+        m["roll_reduction_pct"] = (100.0 * (1.0 - rms / ref)) if (ref and rms is not None) else None
+    if "locked" not in names:
+        metrics.pop("locked")
+        runs = {n: r for n, r in runs.items() if n in names} | {"locked": runs["locked"]}
+    return ComparisonResult(scenario=scenario.name, duration_s=duration,
+                            precession_limit_deg=scenario.controller.precession_limit_deg,
+                            controllers={n: metrics[n] for n in names}, runs=runs)
+
+
+def with_controller_keys(scenario: Scenario, **keys) -> Scenario:
+    """``scenario`` with ``[controller]`` keys replaced (validated)."""
+    return dataclasses.replace(scenario, controller=dataclasses.replace(scenario.controller,
+                                                                        **keys))

@@ -1,0 +1,41 @@
+"""Plot of a controller comparison: roll, precession (limit drawn), motor and gyro torque."""
+from __future__ import annotations
+
+import numpy as np
+
+
+def plot_comparison(result, path: str) -> str:
+    """Overlay every controller's run of a :class:`studies.compare.ComparisonResult` in a
+    four-panel PNG at ``path``: roll (deg), precession (deg, with +-limit and +-90 deg),
+    motor torque (N m) and the gyro's counter torque ``-H cos(theta) theta_dot`` (N m)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = list(result.controllers)
+    fig, axes = plt.subplots(4, 1, figsize=(10, 10), sharex=True)
+    for n in names:
+        run = result.runs[n]
+        t = run.t
+        axes[0].plot(t, np.degrees(run.x[:, 2]), label=n, lw=1)
+        axes[1].plot(t, np.degrees(run.x[:, 0]), lw=1)
+        axes[2].plot(t[:-1], run.u, lw=1)
+        axes[3].plot(t, run.gyro_torque, lw=1)
+    lim = result.precession_limit_deg
+    for y, style in ((lim, "--"), (-lim, "--"), (90.0, ":"), (-90.0, ":")):
+        axes[1].axhline(y, color="k", ls=style, lw=0.8)
+    axes[0].set_ylabel("roll (deg)")
+    axes[1].set_ylabel("precession (deg)")
+    axes[2].set_ylabel("motor torque (N m)")
+    axes[3].set_ylabel("gyro counter torque (N m)")
+    axes[3].set_xlabel("time (s)")
+    axes[0].legend(loc="upper right", fontsize=8, ncol=3)
+    axes[0].set_title(f"{result.scenario}: controller comparison "
+                      f"(dashed: precession limit {lim:g} deg)")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -1,0 +1,54 @@
+"""Baselines of issue 3: the locked gyro and the saturated LQR."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from models.errors import ParameterError
+from models.scenario import load_scenario
+from models.simulator import Simulator
+from mpc import baselines
+from mpc.factory import make_controller
+
+
+@pytest.mark.parametrize("name", ["thesis-water-a", "thesis-disturbed-periodic"])
+def test_locked_gyro_keeps_the_gimbal_at_zero(name):
+    sc = load_scenario(name)
+    r = Simulator(sc).run(make_controller(sc, "locked"), 5.0)
+    assert r.metrics["max_abs_precession_deg"] < 0.5
+    # no precession, (almost) no counter torque once the lock has caught the first sample
+    rms = np.sqrt(np.mean(r.gyro_torque[50:] ** 2))
+    assert rms < 0.1 * np.max(np.abs(r.u))
+
+
+def test_locked_water_a_oscillates_like_the_bare_hull():
+    # locked gimbal: free roll at sqrt(m g GM0 / I_rho) (thesis eq. 5.12), no damping
+    sc = load_scenario("thesis-water-a")
+    r = Simulator(sc).run(make_controller(sc, "locked"), 6.0)
+    roll = r.x[:, 2]
+    assert math.degrees(np.max(np.abs(roll[100:]))) > 19.0   # the 20 deg roll is not damped
+
+
+def test_saturated_lqr_respects_the_nmpc_torque_limit():
+    sc = load_scenario("thesis-water-a", ["controller.torque_limit=150"])
+    c = make_controller(sc, "lqr-sat")
+    r = Simulator(sc).run(c, 3.0)
+    assert c.name == "lqr-sat"
+    assert r.metrics["max_abs_motor_torque_Nm"] == pytest.approx(150.0, abs=1e-9)
+    unlimited = load_scenario("thesis-water-a")
+    free = Simulator(unlimited).run(make_controller(unlimited, "lqr"), 3.0)
+    assert free.metrics["max_abs_motor_torque_Nm"] > 150.0
+
+
+def test_default_torque_limit_is_2_H_rate_limit():
+    sc = load_scenario("thesis-water-a")
+    H = sc.gyro.angular_momentum
+    assert baselines.nmpc_torque_limit(sc) == pytest.approx(2 * H * 10.0)
+
+
+def test_unknown_baseline_is_rejected_by_name():
+    with pytest.raises(ParameterError) as err:
+        baselines.make("brake", load_scenario("thesis-water-a"))
+    assert err.value.key == "controller.kind"

@@ -1,0 +1,173 @@
+"""NMPC of issue 3: LQR equivalence, constraints, cost design, solvers, failures, options."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from models.errors import ParameterError
+from models.scenario import load_scenario
+from models.simulator import Simulator
+from mpc.factory import make_controller
+from mpc.nmpc import NMPC, closed_loop_cost
+from mpc.rti import SolveOutcome
+
+WIDE = dict(precession_limit_deg=89.0, precession_rate_limit=100.0, torque_limit=1e5)
+
+
+@pytest.fixture
+def no_jit(monkeypatch):
+    """Short runs with many option sets: CasADi's VM, no C compile per option set."""
+    monkeypatch.setenv("GYROSTAB_JIT", "0")
+
+
+def first_move(scenario, x0, **opts):
+    sim = Simulator(scenario)
+    c = NMPC.from_scenario(scenario, **opts)
+    c.setup(sim.plant)
+    c.reset()
+    return c(0.0, np.asarray(x0, float)), c
+
+
+@pytest.mark.parametrize("solver,tol", [("qrqp-rti", 2e-3), ("ipopt", 2e-3), ("osqp-rti", 2e-2)])
+def test_first_move_equals_lqr_without_active_constraints(no_jit, solver, tol):
+    # Rawlings et al. 2017 sec. 2.5: LQR terminal cost, no active constraint -> the first
+    # move is the discrete LQR law of the prediction model (small x0: linear regime).
+    sc = load_scenario("thesis-water-a")
+    x0 = np.array([0.0, 0.0, math.radians(0.5), 0.0])
+    u, c = first_move(sc, x0, solver=solver, horizon=2.0, **WIDE)
+    u_lqr = -float(c.lqr_gain @ x0)
+    assert abs(u_lqr) > 1.0
+    assert u == pytest.approx(u_lqr, rel=tol)
+
+
+def test_first_move_differs_when_precession_limit_active(no_jit):
+    sc = load_scenario("thesis-water-a")
+    x0 = np.array([0.0, 0.0, math.radians(5.0), 0.0])
+    # weights are on scaled states (theta / its limit), so the same limit is kept in the
+    # unconstrained reference and only the soft bound is made far looser by a large slack
+    opts = dict(solver="qrqp-rti", horizon=2.0, precession_rate_limit=100.0, torque_limit=1e5)
+    u_free, c = first_move(sc, x0, precession_limit_deg=80.0, **opts)
+    peak = np.max(np.abs(c.solver.it.Z[:, 0] * c.xs[0]))       # the unconstrained plan's
+    assert u_free == pytest.approx(-float(c.lqr_gain @ x0), rel=2e-2)
+    limit = math.degrees(peak) / 3
+    u, c = first_move(sc, x0, precession_limit_deg=limit, **opts)
+    u_lqr = -float(c.lqr_gain @ x0)
+    assert abs(u - u_lqr) > 0.1 * abs(u_lqr)
+    theta_plan = c.solver.it.Z[:, 0] * c.xs[0]
+    assert np.max(np.abs(theta_plan)) < math.radians(limit) * 1.05
+
+
+@pytest.mark.parametrize("key,value", [
+    ("horizon", -1.0), ("weights", (1.0, -0.1, 100.0, 10.0)), ("precession_limit_deg", 0.0),
+    ("precession_limit_deg", 95.0), ("precession_rate_limit", -2.0), ("torque_limit", -5.0),
+    ("torque_weight", -1.0), ("soft_l1_weight", -1.0), ("solver", "sqp"),
+    ("integrator", "rk9"), ("disturbance", "oracle"), ("hessian", "bfgs"),
+])
+def test_invalid_options_are_rejected_by_name(key, value):
+    sc = load_scenario("thesis-water-a")
+    with pytest.raises(ParameterError) as err:
+        NMPC.from_scenario(sc, **{key: value})
+    assert err.value.key == f"controller.{key}"
+
+
+def test_prediction_step_must_be_a_multiple_of_dt(no_jit):
+    sc = load_scenario("thesis-water-a")
+    c = NMPC.from_scenario(sc, prediction_step=0.015)
+    with pytest.raises(ParameterError) as err:
+        c.setup(Simulator(sc).plant)
+    assert err.value.key == "controller.prediction_step"
+
+
+def test_default_horizon_covers_half_the_longest_period(no_jit):
+    for name, expect in (("thesis-disturbed-periodic-wave", 1.0),
+                         ("thesis-disturbed-periodic", 2.5)):
+        sc = load_scenario(name)
+        c = NMPC.from_scenario(sc)
+        c.setup(Simulator(sc).plant)
+        assert c.options.horizon_s >= expect - 1e-9
+        assert c.options.horizon_s >= 0.5 * Simulator(sc).disturbance.longest_period - 1e-9
+
+
+def test_every_solve_is_logged_and_failures_fall_back(no_jit):
+    sc = load_scenario("thesis-water-a")
+    sim = Simulator(sc)
+    c = make_controller(sc, "nmpc")
+    c.setup(sim.plant)
+    sim.run(c, 0.3)
+    st = c.stats()
+    assert st["solves"] == len(c.log["status"]) == 30 + 4   # 5 RTI iterations on sample 0
+    assert st["solver_failures"] == 0 and st["statuses"] == {"solved": 34}
+    # now every solve fails: the shifted plan first, then the saturated LQR law
+    real = c.solver.solve
+    c.solver.solve = lambda *a: SolveOutcome(False, "forced failure", 0.0, 0)
+    sim2 = Simulator(sc)
+    res = sim2.run(c, 1.5)
+    st = c.stats()
+    assert st["solver_failures"] == 150
+    assert st["fallback_plan_steps"] > 0 and st["fallback_lqr_steps"] > 0
+    assert st["fallback_plan_steps"] + st["fallback_lqr_steps"] == 150
+    assert np.isfinite(res.x).all()
+    c.solver.solve = real
+
+
+def test_constant_wind_is_left_to_the_hull_as_a_steady_heel():
+    # Cost design of issue 3: 30 s of constant 5 m/s wind (thesis eq. 5.18), no wave.
+    sc = load_scenario("thesis-disturbed-periodic-wave", ["wave.height=0",
+                                                          "initial.roll_deg=0"])
+    c = make_controller(sc, "nmpc")
+    r = Simulator(sc).run(c, 30.0)
+    assert r.stop_reason == "duration"
+    assert r.metrics["max_abs_precession_deg"] < 20.0
+    # thesis form: m g GM0 sin(rho) = F_w dW cos(rho) -> tan(rho) = 39.8 / 441.5
+    heel = math.degrees(math.atan(sc.wind.force * sc.wind.arm / (450 * 9.81 * 0.1)))
+    assert c.stats()["rho_ref_deg"] == pytest.approx(heel, abs=0.01)
+    assert math.degrees(r.x[-1, 2]) == pytest.approx(heel, abs=0.3)
+    assert abs(math.degrees(r.x[-1, 0])) < 3.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["thesis-disturbed-periodic-wave", "thesis-disturbed-periodic"])
+def test_holds_the_thesis_disturbed_cases_for_60_s(name):
+    sc = load_scenario(name)
+    r = Simulator(sc).run(make_controller(sc, "nmpc"), 60.0)
+    assert r.stop_reason == "duration"
+    assert r.metrics["max_abs_precession_deg"] <= 70.0 + 1.0
+    if name == "thesis-disturbed-periodic-wave":   # the thesis's gains lose it (~8.7 s)
+        pole = Simulator(sc).run(make_controller(sc, "pole"), 60.0)
+        assert pole.stop_reason == "precession_limit" and pole.endurance_s < 10.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["thesis-water-a", "thesis-water-b"])
+def test_recovers_from_the_initial_roll(name):
+    sc = load_scenario(name)
+    r = Simulator(sc).run(make_controller(sc, "nmpc"), 10.0)
+    assert r.stop_reason == "duration"
+    assert abs(math.degrees(r.x[-1, 2])) < 1.0
+    assert r.metrics["max_abs_precession_deg"] <= 71.0
+
+
+@pytest.mark.slow
+def test_rti_osqp_and_qrqp_match_converged_ipopt_cost():
+    sc = load_scenario("thesis-disturbed-periodic-wave")
+    sim = Simulator(sc)
+    costs = {}
+    for solver in ("osqp-rti", "qrqp-rti", "ipopt"):
+        r = sim.run(NMPC.from_scenario(sc, solver=solver), 4.0)
+        costs[solver] = closed_loop_cost(sc, r.t, r.x, r.u)
+    assert costs["osqp-rti"] == pytest.approx(costs["ipopt"], rel=0.05)
+    assert costs["qrqp-rti"] == pytest.approx(costs["ipopt"], rel=0.05)
+
+
+@pytest.mark.slow
+def test_wave_too_large_is_a_reported_soft_violation_not_an_exception():
+    # Hs 1.5 m: about 7.5 times the thesis's wave moment; measured max |theta| 72.5 deg
+    sc = load_scenario("thesis-disturbed-periodic-wave", ["wave.height=1.5"])
+    c = make_controller(sc, "nmpc")
+    r = Simulator(sc).run(c, 10.0)
+    st = c.stats()
+    assert r.stop_reason == "duration" and np.isfinite(r.x).all()
+    assert st["max_precession_violation_deg"] > 0.0
+    assert st["solver_failures"] == 0

@@ -1,0 +1,54 @@
+"""Disturbance observer: steady part, amplitude and phase of the wave moment, frequency."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from models.dynamics import model_for, parameter_vector
+from models.scenario import load_scenario
+from models.simulator import Simulator
+from mpc.factory import make_controller
+from mpc.observer import DisturbanceObserver
+
+
+def _run(scenario, duration):
+    sim = Simulator(scenario)
+    r = sim.run(make_controller(scenario, "lqr"), duration)
+    return sim, r
+
+
+def _observe(sim, r, omega, estimate_frequency=False):
+    obs = DisturbanceObserver(sim.model, sim.p, sim.dt, (omega,), estimate_frequency)
+    u_prev = None
+    for k in range(len(r.t)):
+        obs.update(r.t[k], r.x[k], u_prev)
+        u_prev = r.u[k] if k < len(r.u) else None
+    return obs
+
+
+def test_observer_finds_steady_moment_and_wave_amplitude():
+    sc = load_scenario("thesis-disturbed-periodic-wave")
+    sim, r = _run(sc, 10.0)
+    d = sim.disturbance
+    obs = _observe(sim, r, d.wave_freq[0])
+    # wind moment F_w dW cos(rho) (thesis eq. 5.14) at the run's heel
+    wind = d.wind_steady * np.cos(r.x[-200:, 2]).mean()
+    assert obs.steady == pytest.approx(wind, abs=3.0)
+    assert obs.amplitudes[0] == pytest.approx(d.wave_amp[0], rel=0.03)
+    # prediction one second ahead
+    t = r.t[-1]
+    pred = obs.predict(t, np.array([t + 0.5, t + 1.0]))[0]
+    true = d(np.array([t + 0.5, t + 1.0]))[0] + wind
+    assert np.max(np.abs(pred - true)) < 0.05 * d.wave_amp[0]
+
+
+def test_observer_estimates_a_wrong_frequency():
+    sc = load_scenario("thesis-disturbed-periodic-wave")
+    sim, r = _run(sc, 20.0)
+    w = sim.disturbance.wave_freq[0]
+    obs = _observe(sim, r, 0.9 * w, estimate_frequency=True)
+    assert obs.omega[0] == pytest.approx(w, rel=0.02)
+    fixed = _observe(sim, r, 0.9 * w, estimate_frequency=False)
+    assert fixed.omega[0] == pytest.approx(0.9 * w)
