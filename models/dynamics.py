@@ -14,9 +14,12 @@ from __future__ import annotations
 
 import functools
 import os
+import hashlib
+import subprocess
 import tempfile
 import warnings
 from dataclasses import dataclass
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -82,25 +85,58 @@ def jit_enabled() -> bool:
     return os.environ.get("GYROSTAB_JIT", "1") not in ("0", "false", "no")
 
 
+def cache_dir() -> Path:
+    """Where compiled CasADi functions are kept across runs ($GYROSTAB_CACHE, else
+    ~/.cache/gyrostab): a function is compiled once per machine, not once per process."""
+    root = os.environ.get("GYROSTAB_CACHE") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
+        "gyrostab")
+    return Path(root) / f"casadi-{ca.__version__}"
+
+
+_LOADED: dict = {}
+CFLAGS = ("-O2", "-fPIC", "-shared")
+
+
+def _build_library(fn: ca.Function, target: Path) -> None:
+    """C code of ``fn`` (CasADi codegen) compiled to the shared library ``target``."""
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=target.parent) as tmp:
+        source = os.path.join(tmp, fn.name() + ".c")
+        cg = ca.CodeGenerator(fn.name() + ".c")
+        cg.add(fn)
+        cg.generate(tmp + os.sep)
+        library = os.path.join(tmp, "lib.so")
+        cc = os.environ.get("CC", "gcc")
+        subprocess.run([cc, *CFLAGS, source, "-o", library, "-lm"], check=True,
+                       capture_output=True, text=True)
+        os.replace(library, target)  # atomic: concurrent builders of one key are safe
+
+
 def compiled(fn: ca.Function) -> ca.Function:
-    """``fn`` compiled just in time by the system C compiler (about 3x faster than CasADi's
-    virtual machine on the plant step), or ``fn`` itself where no compiler works."""
+    """``fn`` as compiled C (CasADi code generation and the system compiler; about 3x faster
+    than CasADi's virtual machine on the plant step), cached on disk by a hash of the
+    function, or ``fn`` itself where no compiler works (same results, slower).
+
+    The compiled function evaluates only (no derivatives): compile the final function.
+    """
     if not jit_enabled():
         return fn
+    key = hashlib.sha1((fn.serialize() + " ".join(CFLAGS)).encode()).hexdigest()[:20]
+    if key in _LOADED:
+        return _LOADED[key]
+    target = cache_dir() / f"{fn.name()}-{key}.so"
     try:
-        folder = os.path.join(tempfile.gettempdir(), "gyrostab-jit") + os.sep
-        os.makedirs(folder, exist_ok=True)
-        opts = {"jit": True, "compiler": "shell", "jit_name": "jit_" + fn.name(),
-                "jit_cleanup": True,
-                "jit_options": {"flags": ["-O2"], "verbose": False, "directory": folder}}
-        ins = [fn.sx_in(i) for i in range(fn.n_in())]
-        out = ca.Function(fn.name(), ins, fn.call(ins), fn.name_in(), fn.name_out(), opts)
-        out(*[np.zeros(fn.size_in(i)) for i in range(fn.n_in())])  # compile now, fail here
-        return out
+        if not target.exists():
+            _build_library(fn, target)
+        out = ca.external(fn.name(), str(target))
     except Exception as exc:  # no working compiler: the virtual machine gives the same numbers
-        warnings.warn(f"gyrostab: C compilation of {fn.name()} failed ({str(exc)[:200]}); "
+        detail = getattr(exc, "stderr", "") or str(exc)
+        warnings.warn(f"gyrostab: C compilation of {fn.name()} failed ({detail[:200]}); "
                       "using CasADi's virtual machine (slower, same results)", RuntimeWarning)
-        return fn
+        out = fn
+    _LOADED[key] = out
+    return out
 
 
 class GyroRollModel:
@@ -233,8 +269,13 @@ class GyroRollModel:
             q += h / 6 * (quad(xk, u, d0, p) + 2 * quad(x2, u, d1, p)
                           + 2 * quad(x3, u, d1, p) + quad(x4, u, d2, p))
             xk = xk + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        return compiled(ca.Function("plant_step", [x, u, D, p], [xk, q],
-                                    ["x", "u", "D", "p"], ["x_next", "q"]))
+        return ca.Function("plant_step", [x, u, D, p], [xk, q],
+                           ["x", "u", "D", "p"], ["x_next", "q"])
+
+    @functools.lru_cache(maxsize=16)
+    def plant_step(self, dt: float, substeps: int) -> ca.Function:
+        """:meth:`step_function` compiled to C, for numeric use (the simulator's loop)."""
+        return compiled(self.step_function(dt, substeps))
 
     @functools.lru_cache(maxsize=16)
     def feedback_simulator(self, dt: float, substeps: int, steps: int) -> ca.Function:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import re
 import typing
@@ -45,6 +46,7 @@ def _parse_toml(text: str, origin: str) -> dict:
         raise InputFileError(origin, line, f"valid TOML ({exc})") from None
 
 
+@functools.lru_cache(maxsize=None)
 def _field_types(section_cls) -> dict[str, typing.Any]:
     hints = typing.get_type_hints(section_cls)
     return {f.name: hints[f.name] for f in dataclasses.fields(section_cls)}
@@ -127,7 +129,10 @@ def _parse_override(text: str) -> tuple[str, str, object]:
         raise ParameterError(f"--set {path}", raw, "mode, name, description or SECTION.KEY with "
                              "SECTION one of " + ", ".join(SECTIONS), reason="unknown key")
     if raw.lower() in ("none", "null"):
-        return section, key, None
+        hint = _field_types(SECTIONS[section])[key] if section else str
+        if typing.get_origin(hint) is typing.Union:  # an optional key: unset it
+            return section, key, None
+        return section, key, raw  # a string value such as wave.kind = none
     try:
         value = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:

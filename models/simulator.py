@@ -214,7 +214,7 @@ class Simulator:
         return X, np.array(U).ravel(), np.array(W).T
 
     def _run_loop(self, controller, x0, D, steps):
-        step = self.model.step_function(self.dt, self.substeps)
+        step = self.model.plant_step(self.dt, self.substeps)
         X = np.empty((steps + 1, 4))
         U = np.empty(steps)
         W = np.empty((steps, 2))

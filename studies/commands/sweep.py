@@ -1,0 +1,169 @@
+"""`gyrostab sweep`: a parameter study over any scenario keys, run in parallel, resumable."""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from models.errors import ParameterError
+from models.params import CONTROLLER_KINDS
+from studies.common import add_scenario_args, print_json, print_table, scenario_from_args
+
+MAX_PRINTED_METRICS = 8
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "sweep", help="parameter study: a grid or Latin hypercube over scenario keys",
+        description="Run one command (simulate, size, compare or gz) at every point of a grid "
+                    "(or a Latin-hypercube sample) over scenario keys, in parallel on the local "
+                    "cores or a Dask cluster; collect the metrics as one table (CSV, JSON) with "
+                    "plots. With --out the study resumes where it stopped.",
+        epilog="example: gyrostab sweep --scenario thesis-water-a --set controller.gains=none "
+               "--vary gyro.mass=10:40:7 --vary initial.roll_deg=5,10,20 --out runs/mass")
+    add_scenario_args(p, default="thesis-water-a")
+    p.add_argument("--vary", action="append", default=[], required=True,
+                   metavar="KEY=START:STOP:COUNT|KEY=V1,V2,...",
+                   help="a varied key: COUNT evenly spaced values from START to STOP, or a list; "
+                        "may be repeated (the full grid over all of them)")
+    p.add_argument("--what", choices=("simulate", "size", "compare", "gz"), default="simulate",
+                   help="what each point runs (default simulate)")
+    p.add_argument("--controller", "--controllers", dest="controller", metavar="KIND[,KIND...]",
+                   help=f"simulate: the controller kind ({', '.join(CONTROLLER_KINDS)}); "
+                        "compare: the controllers, as gyrostab compare names them")
+    p.add_argument("--duration", type=float, metavar="S", help="simulated time of each point, s")
+    p.add_argument("--criteria", metavar="SET", help="gz: the stability criteria set")
+    p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
+                   help="size: a sizing option (as gyrostab size --option); may be repeated")
+    p.add_argument("--sample", type=int, metavar="N",
+                   help="N Latin-hypercube points instead of the full grid (ranges sampled "
+                        "between START and STOP)")
+    p.add_argument("--seed", type=int, default=0, help="seed of --sample (default 0)")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="worker processes (default: all local cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on a Dask cluster: scheduler address (tcp://host:8786) or 'local' "
+                        "to start one (needs the 'cluster' extra)")
+    p.add_argument("--out", metavar="DIR",
+                   help="study directory: points.jsonl (as points finish), study.json, "
+                        "results.csv, results.json, plots/; rerun to resume")
+    p.add_argument("--retry-failed", action="store_true",
+                   help="on a resume, run the points that failed before again")
+    p.add_argument("--no-plots", action="store_true", help="with --out: write no plots")
+    p.add_argument("--json", action="store_true", help="print the result table as JSON")
+    p.add_argument("--quiet", action="store_true", help="no progress bar or summary line")
+    p.set_defaults(func=run)
+
+
+def _controllers(text: str | None, what: str) -> list[str]:
+    if not text:
+        return []
+    kinds = [k.strip() for k in text.split(",") if k.strip()]
+    if what == "compare":
+        from studies.compare import CONTROLLERS
+
+        allowed = tuple(CONTROLLERS)
+    else:
+        allowed = CONTROLLER_KINDS
+    for k in kinds:
+        if k not in allowed:
+            raise ParameterError("--controller", k, "one of " + ", ".join(allowed))
+    if what != "compare" and len(kinds) > 1:
+        raise ParameterError("--controller", text, "one controller kind (a list only with "
+                             "--what compare)")
+    return kinds
+
+
+def definition_from_args(args: argparse.Namespace):
+    """The checked study definition of the command line (nothing runs yet)."""
+    from studies.sweep import make_definition
+
+    kinds = _controllers(args.controller, args.what)
+    if args.duration is not None:
+        if args.duration <= 0:
+            raise ParameterError("--duration", args.duration, "a number of seconds > 0")
+        if args.what not in ("simulate", "compare"):
+            raise ParameterError("--duration", args.duration, "only with --what simulate or "
+                                 "compare")
+        if args.what == "simulate":
+            args.overrides = list(args.overrides) + [f"simulation.duration={args.duration!r}"]
+    base = scenario_from_args(args)
+    options: dict = {}
+    if args.what == "simulate" and kinds:
+        options["controller"] = kinds[0]
+    if args.what == "compare":
+        if kinds:
+            options["controllers"] = kinds
+        if args.duration is not None:
+            options["duration"] = args.duration
+    if args.option:
+        if args.what != "size":
+            raise ParameterError("--option", args.option[0], "only with --what size")
+        from sizing.options import options_from_items
+
+        options_from_items(args.option)  # unknown or bad options fail before any point
+        options["size_options"] = list(args.option)
+    if args.criteria and args.what != "gz":
+        raise ParameterError("--criteria", args.criteria, "only with --what gz (size: "
+                             "--option criteria=SET)")
+    if args.what == "gz" and args.criteria:
+        from models.criteria import criteria_set
+
+        criteria_set(args.criteria)
+        options["criteria"] = args.criteria
+    return make_definition(base.to_dict(), args.vary, args.what, options, args.sample,
+                           args.seed, args.scenario or "")
+
+
+def run(args: argparse.Namespace) -> int:
+    from studies.executors import make_executor, open_study_dir, run_study, write_results
+
+    definition = definition_from_args(args)
+    executor = make_executor(args.scheduler, args.workers)  # connects: fails before any point
+    store = None
+    try:
+        store = open_study_dir(args.out, definition) if args.out else None
+        try:
+            table = run_study(definition, executor, store, retry_failed=args.retry_failed,
+                              quiet=args.quiet)
+        except KeyboardInterrupt:
+            if args.out and store is not None:
+                from studies.sweep import collect
+
+                write_results(args.out, collect(definition, store.records()))
+                print(f"gyrostab sweep: stopped; run the same command again to resume "
+                      f"{args.out}", file=sys.stderr)
+            raise
+    finally:
+        if store is not None:
+            store.close()
+        executor.close()
+    written = []
+    if args.out:
+        written = write_results(args.out, table)
+        if not args.no_plots:
+            from studies.plots_sweep import plot_sweep
+
+            written += plot_sweep(table, f"{args.out}/plots", grid=definition.sample is None)
+    if args.json:
+        out = table.to_dict()
+        out["study"] = {k: v for k, v in definition.to_dict().items() if k != "base"}
+        if args.out:
+            out["out"] = args.out
+        print_json(out)
+    else:
+        _print(table)
+    if written and not args.quiet:
+        print(f"wrote {len(written)} files to {args.out}", file=sys.stderr)
+    return 0
+
+
+def _print(table) -> None:
+    metrics = list(table.metrics)
+    shown = metrics[:MAX_PRINTED_METRICS]
+    print_table(table.rows, ["index", *table.keys, "status", *shown])
+    if len(metrics) > len(shown):
+        print(f"({len(metrics) - len(shown)} more metrics in --json and results.csv: "
+              + ", ".join(metrics[len(shown):]) + ")")
+    failed = [r for r in table.rows if r["status"] != "ok"]
+    for r in failed:
+        print(f"point {r['index']} failed: {r['error']}")

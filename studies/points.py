@@ -1,0 +1,305 @@
+"""One point of a parameter study: build its scenario, run the chosen command, return flat metrics.
+
+``run_point(what, base, overrides, options)`` raises on failure (the executor records the
+error); the metrics are a flat dict of numbers, booleans, strings and None, in the units of
+the command that produced them (their names end in the unit: ``_s``, ``_deg``, ``_Nm``, ``_m``).
+The modules behind ``compare``, ``size`` and ``gz`` are imported only when a point needs them.
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import json
+import math
+import os
+import typing
+
+import numpy as np
+
+from models.errors import ParameterError
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
+from models.params import SECTIONS
+from models.scenario import apply_overrides, scenario_from_dict
+
+#: Names of the gains' columns, in the state order of u = -K x.
+STATE_NAMES = ("theta", "theta_dot", "rho", "rho_dot")
+#: Simulator metrics left out of a study's table: wall-clock time differs between runs (the
+#: executor records each point's elapsed time instead).
+DROPPED = ("wall_time_s",)
+#: Lists longer than this are time series, not metrics: left out of the table.
+MAX_LIST = 8
+
+
+def flatten(obj, prefix: str = "") -> dict:
+    """A nested dict as one level, keys joined by ``.``; short lists become ``key.0``,
+    ``key.1``...; numpy scalars become Python numbers, NaN and inf become None."""
+    out: dict = {}
+    if hasattr(obj, "to_dict") and not isinstance(obj, dict):
+        obj = obj.to_dict()
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            out.update(flatten(v, f"{prefix}.{k}" if prefix else str(k)))
+        return out
+    if isinstance(obj, np.ndarray):
+        obj = obj.tolist()
+    if isinstance(obj, (list, tuple)):
+        if len(obj) <= MAX_LIST and all(_is_scalar(v) for v in obj):
+            for i, v in enumerate(obj):
+                out[f"{prefix}.{i}"] = _scalar(v)
+        elif len(obj) <= MAX_LIST and all(isinstance(v, dict) for v in obj):
+            for i, v in enumerate(obj):
+                out.update(flatten(v, f"{prefix}.{i}"))
+        return out
+    if _is_scalar(obj):
+        out[prefix] = _scalar(obj)
+    return out
+
+
+def _is_scalar(v) -> bool:
+    return v is None or isinstance(v, (bool, int, float, str, np.generic))
+
+
+def _scalar(v):
+    if isinstance(v, np.generic):
+        v = v.item()
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    return v
+
+
+def point_scenario(base: dict, overrides):
+    """The validated scenario of a point: ``base`` (a scenario dict) with its overrides.
+
+    The same scenario as ``scenario_from_dict(apply_overrides(base, overrides))``, built faster
+    (a study builds thousands): the base is validated once per process and only the changed
+    sections are rebuilt (and validated) from it; anything unusual takes the full path.
+    """
+    try:
+        return _fast_scenario(base, overrides)
+    except ParameterError:
+        raise
+    except Exception:  # noqa: BLE001 - the full path gives the right error or result
+        return scenario_from_dict(apply_overrides(base, overrides), "point")
+
+
+def _value(raw: str):
+    """An override's value as ``models.scenario`` reads it: none/null, TOML, else a string."""
+    raw = raw.strip()
+    if raw.lower() in ("none", "null"):
+        return None
+    try:
+        return tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        return raw
+
+
+@functools.lru_cache(maxsize=8)
+def _base_scenario(key: str):
+    return scenario_from_dict(json.loads(key), "base scenario")
+
+
+@functools.lru_cache(maxsize=None)
+def _hints(section: str) -> dict:
+    return typing.get_type_hints(SECTIONS[section])
+
+
+def _fast_scenario(base: dict, overrides):
+    from models.scenario import _coerce
+
+    scenario = _base_scenario(json.dumps(base, sort_keys=True))
+    changes: dict = {}
+    for text in overrides:
+        path, raw = text.split("=", 1)
+        section, key = path.strip().split(".")
+        hint = _hints(section)[key]  # KeyError: unknown key, full path reports it
+        changes.setdefault(section, {})[key] = _coerce(path.strip(), _value(raw), hint)
+    sections = {name: dataclasses.replace(getattr(scenario, name), **changes[name])
+                for name in SECTIONS if name in changes}
+    return dataclasses.replace(scenario, **sections) if sections else scenario
+
+
+# ----------------------------------------------------------------------- commands
+def run_simulate(scenario, options: dict) -> dict:
+    """Closed-loop run: the simulator's metrics and the controller's gains ``gain.theta`` ...
+    ``gain.rho_dot`` (N m per rad or per rad/s)."""
+    from models.simulator import Simulator
+    from mpc.factory import make_controller
+
+    kind = options.get("controller") or scenario.controller.kind
+    controller = make_controller(scenario, kind)
+    result = Simulator(scenario).run(controller, options.get("duration"), name=kind)
+    metrics = {k: v for k, v in result.metrics.items() if k not in DROPPED}
+    out = flatten(metrics)
+    if result.gains is not None:
+        out.update({f"gain.{n}": float(k) for n, k in zip(STATE_NAMES, result.gains)})
+    if result.controller_stats:
+        out.update(flatten({"stats": result.controller_stats}))
+    return out
+
+
+def _controller_rows(d) -> dict:
+    """Controller name -> its metrics dict, from the ``to_dict()`` of a comparison."""
+    if isinstance(d, dict):
+        for key in ("controllers", "results", "rows", "runs"):
+            if key in d:
+                return _controller_rows(d[key])
+        if d and all(isinstance(v, dict) for v in d.values()):
+            return d
+    if isinstance(d, (list, tuple)):
+        rows = {}
+        for i, r in enumerate(d):
+            r = r.to_dict() if hasattr(r, "to_dict") else r
+            name = next((r[k] for k in ("controller", "name", "kind") if k in r), str(i))
+            rows[str(name)] = {k: v for k, v in r.items()
+                               if k not in ("controller", "name", "kind")}
+        return rows
+    raise ParameterError("--what", "compare", "a comparison result with one entry per controller")
+
+
+def run_compare(scenario, options: dict) -> dict:
+    """Controllers on the same scenario (:func:`studies.compare.compare`, names as
+    ``gyrostab compare``): columns ``CONTROLLER.metric``."""
+    from studies.compare import compare
+
+    controllers = options.get("controllers") or None
+    result = compare(scenario, controllers, options.get("duration"))
+    d = result.to_dict() if hasattr(result, "to_dict") else result
+    out = {}
+    for name, metrics in _controller_rows(d).items():
+        metrics = {k: v for k, v in metrics.items()
+                   if k not in DROPPED and k not in ("series", "controller_stats")}
+        out.update(flatten(metrics, str(name)))
+    return {k: v for k, v in out.items() if not k.endswith(".wall_time_s")}
+
+
+def _criteria_columns(rows, prefix: str) -> dict:
+    """``prefix.NAME`` (value) and ``prefix.NAME.pass`` / ``.margin`` of a criteria list."""
+    out = {}
+    for c in rows or ():
+        c = c.to_dict() if hasattr(c, "to_dict") else c
+        name = f"{prefix}.{c.get('name')}"
+        out[name] = _scalar(c.get("value"))
+        if "margin" in c:
+            out[f"{name}.margin"] = _scalar(c.get("margin"))
+        if "pass" in c:
+            out[f"{name}.pass"] = c.get("pass")
+    return out
+
+
+def run_size(scenario, options: dict) -> dict:
+    """Static flywheel sizing (:func:`sizing.static.solve_static`, ``options["size_options"]``
+    as ``--option KEY=VALUE`` items): the design, power, lever and criteria, flattened."""
+    from sizing.options import options_from_items
+    from sizing.static import solve_static
+
+    result = solve_static(scenario, options_from_items(options.get("size_options") or ()))
+    d = result.to_dict()
+    for key in ("options", "constraints"):
+        d.pop(key, None)
+    active = d.pop("active_constraints", None) or []
+    criteria = d.pop("criteria", None)
+    without = d.pop("criteria_without_gyro", None)
+    solver = d.pop("solver", None) or {}
+    out = flatten(d)
+    out["active_constraints"] = ";".join(str(a) for a in active)
+    out.update(_criteria_columns(criteria, "criteria"))
+    out.update(_criteria_columns(without, "criteria_without_gyro"))
+    for key in ("return_status", "iterations"):  # the solve time differs run to run
+        if key in solver:
+            out[f"solver.{key}"] = _scalar(solver[key])
+    return out
+
+
+GZ_SUMMARY = ("gm0_m", "max_gz_m", "angle_of_max_gz_deg", "vanishing_angle_deg", "draught_m",
+              "trim_deg", "deck_edge_angle_deg", "bilge_angle_deg")
+
+
+def run_gz(scenario, options: dict) -> dict:
+    """GZ curve of the scenario's hull (``vessel.hull``, length, width, height; displacement
+    body_mass + point_mass + gyro.mass, kg; KG m) and the stability criteria on it."""
+    from models.criteria import evaluate_criteria, required_added_lever
+    from models.hydrostatics import gz_curve
+    from models.hull import load_hull_or_table
+
+    v = scenario.vessel
+    hull = load_hull_or_table(v.hull, v.length, v.width, v.height)
+    displacement = v.body_mass + v.point_mass + scenario.gyro.mass
+    curve = gz_curve(hull, displacement, v.kg, v.lcg if v.lcg >= 0 else None,
+                     np.arange(0.0, 181.0, 1.0))
+    set_name = options.get("criteria") or "msa-small-workboat"
+    report = evaluate_criteria(curve.angles_rad, curve.gz_m, curve.gm0_m, set_name)
+    d = curve.to_dict()
+    out = {k: _scalar(d.get(k)) for k in GZ_SUMMARY}
+    out["displacement_kg"] = float(displacement)
+    for c in report.criteria:
+        out[f"{c.name}"] = _scalar(c.value)
+        out[f"{c.name}.pass"] = bool(c.passed)
+    out["criteria_pass"] = bool(report.passes)
+    out["required_added_lever_m"] = _scalar(required_added_lever(
+        curve.angles_rad, curve.gz_m, curve.gm0_m, set_name))
+    return out
+
+
+def run_endurance(scenario, options: dict) -> dict:
+    """The mass-endurance point: the max-momentum flywheel of ``gyro.mass`` and each
+    controller's endurance (:func:`studies.endurance.endurance_metrics`)."""
+    from studies.endurance import DEFAULT_CONTROLLERS, endurance_metrics
+
+    return endurance_metrics(scenario, tuple(options.get("controllers") or DEFAULT_CONTROLLERS),
+                             options.get("duration"))
+
+
+RUNNERS = {"simulate": run_simulate, "compare": run_compare, "size": run_size, "gz": run_gz,
+           "endurance": run_endurance}
+
+
+# ----------------------------------------------------------------------- entry points
+def _crash_hooks(options: dict, overrides) -> None:
+    """Test hooks standing in for a lost worker (``os._exit`` kills the worker process):
+    ``options["crash_marker"]`` a path: the first point to find no file there creates it and
+    dies (once per study); ``options["crash_on"]`` an override: every point with it dies."""
+    if options.get("crash_on") and options["crash_on"] in overrides:
+        os._exit(17)
+    marker = options.get("crash_marker")
+    if not marker:
+        return
+    try:
+        fd = os.open(marker, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+    except FileExistsError:
+        return
+    os.close(fd)
+    os._exit(17)
+
+
+def run_point(what: str, base: dict, overrides, options: dict | None = None) -> dict:
+    """Flat metrics of one point; raises (ParameterError and others) when it fails."""
+    options = options or {}
+    runner = RUNNERS.get(what)
+    if runner is None:
+        raise ParameterError("--what", what, "one of " + ", ".join(RUNNERS))
+    _crash_hooks(options, tuple(overrides))
+    return runner(point_scenario(base, overrides), options)
+
+
+def warm_up(what: str, base: dict, options: dict | None = None) -> None:
+    """Build (and jit-compile) the CasADi objects of the base scenario in this process, so that
+    the points after it reuse them; never raises (a bad base shows in its points)."""
+    opts = {k: v for k, v in (options or {}).items() if k not in ("crash_marker", "crash_on")}
+    try:
+        if what == "simulate":
+            run_point(what, base, (), opts)
+        elif what == "compare":
+            import studies.compare  # noqa: F401
+        elif what == "size":
+            import sizing.static  # noqa: F401
+        elif what == "gz":
+            import models.hydrostatics  # noqa: F401
+        elif what == "endurance":
+            import sizing.static  # noqa: F401
+            import studies.endurance  # noqa: F401
+    except Exception:  # noqa: BLE001 - warming is best effort
+        pass

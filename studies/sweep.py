@@ -1,0 +1,392 @@
+"""Parameter studies: the varied keys, the points of a full grid or a Latin hypercube, the
+checks made before any point runs, and the collected result table.
+
+A *point* is the base scenario with the varied keys applied as ``section.key=value``
+overrides, run by one command (``what``: simulate, size, compare or gz) with its options.
+A point's identity is a hash of its overrides, so an interrupted study resumes by skipping
+the points already recorded (:mod:`studies.executors`).
+"""
+from __future__ import annotations
+
+import csv
+import hashlib
+import itertools
+import json
+import math
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from models.errors import ParameterError
+from models.params import SECTIONS
+from models.scenario import TOP_KEYS, apply_overrides, scenario_from_dict
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
+
+WHAT = ("simulate", "size", "compare", "gz")
+#: Columns every result row has, before the varied keys and the metrics.
+ROW_HEAD = ("index", "point_id")
+ROW_TAIL = ("status", "error", "elapsed_s")
+
+
+# ----------------------------------------------------------------------- varied keys
+def _field_hint(key: str):
+    """The declared type of a scenario key (``section.key`` or a top-level key); None if none."""
+    parts = key.split(".")
+    if len(parts) == 1 and parts[0] in TOP_KEYS:
+        return str
+    if len(parts) == 2 and parts[0] in SECTIONS:
+        hints = typing.get_type_hints(SECTIONS[parts[0]])
+        return hints.get(parts[1])
+    return None
+
+
+def _known_key(key: str) -> None:
+    """ParameterError naming ``key`` unless it is a scenario key."""
+    parts = key.split(".")
+    if len(parts) == 1 and parts[0] in TOP_KEYS:
+        return
+    if len(parts) == 2 and parts[0] in SECTIONS:
+        names = list(typing.get_type_hints(SECTIONS[parts[0]]))
+        if parts[1] in names:
+            return
+        raise ParameterError(f"--vary {key}", key, f"keys of [{parts[0]}]: " + ", ".join(names),
+                             reason="unknown key")
+    raise ParameterError(f"--vary {key}", key, "SECTION.KEY with SECTION one of "
+                         + ", ".join(SECTIONS) + " (or mode, name, description)",
+                         reason="unknown key")
+
+
+def _parse_value(raw: str, hint=None):
+    """A value as TOML reads it (number, bool, string, array); a bare word stays a string;
+    ``none`` is None (an unset optional key) except for a string key (``wave.kind=none``)."""
+    raw = raw.strip()
+    if raw.lower() in ("none", "null") and hint is not str:
+        return None
+    try:
+        return tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        return raw
+
+
+def _split_top(text: str, sep: str) -> list[str]:
+    """Split ``text`` on ``sep`` outside brackets and quotes (so ``[1, 2],[3, 4]`` is 2 items)."""
+    out, depth, quote, cur = [], 0, None, []
+    for ch in text:
+        if quote:
+            quote = None if ch == quote else quote
+        elif ch in "\"'":
+            quote = ch
+        elif ch == "[":
+            depth += 1
+        elif ch == "]":
+            depth -= 1
+        elif ch == sep and depth == 0:
+            out.append("".join(cur))
+            cur = []
+            continue
+        cur.append(ch)
+    out.append("".join(cur))
+    return out
+
+
+def toml_value(value) -> str:
+    """``value`` written as a TOML value for a ``section.key=value`` override."""
+    if value is None:
+        return "none"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        return repr(float(value))
+    if isinstance(value, str):
+        return json.dumps(value)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(toml_value(v) for v in value) + "]"
+    raise ParameterError("--vary", value, "numbers, strings, booleans or lists of numbers")
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One varied key: ``values`` for a grid; a range also keeps ``start``/``stop`` so a Latin
+    hypercube can sample between them. Values are in the key's own unit."""
+
+    key: str
+    values: tuple
+    start: float | None = None
+    stop: float | None = None
+    integer: bool = False
+
+    @property
+    def is_range(self) -> bool:
+        return self.start is not None
+
+    def to_dict(self) -> dict:
+        out = {"key": self.key, "values": list(self.values)}
+        if self.is_range:
+            out.update(start=self.start, stop=self.stop, count=len(self.values))
+        return out
+
+
+def parse_vary(text: str) -> Axis:
+    """``KEY=START:STOP:COUNT`` (COUNT evenly spaced values, ends included) or
+    ``KEY=V1,V2,...`` (a list; arrays as ``[a, b],[c, d]``)."""
+    if "=" not in text:
+        raise ParameterError("--vary", text, "KEY=START:STOP:COUNT or KEY=V1,V2,... "
+                             "e.g. gyro.mass=10:40:4")
+    key, spec = (s.strip() for s in text.split("=", 1))
+    _known_key(key)
+    hint = _field_hint(key)
+    integer = hint is int
+    items = _split_top(spec, ":") if not spec.startswith("[") else [spec]
+    if len(items) == 3 and all(i.strip() for i in items):
+        return _range_axis(key, spec, items, integer)
+    if len(items) not in (1, 3):
+        raise ParameterError(f"--vary {key}", spec, "START:STOP:COUNT or V1,V2,...")
+    parts = [p.strip() for p in _split_top(spec, ",")]
+    if not spec.strip() or any(not p for p in parts):
+        raise ParameterError(f"--vary {key}", spec, "a non-empty list V1,V2,... "
+                             "or a range START:STOP:COUNT", reason="empty value list")
+    return Axis(key, tuple(_parse_value(p, hint) for p in parts), integer=integer)
+
+
+def _range_axis(key: str, spec: str, items: list[str], integer: bool) -> Axis:
+    try:
+        start, stop = float(items[0]), float(items[1])
+    except ValueError:
+        raise ParameterError(f"--vary {key}", spec, "numbers START:STOP and an integer COUNT "
+                             "(START:STOP:COUNT)") from None
+    if not (math.isfinite(start) and math.isfinite(stop)):
+        raise ParameterError(f"--vary {key}", spec, "finite START and STOP")
+    try:
+        count = int(items[2])
+    except ValueError:
+        count = None
+    if count is None or str(count) != items[2].strip():
+        raise ParameterError(f"--vary {key}", items[2].strip(), "an integer COUNT >= 1 "
+                             "(START:STOP:COUNT)")
+    if count < 1:
+        raise ParameterError(f"--vary {key}", count, "COUNT >= 1 (START:STOP:COUNT)",
+                             reason="empty range")
+    values = np.linspace(start, stop, count)
+    if integer:
+        if not np.allclose(values, np.round(values)):
+            raise ParameterError(f"--vary {key}", spec, "a range of whole numbers "
+                                 f"({key} is an integer)")
+        vals = tuple(int(round(v)) for v in values)
+    else:
+        vals = tuple(float(v) for v in values)
+    return Axis(key, vals, start, stop, integer)
+
+
+# ----------------------------------------------------------------------- points
+def point_id(overrides) -> str:
+    """Identity of a point: a short hash of its overrides (order kept as given)."""
+    return hashlib.sha1("\n".join(overrides).encode()).hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class Point:
+    """One point of a study: its index, the varied values (key -> value) and its overrides."""
+
+    index: int
+    values: dict
+    overrides: tuple
+
+    @property
+    def id(self) -> str:
+        return point_id(self.overrides)
+
+
+def _point(index: int, keys, values) -> Point:
+    vals = dict(zip(keys, values))
+    return Point(index, vals, tuple(f"{k}={toml_value(v)}" for k, v in vals.items()))
+
+
+def grid_points(axes: typing.Sequence[Axis]) -> list[Point]:
+    """The full grid, the last key varying fastest."""
+    keys = [a.key for a in axes]
+    return [_point(i, keys, combo)
+            for i, combo in enumerate(itertools.product(*(a.values for a in axes)))]
+
+
+def lhs_points(axes: typing.Sequence[Axis], n: int, seed: int = 0) -> list[Point]:
+    """``n`` Latin-hypercube points (``scipy.stats.qmc``): a range key is sampled between its
+    START and STOP (whole numbers for an integer key), a list key picks one of its values."""
+    from scipy.stats import qmc
+
+    u = qmc.LatinHypercube(d=len(axes), seed=seed).random(n)
+    keys = [a.key for a in axes]
+    points = []
+    for i, row in enumerate(u):
+        vals = []
+        for a, ui in zip(axes, row):
+            if a.is_range:
+                v = a.start + ui * (a.stop - a.start)
+                vals.append(int(round(v)) if a.integer else float(v))
+            else:
+                vals.append(a.values[min(int(ui * len(a.values)), len(a.values) - 1)])
+        points.append(_point(i, keys, vals))
+    return points
+
+
+# ----------------------------------------------------------------------- definition
+@dataclass(frozen=True)
+class StudyDefinition:
+    """A study: the base scenario (as a dict, ``--set`` already applied), the varied keys, the
+    command each point runs and its options, and ``sample`` (None: full grid; N: Latin
+    hypercube of N points, ``seed``)."""
+
+    base: dict
+    axes: tuple
+    what: str = "simulate"
+    options: dict = field(default_factory=dict)
+    sample: int | None = None
+    seed: int = 0
+    scenario: str = ""
+
+    @property
+    def keys(self) -> list[str]:
+        return [a.key for a in self.axes]
+
+    def points(self) -> list[Point]:
+        if self.sample is not None:
+            return lhs_points(self.axes, self.sample, self.seed)
+        return grid_points(self.axes)
+
+    def to_dict(self) -> dict:
+        return {"scenario": self.scenario, "what": self.what, "options": dict(self.options),
+                "axes": [a.to_dict() for a in self.axes], "sample": self.sample,
+                "seed": self.seed, "base": self.base}
+
+    def fingerprint(self) -> str:
+        """A hash of everything that decides the points and their results."""
+        text = json.dumps(self.to_dict(), sort_keys=True, default=str)
+        return hashlib.sha1(text.encode()).hexdigest()
+
+
+def make_definition(base: dict, vary: typing.Sequence[str], what: str = "simulate",
+                    options: dict | None = None, sample: int | None = None, seed: int = 0,
+                    scenario: str = "") -> StudyDefinition:
+    """Parse and check a study before any point runs (:func:`validate`)."""
+    if what not in WHAT:
+        raise ParameterError("--what", what, "one of " + ", ".join(WHAT))
+    if not vary:
+        raise ParameterError("--vary", None, "at least one KEY=START:STOP:COUNT or KEY=V1,V2,...")
+    axes = tuple(parse_vary(v) for v in vary)
+    keys = [a.key for a in axes]
+    dup = next((k for k in keys if keys.count(k) > 1), None)
+    if dup:
+        raise ParameterError(f"--vary {dup}", dup, "each key varied once", reason="repeated key")
+    if sample is not None and (isinstance(sample, bool) or not isinstance(sample, int)
+                               or sample < 1):
+        raise ParameterError("--sample", sample, "an integer N >= 1")
+    definition = StudyDefinition(dict(base), axes, what, dict(options or {}), sample, seed,
+                                 scenario)
+    validate(definition)
+    return definition
+
+
+def validate(definition: StudyDefinition) -> None:
+    """Every varied key exists and its first and last values give a valid scenario (values in
+    between are not checked here: a bad one becomes a failed row)."""
+    for axis in definition.axes:
+        ends = [axis.values[0], axis.values[-1]] if axis.values else []
+        if axis.is_range and definition.sample is not None:
+            ends = [axis.start, axis.stop] if not axis.integer else \
+                [int(round(axis.start)), int(round(axis.stop))]
+        for value in ends:
+            text = f"{axis.key}={toml_value(value)}"
+            try:
+                scenario_from_dict(apply_overrides(definition.base, [text]), "--vary")
+            except ParameterError as exc:
+                reason = "" if exc.key == axis.key else \
+                    f"it makes {exc.key} = {exc.value!r} invalid"
+                raise ParameterError(f"--vary {axis.key}", value, exc.allowed,
+                                     reason=reason) from None
+
+
+# ----------------------------------------------------------------------- result table
+@dataclass(frozen=True)
+class ResultTable:
+    """The collected study: one row per point (ordered by index), columns
+    ``index, point_id, <varied keys>, status, error, elapsed_s, <metrics>``."""
+
+    keys: tuple
+    metrics: tuple
+    rows: tuple
+
+    @property
+    def columns(self) -> list[str]:
+        return list(ROW_HEAD) + list(self.keys) + list(ROW_TAIL) + list(self.metrics)
+
+    @property
+    def failed(self) -> int:
+        return sum(1 for r in self.rows if r["status"] != "ok")
+
+    def to_dict(self) -> dict:
+        return {"keys": list(self.keys), "metrics": list(self.metrics),
+                "columns": self.columns, "rows": [dict(r) for r in self.rows],
+                "points": len(self.rows), "failed": self.failed}
+
+    def write_csv(self, path) -> None:
+        cols = self.columns
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(cols)
+            for r in self.rows:
+                w.writerow(["" if r.get(c) is None else _csv_cell(r.get(c)) for c in cols])
+
+    def write_json(self, path) -> None:
+        from studies.common import to_json
+
+        Path(path).write_text(to_json(self.to_dict()) + "\n")
+
+
+def _csv_cell(value):
+    if isinstance(value, float):
+        return repr(value) if math.isfinite(value) else ""
+    if isinstance(value, (list, tuple)):
+        return json.dumps(list(value))
+    return value
+
+
+def collect(definition: StudyDefinition, records: typing.Iterable[dict]) -> ResultTable:
+    """The result table from point records (the last record of a point wins), for the points
+    of ``definition`` that have a record."""
+    latest = {}
+    for rec in records:
+        latest[rec["id"]] = rec
+    keys = tuple(definition.keys)
+    metrics: list[str] = []
+    seen = set()
+    rows = []
+    for p in definition.points():
+        rec = latest.get(p.id)
+        if rec is None:
+            continue
+        m = {_column(definition, k): v for k, v in (rec.get("metrics") or {}).items()}
+        for name in m:
+            if name not in seen:
+                seen.add(name)
+                metrics.append(name)
+        row = {"index": p.index, "point_id": p.id, **p.values,
+               "status": rec.get("status"), "error": rec.get("error"),
+               "elapsed_s": rec.get("elapsed_s")}
+        row.update(m)
+        rows.append(row)
+    return ResultTable(keys, tuple(metrics), tuple(rows))
+
+
+def _column(definition: StudyDefinition, metric: str) -> str:
+    """A metric's column; one named like a table column (e.g. the sizing ``status``) is
+    prefixed with the command (``size.status``)."""
+    if metric in ROW_HEAD or metric in ROW_TAIL or metric in definition.keys:
+        return f"{definition.what}.{metric}"
+    return metric

@@ -1,0 +1,242 @@
+"""Study execution: local pool and Dask give the serial table; interrupt + resume gives it too;
+failed points are rows; a lost worker loses no points; bad scheduler input fails up front."""
+from __future__ import annotations
+
+import io
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from models.errors import ParameterError
+from models.scenario import load_scenario
+from studies import executors as ex
+from studies.cli import main
+from studies.executors import (DaskExecutor, LocalExecutor, PointStore, SerialExecutor,
+                               open_study_dir, run_study)
+from studies.points import run_point
+from studies.progress import Progress
+from studies.sweep import make_definition
+
+ROOT = Path(__file__).resolve().parents[2]
+SHORT = ["simulation.duration=0.5", "controller.gains=none"]
+# 12 points; gyro.radius = 0.6 m does not fit the 1 m beam: 4 failed rows.
+VARY = ["gyro.radius=0.1,0.6,0.2", "initial.roll_deg=5:20:4"]
+
+
+@pytest.fixture(scope="module")
+def base():
+    return load_scenario("thesis-water-a", SHORT).to_dict()
+
+
+@pytest.fixture(scope="module")
+def definition(base):
+    return make_definition(base, VARY)
+
+
+@pytest.fixture(scope="module")
+def reference(definition):
+    return strip(run_study(definition, SerialExecutor(), quiet=True))
+
+
+def strip(table) -> list[dict]:
+    """Rows without the wall-clock column (the only one that differs between runs)."""
+    return [{k: v for k, v in r.items() if k != "elapsed_s"} for r in table.rows]
+
+
+def with_options(definition, **options):
+    return make_definition(definition.base, VARY, options={**definition.options, **options})
+
+
+def test_reference_has_failed_rows(reference):
+    assert len(reference) == 12
+    failed = [r for r in reference if r["status"] == "failed"]
+    assert [r["gyro.radius"] for r in failed] == [0.6] * 4
+    assert all("gyro.radius" in r["error"] for r in failed)
+
+
+def test_local_pool_matches_serial(definition, reference):
+    with LocalExecutor(2) as pool:
+        assert strip(run_study(definition, pool, quiet=True)) == reference
+        assert pool.restarts == 0
+
+
+def test_interrupt_then_resume_gives_the_same_table(definition, reference, tmp_path):
+    class Interrupt(Progress):
+        def update(self, ok=True, n=1):
+            super().update(ok, n)
+            if self.done == 5:
+                raise KeyboardInterrupt
+
+    store = open_study_dir(tmp_path, definition)
+    with LocalExecutor(2) as pool, pytest.raises(KeyboardInterrupt):
+        run_study(definition, pool, store, quiet=True, progress_cls=Interrupt)
+    store.close()
+    lines = (tmp_path / ex.POINTS_FILE).read_text().splitlines()
+    assert len(lines) == 5
+    with open(tmp_path / ex.POINTS_FILE, "a") as fh:  # killed while writing a line
+        fh.write('{"index": 7, "id": "torn')
+    store = open_study_dir(tmp_path, definition)
+    assert len(store.records()) == 5
+    seen = []
+
+    class Count(Progress):
+        def __init__(self, total, skipped=0, **kw):
+            seen.append((total, skipped))
+            super().__init__(total, skipped, **kw)
+
+    with LocalExecutor(2) as pool:
+        table = run_study(definition, pool, store, quiet=True, progress_cls=Count)
+    store.close()
+    assert strip(table) == reference
+    assert seen == [(12, 5)]
+    records = [json.loads(x) for x in (tmp_path / ex.POINTS_FILE).read_text().splitlines()]
+    assert len(records) == 12 and len({r["id"] for r in records}) == 12
+
+
+def test_resume_refuses_another_definition(definition, tmp_path):
+    open_study_dir(tmp_path, definition).close()
+    other = make_definition(definition.base, ["gyro.radius=0.1,0.2", "initial.roll_deg=5:20:4"])
+    with pytest.raises(ParameterError, match="different study.*axes"):
+        open_study_dir(tmp_path, other)
+    store = open_study_dir(tmp_path, definition)
+    with pytest.raises(ParameterError, match="lock"):  # a second run on the same directory
+        open_study_dir(tmp_path, definition)
+    store.close()
+
+
+def test_failed_points_rerun_only_with_retry_failed(definition, tmp_path):
+    store = open_study_dir(tmp_path, definition)
+    run_study(definition, SerialExecutor(), store, quiet=True)
+    n = len(store.records())
+    assert len(run_study(definition, SerialExecutor(), store, quiet=True).rows) == 12
+    assert len(store.records()) == n
+    table = run_study(definition, SerialExecutor(), store, retry_failed=True, quiet=True)
+    assert len(store.records()) == n + 4 and table.failed == 4
+    store.close()
+
+
+def test_lost_worker_loses_no_points(definition, reference, tmp_path):
+    crashing = with_options(definition, crash_marker=str(tmp_path / "crashed"))
+    with LocalExecutor(2) as pool:
+        table = run_study(crashing, pool, quiet=True)
+        assert pool.restarts == 1
+    assert (tmp_path / "crashed").exists()
+    assert strip(table) == reference
+
+
+def test_point_that_always_kills_its_worker_is_a_failed_row(definition, reference):
+    killer = with_options(definition, crash_on="initial.roll_deg=10.0")
+    with LocalExecutor(2, max_attempts=2) as pool:
+        table = run_study(killer, pool, quiet=True)
+    rows = strip(table)
+    lost = [r for r in rows if r.get("initial.roll_deg") == 10.0]
+    assert [r["status"] for r in lost] == ["failed"] * 3
+    assert all("worker process lost" in r["error"] for r in lost)
+    assert [r for r in rows if r["initial.roll_deg"] != 10.0] == \
+        [r for r in reference if r["initial.roll_deg"] != 10.0]
+
+
+def test_progress_bar_and_summary():
+    class TTY(io.StringIO):
+        def isatty(self):
+            return True
+
+    s = io.StringIO()
+    p = Progress(10, skipped=2, stream=s)
+    for ok in (True, False, True):
+        p.update(ok)
+    p.close()
+    text = s.getvalue()
+    assert text.count("\n") == 1 and "3 points run (1 failed, 2 already done)" in text
+    t = TTY()
+    p = Progress(4, stream=t)
+    p.INTERVAL = 0.0
+    p.update(True)
+    assert "\r" in t.getvalue() and "1/4 points" in t.getvalue() and "ETA" in t.getvalue()
+    q = io.StringIO()
+    p = Progress(4, stream=q, enabled=False)
+    p.update()
+    p.close()
+    assert q.getvalue() == ""
+
+
+def test_store_reads_back_what_it_wrote(tmp_path):
+    s = PointStore(tmp_path / "p.jsonl")
+    s.append({"id": "a", "status": "ok", "metrics": {"x": float("nan")}})
+    s.close()
+    assert PointStore(tmp_path / "p.jsonl").records() == [
+        {"id": "a", "status": "ok", "metrics": {"x": None}}]
+
+
+# ----------------------------------------------------------------------- Dask
+def test_missing_distributed_is_a_clear_error(monkeypatch):
+    monkeypatch.setitem(sys.modules, "distributed", None)
+    with pytest.raises(ParameterError, match="not installed.*cluster"):
+        DaskExecutor("local")
+
+
+def test_unreachable_scheduler_fails_before_any_point(monkeypatch, tmp_path, capsys):
+    pytest.importorskip("distributed", reason="the optional 'cluster' extra (distributed) "
+                                              "is not installed")
+    monkeypatch.setattr(ex, "CONNECT_TIMEOUT_S", 1.0)
+    rc = main(["sweep", "--set", "simulation.duration=0.5", "--vary", "gyro.mass=10,20",
+               "--scheduler", "tcp://127.0.0.1:9", "--out", str(tmp_path / "s"), "--quiet"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "tcp://127.0.0.1:9" in err and "no Dask scheduler answered" in err
+    assert not (tmp_path / "s").exists()
+
+
+@pytest.mark.slow
+def test_dask_local_cluster_matches_serial_and_survives_a_lost_worker(definition, reference,
+                                                                      tmp_path):
+    pytest.importorskip("distributed", reason="the optional 'cluster' extra (distributed) "
+                                              "is not installed")
+    with DaskExecutor("local", workers=2) as dask:
+        assert strip(run_study(definition, dask, quiet=True)) == reference
+        crashing = with_options(definition, crash_marker=str(tmp_path / "crashed"))
+        table = run_study(crashing, dask, quiet=True)
+    assert (tmp_path / "crashed").exists()
+    assert strip(table) == reference
+
+
+# ----------------------------------------------------------------------- Ctrl-C, end to end
+def test_cli_ctrl_c_then_resume(tmp_path):
+    out = tmp_path / "study"
+    args = ["sweep", "--set", "simulation.duration=20", "--set", "controller.gains=none",
+            "--vary", "gyro.mass=10:40:20", "--vary", "initial.roll_deg=2:20:10",
+            "--workers", "2", "--out", str(out), "--quiet", "--no-plots", "--json"]
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.Popen([sys.executable, "-m", "studies", *args], cwd=tmp_path, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            start_new_session=True)
+    points = out / ex.POINTS_FILE
+    deadline = time.time() + 60
+    while time.time() < deadline and proc.poll() is None:
+        if points.exists() and len(points.read_text().splitlines()) >= 20:
+            break
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130, err.decode()
+    before = points.read_text()
+    n = len(before.splitlines())
+    assert 20 <= n < 200, "the study finished before it could be interrupted"
+    assert json.loads((out / "results.json").read_text())["points"] == n
+    assert main(args) == 0
+    after = points.read_text()
+    assert after.startswith(before)  # append-only: nothing recorded is rewritten
+    records = [json.loads(x) for x in after.splitlines()]
+    assert len(records) == 200 and len({r["id"] for r in records}) == 200
+    table = json.loads((out / "results.json").read_text())
+    assert table["points"] == 200 and table["failed"] == 0
+    base = json.loads((out / "study.json").read_text())["base"]
+    for row in table["rows"][::67]:  # spot checks against in-process runs
+        m = run_point("simulate", base, [f"gyro.mass={row['gyro.mass']!r}",
+                                         f"initial.roll_deg={row['initial.roll_deg']!r}"])
+        assert {k: row[k] for k in m} == m
