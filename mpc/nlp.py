@@ -25,7 +25,8 @@ class IpoptSolver:
     engine = "ipopt"
     hessian = "exact"
 
-    def __init__(self, N: int, step: ca.Function, cost: CostData, tol: float = 1e-8):
+    def __init__(self, N: int, step: ca.Function, cost: CostData, tol: float = 1e-8,
+                 inner: ca.Function | None = None):
         self.N, self.cost = N, cost
         L = self.L = Layout(N)
         self.it = Iterate(L, cost.hk)
@@ -56,7 +57,13 @@ class IpoptSolver:
                 up.append(Zs[k][i] - Ss[k - 1][i])
                 lo.append(Zs[k][i] + Ss[k - 1][i])
         g_torque = ca.vertcat(*[Vs[k] - c.g * Zs[k][1] for k in range(N)])
-        g = ca.vertcat(g_dyn, g_init, *[ca.vertcat(a, b) for a, b in zip(up, lo)], g_torque)
+        g_inner = []
+        if inner is not None:   # first stage's inner precession rates (mpc.ocp.scaled_inner_rates)
+            r_in = inner(Zs[0], Vs[0], D[:, :3], p)
+            ni = r_in.shape[0]
+            g_inner = [ca.vertcat(r_in - Ss[0][1], r_in + Ss[0][1])]
+        g = ca.vertcat(g_dyn, g_init, *[ca.vertcat(a, b) for a, b in zip(up, lo)], g_torque,
+                       *g_inner)
         self.ng = g.shape[0]
         inf = np.inf
         bnd = np.asarray(c.bound, float)
@@ -68,6 +75,9 @@ class IpoptSolver:
                 ubg.append([bnd[i], inf])
         lbg.append(-c.umax * np.ones(N))
         ubg.append(c.umax * np.ones(N))
+        if inner is not None:
+            lbg += [np.full(ni, -inf), np.full(ni, -bnd[1])]
+            ubg += [np.full(ni, bnd[1]), np.full(ni, inf)]
         self._lbg = np.concatenate([np.ravel(a) for a in lbg])
         self._ubg = np.concatenate([np.ravel(a) for a in ubg])
         self._lbx = np.full(L.nw, -inf)
@@ -96,7 +106,7 @@ class IpoptSolver:
         lg[self._dyn] = stages(lg[self._dyn].reshape(N, NX)).ravel()
         soft = slice(NX * N + NX, NX * N + NX + 2 * NS * N)
         lg[soft] = slacks(lg[soft].reshape(N, 2 * NS)).ravel()
-        torque = slice(NX * N + NX + 2 * NS * N, None)
+        torque = slice(NX * N + NX + 2 * NS * N, NX * N + NX + 2 * NS * N + N)
         lg[torque] = stages(lg[torque])
 
     @property

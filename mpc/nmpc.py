@@ -19,7 +19,7 @@ import time
 
 import numpy as np
 
-from models.dynamics import GyroRollModel, model_for, parameter_vector
+from models.dynamics import GyroRollModel, jit_enabled, model_for, parameter_vector
 from models.disturbances import Disturbance, disturbance_for
 from models.params import Scenario
 from mpc.base import Controller
@@ -41,8 +41,20 @@ def _prediction(model: GyroRollModel, integrator: str, dt: float, intervals: int
 
 
 @functools.lru_cache(maxsize=64)
+def _inner_rates(*key):
+    return ocp.scaled_inner_rates(*key)
+
+
+@functools.lru_cache(maxsize=64)
+def _qp_data_cached(key: tuple, N: int, jit: bool):
+    return ocp.qp_data_function(_prediction(*key), N, _inner_rates(*key))
+
+
 def _qp_data(key: tuple, N: int):
-    return ocp.qp_data_function(_prediction(*key), N)
+    """The QP data function, cached per prediction, horizon and JIT setting (a function
+    built with ``GYROSTAB_JIT=0`` is CasADi's virtual machine, about 3x slower: it must not
+    be reused once compilation is back on)."""
+    return _qp_data_cached(key, N, jit_enabled())
 
 
 def stage_offsets(hk: np.ndarray) -> np.ndarray:
@@ -123,11 +135,12 @@ class NMPC(Controller):
         kind, engine = SOLVER_KINDS[o.solver]
         if kind == "rti":
             qp = _qp_data(key, N)
-            self.solver = RTISolver(N, qp, self.cost, engine=engine, hessian=o.hessian)
+            self.solver = RTISolver(N, qp, self.cost, engine=engine, hessian=o.hessian,
+                                    inner_rates=self.intervals - 1)
         else:
             from mpc.nlp import IpoptSolver
 
-            self.solver = IpoptSolver(N, step, self.cost)
+            self.solver = IpoptSolver(N, step, self.cost, inner=_inner_rates(*key))
         self._offsets = stage_offsets(hk)
         self._plan_length = float(np.sum(hk[1:]))
         self._g = g
@@ -193,7 +206,10 @@ class NMPC(Controller):
         D = self.predicted_disturbance(t)
         zref = np.zeros(4)
         zref[2] = self.rho_ref() / self.xs[2]
-        iterations = FIRST_SAMPLE_ITERATIONS if (self._first and solver.engine != "ipopt") else 1
+        # the cold start, and (estimated) the sample where the observer's first measurement
+        # moves the predicted moment from nothing to the whole moment: converge the plan
+        start = self._first or (self.observer is not None and self.observer.updates == 1)
+        iterations = FIRST_SAMPLE_ITERATIONS if (start and solver.engine != "ipopt") else 1
         for _ in range(iterations):
             out = solver.solve(z, D, self.p, zref)
             self._record(t, out)

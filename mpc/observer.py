@@ -28,6 +28,12 @@ from models.dynamics import ND, NP, NX, GyroRollModel, compiled
 #: Default noise levels: moment random walks in N m / sqrt(s), measurement noise in N m.
 BIAS_WALK, HARMONIC_WALK, MOMENT_NOISE = 50.0, 150.0, 5.0
 FREQUENCY_GAIN = 0.01     # per sample, of the phase-drift correction
+#: Initial standard deviation of ``b, c_i, s_i``, N m. Larger than any moment the gimbal can
+#: hold (2 H sin(70 deg) / 1 s is about 790 N m), so the first residuals set the estimate
+#: instead of a prior of zero: measured on thesis-disturbed-periodic-wave, the estimated
+#: NMPC's closed-loop cost over 2-20 s was 0.41 with 300 N m and is 0.35 with 1000 N m
+#: (preview: 0.335); 100 N m gave 0.60 (tests/mpc/test_observer.py).
+INITIAL_STD = 1000.0
 OBSERVER_SUBSTEPS = 2
 
 
@@ -64,7 +70,7 @@ class DisturbanceObserver:
     def reset(self):
         n = 1 + 2 * self.nh
         self.theta = np.zeros(n)
-        self.P = np.diag(np.full(n, 300.0 ** 2))
+        self.P = np.diag(np.full(n, INITIAL_STD ** 2))
         self.omega = self.omega0.copy()
         self.phase = np.zeros(self.nh)
         self._prev = None

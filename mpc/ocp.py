@@ -100,6 +100,33 @@ def scaled_step(model: GyroRollModel, integrator: str, dt: float, intervals: int
     Norsett & Wanner, "Solving ODEs I", sec. II.1), and 2-stage Gauss-Legendre collocation
     (order 4, Hairer & Wanner II sec. IV.5) solved by three unrolled Newton iterations.
     """
+    z, v, D, p, zk, _ = _stage_expressions(model, integrator, dt, intervals, substeps,
+                                           x_scale, u_scale, damping)
+    return ca.Function("pred_step", [z, v, D, p], [zk], ["z", "v", "D", "p"], ["z_next"])
+
+
+def scaled_inner_rates(model: GyroRollModel, integrator: str, dt: float, intervals: int,
+                       substeps: int, x_scale, u_scale: float, damping: float):
+    """The scaled precession rates at the ends of control periods ``1 .. intervals - 1``
+    inside one prediction stage: ``(z, v, D, p) -> r`` (``intervals - 1`` values), or None
+    when a stage is one control period.
+
+    The soft rate bound of the stage nodes says nothing about these samples; after a large
+    initial roll (or a jump of the estimated disturbance) the first plan's rate overshot the
+    limit there by up to 15 rad/s (thesis-disturbed-constant, measured), and it is the plant's
+    very next sample. The NMPC bounds them for the first stage (:class:`QPStructure`
+    ``inner_rates``), sharing stage 1's rate slack."""
+    if intervals < 2:
+        return None
+    z, v, D, p, _, rates = _stage_expressions(model, integrator, dt, intervals, substeps,
+                                              x_scale, u_scale, damping)
+    return ca.Function("pred_inner_rates", [z, v, D, p], [ca.vertcat(*rates[:-1])],
+                       ["z", "v", "D", "p"], ["rates"])
+
+
+def _stage_expressions(model, integrator, dt, intervals, substeps, x_scale, u_scale, damping):
+    """Symbols ``(z, v, D, p)``, the stage's end state and the scaled precession rate at the
+    end of every control period of the stage (see :func:`scaled_step`)."""
     if integrator not in INTEGRATORS:
         raise ValueError(f"integrator must be one of {INTEGRATORS}, not {integrator!r}")
     xs = ca.DM(np.asarray(x_scale, float))
@@ -115,13 +142,15 @@ def scaled_step(model: GyroRollModel, integrator: str, dt: float, intervals: int
         return model.f(xs * zz, u_scale * vv, _interp3(D, tau), p) / xs
 
     zk = z
+    rates = []
     for i in range(intervals):
         vi = v - g * zk[1]
         for j in range(substeps):
             t0 = (i * substeps + j) / n_all
             dtau = 1.0 / n_all
             zk = _integrate(integrator, fz, zk, vi, t0, dtau, hs)
-    return ca.Function("pred_step", [z, v, D, p], [zk], ["z", "v", "D", "p"], ["z_next"])
+        rates.append(zk[1])
+    return z, v, D, p, zk, rates
 
 
 def _integrate(integrator, fz, zk, v, t0, dtau, hs):
@@ -199,7 +228,7 @@ def stage_derivatives(step: ca.Function) -> ca.Function:
     return ca.Function("stage", [w, zn, lam, D, p], [J, F - zn, ca.densify(H)])
 
 
-def qp_data_function(step: ca.Function, N: int) -> ca.Function:
+def qp_data_function(step: ca.Function, N: int, inner: ca.Function | None = None) -> ca.Function:
     """All stages in one call: ``(W, Zn, Lam, D, p) -> (J, defect, H)`` with ``W`` (5 x N),
     ``Zn`` and ``Lam`` (4 x N), ``D`` (2 x 3N), ``p`` (NP x 1, repeated); outputs
     horizontally stacked per stage. The stage function is compiled to C where a compiler
@@ -212,7 +241,18 @@ def qp_data_function(step: ca.Function, N: int) -> ca.Function:
     D = ca.MX.sym("D", ND, 3 * N)
     p = ca.MX.sym("p", NP)
     J, dfc, H = st.map(N)(W, Zn, Lam, D, ca.repmat(p, 1, N))
-    return ca.Function("qp_data", [W, Zn, Lam, D, p], [J, dfc, H])
+    outs = [J, dfc, H]
+    if inner is not None:
+        # first stage's inner precession rates and their Jacobian on [z_0, v_0]
+        w = ca.SX.sym("w", NZ)
+        Ds = ca.SX.sym("D", ND, 3)
+        ps = ca.SX.sym("p", NP)
+        r = inner(w[:NX], w[NX], Ds, ps)
+        fr = compiled(ca.Function("inner_rates", [w, Ds, ps],
+                                  [r, ca.densify(ca.jacobian(r, w))]))
+        rv, Jr = fr(W[:, 0], D[:, :3], p)
+        outs += [rv, Jr]
+    return ca.Function("qp_data", [W, Zn, Lam, D, p], outs)
 
 
 # ----------------------------------------------------------------------------------------
@@ -273,6 +313,8 @@ def _csc_with_sources(rows, cols, src, shape):
 class QPStructure:
     """Fixed sparsity of the RTI quadratic program and the maps from per-stage blocks to it.
 
+    With ``inner_rates`` (``intervals - 1``), rows bounding the first stage's precession rate
+    at its inner control periods are appended last (:func:`scaled_inner_rates`).
     Hessian values come as ``flat = [H_0.ravel(), ..., H_{N-1}.ravel(), P.ravel(), slack
     diagonal]``; constraint Jacobian values as the (4 x 5N) stacked ``[J_0 .. J_{N-1}]``
     flattened column-major (CasADi's order of a dense matrix's nonzeros).
@@ -281,8 +323,10 @@ class QPStructure:
     ``bound_rows`` the slack bounds as identity rows (OSQP has no separate variable bounds).
     """
 
-    def __init__(self, N: int, upper_only: bool, bound_rows: bool, damping: float):
+    def __init__(self, N: int, upper_only: bool, bound_rows: bool, damping: float,
+                 inner_rates: int = 0):
         L = Layout(N)
+        self.n_inner = int(inner_rates)
         self.layout, self.N, self.nw = L, N, L.nw
         # -- Hessian pattern ---------------------------------------------------------------
         rows, cols, src = [], [], []
@@ -309,7 +353,7 @@ class QPStructure:
         # -- constraint pattern ------------------------------------------------------------
         rows, cols, src = [], [], []
         const = []           # (csc position later) constant coefficient values
-        nJ = 20 * N
+        nJ = 20 * N + NZ * self.n_inner     # stage Jacobians, then the inner-rate Jacobian
         r = 0
         self.dyn_rows = np.arange(NX * N)
         for k in range(N):
@@ -348,6 +392,18 @@ class QPStructure:
             for idx in L.s_all.ravel():
                 rows.append(r); cols.append(idx); src.append(nJ + len(const)); const.append(1.0)
                 r += 1
+        # inner-rate rows of the first stage (mpc.ocp.scaled_inner_rates), stage 1's rate
+        # slack: r_i - s <= b, r_i + s >= -b; Jacobian values column-major after the stages'
+        inner_up, inner_lo = [], []
+        s_rate = L.s(1, 1)
+        for i in range(self.n_inner):
+            for sign, lst in ((-1.0, inner_up), (1.0, inner_lo)):
+                for j in range(NZ):
+                    rows.append(r); cols.append(blk[0, j]); src.append(20 * N + j * self.n_inner + i)
+                rows.append(r); cols.append(s_rate); src.append(nJ + len(const)); const.append(sign)
+                lst.append(r)
+                r += 1
+        self.inner_up_rows, self.inner_lo_rows = np.array(inner_up, int), np.array(inner_lo, int)
         self.m = r
         self.A_indices, self.A_indptr, A_src = _csc_with_sources(rows, cols, src, (r, self.nw))
         self._A_const = np.array(const)

@@ -146,7 +146,7 @@ class RTISolver:
     """
 
     def __init__(self, N: int, qp_data: ca.Function, cost: CostData, engine: str = "osqp",
-                 hessian: str = "projected"):
+                 hessian: str = "projected", inner_rates: int = 0):
         if engine not in ENGINES:
             raise ValueError(f"engine must be one of {ENGINES}")
         if hessian not in HESSIANS:
@@ -156,7 +156,8 @@ class RTISolver:
         self.L = Layout(N)
         self.it = Iterate(self.L, cost.hk)
         self.qs = QPStructure(N, upper_only=(engine == "osqp"), bound_rows=(engine == "osqp"),
-                              damping=cost.g)
+                              damping=cost.g, inner_rates=inner_rates)
+        self.n_inner = int(inner_rates)
         c = cost
         self._Hc = 2 * np.asarray(c.hk, float)[:, None, None] * c.M[None]
         self._term = (2 * c.P).ravel()
@@ -199,8 +200,12 @@ class RTISolver:
         W = w[:NZ * N].reshape(N, NZ).T
         Z = it.Z
         lam = self._lam_zero if self.hessian == "gauss-newton" else it.lam.T
-        J, dfc, H = self.qp_data(W, Z[1:].T, lam, D, p)
+        out = self.qp_data(W, Z[1:].T, lam, D, p)
+        J, dfc, H = out[:3]
         Jflat = J.full().ravel(order="F")
+        if self.n_inner:
+            r_in = out[3].full().ravel()
+            Jflat = np.concatenate([Jflat, out[4].full().ravel(order="F")])
         if self.hessian == "gauss-newton":
             blocks = self._Hc_gn
         else:
@@ -235,6 +240,12 @@ class RTISolver:
         lbx[L.s_all.ravel()] = -S.ravel()
         if qs.bound_rows:
             lo[qs.s_rows], up[qs.s_rows] = lbx[L.s_all.ravel()], np.inf
+        if self.n_inner:
+            s1 = S[0, 1]
+            up[qs.inner_up_rows] = c.bound[1] - r_in + s1
+            lo[qs.inner_up_rows] = -np.inf
+            lo[qs.inner_lo_rows] = -c.bound[1] - r_in - s1
+            up[qs.inner_lo_rows] = np.inf
         return Pflat, Jflat, q, lo, up, lbx, ubx
 
     def solve(self, z0, D, p, zref) -> SolveOutcome:

@@ -127,26 +127,33 @@ def test_constant_wind_is_left_to_the_hull_as_a_steady_heel():
     assert abs(math.degrees(r.x[-1, 0])) < 3.0
 
 
+#: Shared runs (tests/mpc/conftest.py): the 60 s holds and the 15 s recoveries also serve
+#: tests/mpc/test_nmpc_stability.py.
+HOLD_S, RECOVER_S = 60.0, 15.0
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["thesis-disturbed-periodic-wave", "thesis-disturbed-periodic"])
-def test_holds_the_thesis_disturbed_cases_for_60_s(name):
-    sc = load_scenario(name)
-    r = Simulator(sc).run(make_controller(sc, "nmpc"), 60.0)
-    assert r.stop_reason == "duration"
+def test_holds_the_thesis_disturbed_cases_for_60_s(nmpc_runs, name):
+    sc, r, c = nmpc_runs.get(name, HOLD_S)
+    assert r.stop_reason == "duration" and r.duration == HOLD_S
     assert r.metrics["max_abs_precession_deg"] <= 70.0 + 1.0
     if name == "thesis-disturbed-periodic-wave":   # the thesis's gains lose it (~8.7 s)
-        pole = Simulator(sc).run(make_controller(sc, "pole"), 60.0)
+        pole = Simulator(sc).run(make_controller(sc, "pole"), HOLD_S)
         assert pole.stop_reason == "precession_limit" and pole.endurance_s < 10.0
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["thesis-water-a", "thesis-water-b"])
-def test_recovers_from_the_initial_roll(name):
-    sc = load_scenario(name)
-    r = Simulator(sc).run(make_controller(sc, "nmpc"), 10.0)
+def test_recovers_from_the_initial_roll(nmpc_runs, name):
+    sc, r, c = nmpc_runs.get(name, RECOVER_S)
     assert r.stop_reason == "duration"
     assert abs(math.degrees(r.x[-1, 2])) < 1.0
     assert r.metrics["max_abs_precession_deg"] <= 71.0
+    # first step after the large initial roll: the precession rate stays at its limit
+    # (the first stage's inner control periods are bounded, mpc.ocp.scaled_inner_rates;
+    # without them 17.3 rad/s on thesis-water-a, measured)
+    assert np.max(np.abs(r.x[:, 1])) <= sc.controller.precession_rate_limit + 0.25
 
 
 @pytest.mark.slow
@@ -171,3 +178,69 @@ def test_wave_too_large_is_a_reported_soft_violation_not_an_exception():
     assert r.stop_reason == "duration" and np.isfinite(r.x).all()
     assert st["max_precession_violation_deg"] > 0.0
     assert st["solver_failures"] == 0
+
+
+#: The thesis's Stockholm sites (physics.md section 4): Lidingobron, Nacka Strand, Slussen.
+STOCKHOLM_TZ = (1.6, 1.9, 2.0)
+IRREGULAR_S = 10.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("tz", STOCKHOLM_TZ)
+@pytest.mark.parametrize("mode", ["preview", "estimated"])
+def test_irregular_seas_reduce_roll_against_the_locked_gyro(nmpc_runs, mode, tz):
+    # Hs 0.2 m ITTC sea (200 components, seed 1) with the thesis's 5 m/s wind; measured roll
+    # RMS 5.0-5.2 deg (mostly the wind's 5.1 deg steady heel) against 25-28 deg for the
+    # locked gyro, which loses the vehicle (roll limit) in all three seas.
+    over = ("wave.kind=irregular", f"wave.period={tz}", "wave.height=0.2")
+    sc, r, c = nmpc_runs.get("thesis-disturbed-periodic-wave", IRREGULAR_S, over,
+                             disturbance=mode)
+    locked = Simulator(sc).run(make_controller(sc, "locked"), IRREGULAR_S)
+    st = c.stats()
+    assert r.stop_reason == "duration" and st["solver_failures"] == 0
+    assert r.metrics["rms_roll_deg"] < 0.5 * locked.metrics["rms_roll_deg"]
+    assert r.metrics["max_abs_precession_deg"] <= sc.controller.precession_limit_deg + 1.0
+
+
+@pytest.mark.slow
+def test_holds_with_the_gz_restoring_moment(nmpc_runs):
+    # the hydrostatics issue's restoring law: the NEWT round-bilge hull's GZ curve
+    over = ("vessel.restoring=gz", "vessel.hull=newt-round-bilge")
+    sc, r, c = nmpc_runs.get("thesis-disturbed-periodic-wave", 30.0, over)
+    st = c.stats()
+    assert r.stop_reason == "duration"
+    assert st["solver_failures"] == 0 and st["fallback_plan_steps"] + st["fallback_lqr_steps"] == 0
+    assert r.metrics["max_abs_precession_deg"] <= 70.0 + 1.0
+    assert 0.0 < st["rho_ref_deg"] < 10.0     # the wind's steady heel on the GZ curve (4.4 deg)
+    pole = Simulator(sc).run(make_controller(sc, "pole"), 30.0)
+    assert pole.stop_reason == "precession_limit"
+
+
+SETTLE_S = 2.0
+
+
+@pytest.mark.slow
+def test_estimated_disturbance_settles_to_the_preview_cost(nmpc_runs):
+    # The observer's start (mpc.observer.INITIAL_STD, the first stage's inner rate bound):
+    # closed-loop cost over 20 s was 84 (estimated) against 0.33 (preview); measured now
+    # 4.5 against 0.45 over 0-20 s, the excess all in the first 2 s (the first sample acts
+    # with no measurement of the moment), and 0.346 against 0.335 over 2-20 s.
+    sc, rp, _ = nmpc_runs.get("thesis-disturbed-periodic-wave", HOLD_S)
+    _, re, c = nmpc_runs.get("thesis-disturbed-periodic-wave", 20.0, disturbance="estimated")
+    n, k = int(round(20.0 / sc.simulation.dt)), int(round(SETTLE_S / sc.simulation.dt))
+
+    def cost(r, a, b):
+        return closed_loop_cost(sc, r.t[a:b + 1], r.x[a:b + 1], r.u[a:b])
+
+    assert cost(re, k, n) <= 1.15 * cost(rp, k, n)
+    assert cost(re, 0, n) <= 20.0 * cost(rp, 0, n)
+    assert c.stats()["solver_failures"] == 0
+
+
+def test_first_stage_inner_rates_are_bounded(no_jit):
+    # thesis-disturbed-constant: the first plan's rate at the end of the first control
+    # period overshot to 24.6 rad/s against the 10 rad/s limit before the inner rows
+    sc = load_scenario("thesis-disturbed-constant")
+    sim = Simulator(sc)
+    r = sim.run(NMPC.from_scenario(sc), 0.3)
+    assert np.max(np.abs(r.x[:, 1])) <= sc.controller.precession_rate_limit + 0.25

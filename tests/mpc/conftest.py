@@ -1,0 +1,33 @@
+"""Shared closed-loop NMPC runs for the slow tests: one run per (preset, options), reused by
+every assertion that needs it (a longer run serves a shorter request: its statistics cover
+the shorter one's, and its series are cut to length where a test compares over time)."""
+from __future__ import annotations
+
+import pytest
+
+from models.scenario import load_scenario
+from models.simulator import Simulator
+
+
+class RunCache:
+    def __init__(self):
+        self._runs: dict = {}
+
+    def get(self, preset: str, duration: float, overrides=(), **opts):
+        """``(scenario, result, controller)`` of the NMPC with ``opts`` on ``preset``."""
+        from mpc.nmpc import NMPC
+
+        key = (preset, tuple(overrides), tuple(sorted(opts.items())))
+        have = self._runs.get(key)
+        if have is not None and have[1].duration >= duration - 1e-9:
+            return have
+        sc = load_scenario(preset, list(overrides))
+        c = NMPC.from_scenario(sc, **opts)
+        r = Simulator(sc).run(c, duration)
+        self._runs[key] = (sc, r, c)
+        return self._runs[key]
+
+
+@pytest.fixture(scope="session")
+def nmpc_runs():
+    return RunCache()
