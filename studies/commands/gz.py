@@ -152,7 +152,7 @@ def _print_single(res: dict) -> None:
               f"{'yes' if res['passes_with_added'] else 'no'}")
 
 
-def _plot_single(res: dict, path: str) -> None:
+def plot_single(res: dict, path: str) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -263,5 +263,5 @@ def run(args: argparse.Namespace) -> int:
     else:
         _print_single(res)
     if args.plot:
-        _plot_single(res, args.plot)
+        plot_single(res, args.plot)
     return 0

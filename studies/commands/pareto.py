@@ -1,0 +1,70 @@
+"""`gyrostab pareto`: flywheel mass against endurance, per controller, with the fronts."""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from models.errors import ParameterError
+from models.params import CONTROLLER_KINDS
+from studies.common import add_scenario_args, print_json, print_table, scenario_from_args
+
+
+def register(sub) -> None:
+    p = sub.add_parser("pareto", help="flywheel mass against endurance, per controller",
+                       description="For each flywheel mass, the flywheel with the most angular "
+                                   "momentum the sizing limits allow, and how long each "
+                                   "controller holds the craft in the design scenario.")
+    add_scenario_args(p, default="design-wave-hold")
+    p.add_argument("--controllers", default="pole,nmpc", metavar="LIST",
+                   help="comma-separated controller kinds (default pole,nmpc)")
+    p.add_argument("--mass-range", default="2:40", metavar="LO:HI", help="kg (default 2:40)")
+    p.add_argument("--points", type=int, default=8, metavar="N", help="masses (default 8)")
+    p.add_argument("--duration", type=float, metavar="S", help="run length, s (endurance cap)")
+    p.add_argument("--workers", type=int, metavar="N", help="local processes (default: cores)")
+    p.add_argument("--out", metavar="DIR", help="keep the points here (resumable)")
+    p.add_argument("--json", action="store_true", help="print the front as JSON")
+    p.add_argument("--csv", metavar="FILE", help="write the rows as CSV")
+    p.add_argument("--plot", metavar="FILE", help="write the PNG plot")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def parse_controllers(text: str) -> tuple[str, ...]:
+    kinds = tuple(k.strip() for k in text.split(",") if k.strip())
+    for k in kinds:
+        if k not in CONTROLLER_KINDS:
+            raise ParameterError("--controllers", k, "kinds among " + ", ".join(CONTROLLER_KINDS))
+    if not kinds:
+        raise ParameterError("--controllers", text, "at least one controller kind")
+    return kinds
+
+
+def run(args: argparse.Namespace) -> int:
+    from studies.endurance import mass_endurance_front, parse_mass_range
+    from studies.executors import LocalExecutor
+
+    scenario = scenario_from_args(args)
+    kinds = parse_controllers(args.controllers)
+    masses = parse_mass_range(args.mass_range, args.points)
+    if args.workers is not None and args.workers < 1:
+        raise ParameterError("--workers", args.workers, "an integer >= 1")
+    with LocalExecutor(args.workers) as executor:
+        front = mass_endurance_front(scenario, masses, kinds, args.duration, executor,
+                                     out=args.out, quiet=args.quiet or args.json)
+    if args.csv:
+        front.write_csv(args.csv)
+    if args.plot:
+        from studies.plots_pareto import plot_endurance_front
+
+        plot_endurance_front(front, args.plot)
+    if args.json:
+        print_json(front.to_dict())
+        return 0
+    cols = ["mass_kg", "angular_momentum_Nms", "radius_m", "spin_rad_s"]
+    for c in kinds:
+        cols += [f"{c}.endurance_s", f"{c}.on_front"]
+    print(f"scenario {front.scenario}: endurance capped at {front.duration_s:g} s")
+    print_table(front.table_rows(), cols + ["error"])
+    for path in filter(None, (args.csv, args.plot)):
+        print(f"wrote {path}", file=sys.stderr)
+    return 0

@@ -1,0 +1,47 @@
+"""`gyrostab study`: the main job, every analysis on one craft, as a report with figures."""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from studies.common import add_scenario_args, scenario_from_args
+
+
+def register(sub) -> None:
+    from studies.study import DEFAULT_SCENARIO
+
+    p = sub.add_parser("study", help="the main job: GZ, sizing, co-design, controllers, "
+                                     "mass-endurance front and replication, as one report",
+                       description="Run the whole study on one craft (default: NEWT on the "
+                                   "water in the thesis's Stockholm conditions) and write "
+                                   "DIR/report.md, DIR/report.html, DIR/study.json and the "
+                                   "figures.")
+    add_scenario_args(p, default=DEFAULT_SCENARIO)
+    p.add_argument("--out", default="study-report", metavar="DIR",
+                   help="output folder (default study-report)")
+    p.add_argument("--workers", type=int, metavar="N", help="processes (default: all cores)")
+    p.add_argument("--quick", action="store_true", help="a short smoke run (fewer cases, 3 s runs)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--json", action="store_true", help="print study.json on standard output")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from studies.common import print_json
+    from studies.study import QUICK, run_study
+
+    scenario = scenario_from_args(args)
+    report = run_study(scenario, args.out, args.workers, quiet=args.quiet or args.json,
+                       config=QUICK if args.quick else None)
+    failed = [k for k, t in report["tasks"].items() if not t["ok"]]
+    if args.json:
+        print_json(report)
+    else:
+        print(f"wrote {args.out}/report.md, {args.out}/report.html and {args.out}/study.json "
+              f"in {report['elapsed_s']:.0f} s")
+        for s in report["sections"]:
+            state = "FAILED: " + s["error"] if s.get("error") else "ok"
+            print(f"  {s['title']}: {state}")
+    if failed:
+        print(f"{len(failed)} task(s) failed: {', '.join(failed)}", file=sys.stderr)
+    return 1 if failed else 0

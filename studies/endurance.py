@@ -1,0 +1,179 @@
+"""Flywheel mass against endurance: how long each controller holds the craft, per kilogram.
+
+For each flywheel mass the flywheel of that mass with the most angular momentum the sizing
+limits allow (:func:`sizing.static.max_momentum_design`: stress, fit, thickness, spin,
+spin-up, power) is put in the design scenario, and each controller is simulated by the core
+simulator; its ``endurance_s`` (time until the precession or roll limit) is capped at the
+run's duration. The front per controller is the set of masses not dominated by a lighter or
+equal flywheel that holds as long or longer.
+
+The default design scenario (preset ``design-wave-hold``) is a regular beam sea of 0.4 m at
+Tz 1.9 s, twice the Stockholm Hs at Nacka Strand's period, with a 10 degree roll limit: the
+hull alone rolls far past 10 degrees in it, so a light flywheel loses the craft and the time
+held grows with mass until it lasts the whole run.
+"""
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from models.errors import ParameterError
+from models.params import Scenario
+
+DEFAULT_CONTROLLERS = ("pole", "nmpc")
+DESIGN_PRESET = "design-wave-hold"
+
+
+def flywheel_overrides(design: dict) -> dict:
+    """The ``gyro`` section changes that install a sizing result's flywheel."""
+    return {"mass": design["mass_kg"], "radius": design["radius_m"],
+            "thickness": design["thickness_m"], "spin": design["spin_rad_s"]}
+
+
+def endurance_metrics(scenario: Scenario, controllers=DEFAULT_CONTROLLERS,
+                      duration: float | None = None, sizing_options=None) -> dict:
+    """For the scenario's ``gyro.mass``: the max-momentum flywheel and each controller's
+    endurance (s, capped at ``duration``), stop reason, peak precession and roll RMS."""
+    from models.scenario import replace
+    from models.simulator import Simulator
+    from mpc.factory import make_controller
+    from sizing.static import max_momentum_design
+
+    duration = scenario.simulation.duration if duration is None else float(duration)
+    design = max_momentum_design(scenario.gyro.mass, scenario, sizing_options)
+    if design.status != "optimal" or design.flywheel is None:
+        raise ParameterError("gyro.mass", scenario.gyro.mass, "a mass the sizing limits admit",
+                             reason=f"no flywheel: {design.status}, {design.reason}")
+    fw = design.flywheel
+    sized = replace(scenario, gyro=flywheel_overrides(fw),
+                    simulation={"duration": duration})
+    sim = Simulator(sized)
+    out = {"mass_kg": fw["mass_kg"], "radius_m": fw["radius_m"],
+           "thickness_m": fw["thickness_m"], "spin_rad_s": fw["spin_rad_s"],
+           "angular_momentum_Nms": fw["angular_momentum_Nms"]}
+    for kind in controllers:
+        res = sim.run(make_controller(sized, kind), name=kind)
+        m = res.metrics
+        held = m["endurance_s"] is None
+        out[f"{kind}.endurance_s"] = duration if held else min(m["endurance_s"], duration)
+        out[f"{kind}.held"] = held
+        out[f"{kind}.stop_reason"] = m["stop_reason"]
+        out[f"{kind}.max_abs_precession_deg"] = m["max_abs_precession_deg"]
+        out[f"{kind}.rms_roll_deg"] = m["rms_roll_deg"]
+    return out
+
+
+def nondominated(mass, endurance) -> np.ndarray:
+    """Mask of points no other point dominates (lighter or equal mass, longer or equal
+    endurance, one of them strictly); NaN endurance (a failed point) is never on the front."""
+    mass = np.asarray(mass, float)
+    endurance = np.asarray(endurance, float)
+    keep = np.isfinite(endurance)
+    for i in range(mass.size):
+        if not keep[i]:
+            continue
+        better = (mass <= mass[i]) & (endurance >= endurance[i]) \
+            & ((mass < mass[i]) | (endurance > endurance[i])) & np.isfinite(endurance)
+        keep[i] = not better.any()
+    return keep
+
+
+@dataclass
+class EnduranceFront:
+    """Per-mass rows (flywheel and each controller's endurance) and the fronts."""
+
+    scenario: str
+    duration_s: float
+    controllers: tuple
+    rows: list = field(default_factory=list)
+
+    def fronts(self) -> dict:
+        """Controller -> list of booleans (row on that controller's non-dominated front)."""
+        mass = [r.get("mass_kg", math.nan) for r in self.rows]
+        out = {}
+        for c in self.controllers:
+            end = [r.get(f"{c}.endurance_s") for r in self.rows]
+            end = [math.nan if e is None else e for e in end]
+            out[c] = nondominated(mass, end).tolist()
+        return out
+
+    def to_dict(self) -> dict:
+        return {"scenario": self.scenario, "duration_s": self.duration_s,
+                "controllers": list(self.controllers), "rows": self.rows,
+                "front": self.fronts()}
+
+    def table_rows(self) -> list[dict]:
+        """One flat row per mass with a ``CONTROLLER.on_front`` column per controller."""
+        fronts = self.fronts()
+        out = []
+        for i, r in enumerate(self.rows):
+            row = dict(r)
+            for c in self.controllers:
+                row[f"{c}.on_front"] = fronts[c][i]
+            out.append(row)
+        return out
+
+    def write_csv(self, path) -> None:
+        rows = self.table_rows()
+        keys = list(dict.fromkeys(k for r in rows for k in r))
+        with open(path, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=keys)
+            w.writeheader()
+            for r in rows:
+                w.writerow(r)
+
+
+def parse_mass_range(text: str, points: int) -> np.ndarray:
+    """``"2:40"`` and a count -> evenly spaced masses, kg (checked before any run)."""
+    try:
+        lo, hi = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise ParameterError("--mass-range", text, "LO:HI in kg, e.g. 2:40") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo <= hi):
+        raise ParameterError("--mass-range", text, "0 < LO <= HI (kg)")
+    if not isinstance(points, int) or points < 1 or (points > 1 and lo == hi):
+        raise ParameterError("--points", points, "an integer >= 1 (1 when LO == HI)")
+    return np.linspace(lo, hi, points)
+
+
+def mass_endurance_front(scenario: Scenario, masses, controllers=DEFAULT_CONTROLLERS,
+                         duration: float | None = None, executor=None, out=None,
+                         quiet: bool = True) -> EnduranceFront:
+    """The front over ``masses`` (kg), each mass a point of a parameter study (``what =
+    "endurance"``) run by ``executor`` (local processes by default); a mass that fails is a
+    row with its error."""
+    from studies.executors import LocalExecutor, open_study_dir, run_study
+    from studies.sweep import Axis, StudyDefinition
+
+    kinds = tuple(controllers)
+    if not kinds:
+        raise ParameterError("--controllers", "", "at least one controller")
+    duration = scenario.simulation.duration if duration is None else float(duration)
+    if not (math.isfinite(duration) and duration > 0):
+        raise ParameterError("--duration", duration, "a number > 0 (s)")
+    axis = Axis("gyro.mass", tuple(float(m) for m in masses))
+    definition = StudyDefinition(base=scenario.to_dict(), axes=(axis,), what="endurance",
+                                 options={"controllers": list(kinds), "duration": duration},
+                                 scenario=scenario.name)
+    store = open_study_dir(out, definition) if out else None
+    own = executor is None
+    executor = executor or LocalExecutor()
+    try:
+        table = run_study(definition, executor, store, quiet=quiet)
+    finally:
+        if own:
+            executor.close()
+    front = EnduranceFront(scenario.name, duration, kinds)
+    for rec in table.rows:
+        row = {k: v for k, v in rec.items() if k not in ("index", "point_id", "elapsed_s")}
+        row["mass_kg"] = rec.get("mass_kg", rec["gyro.mass"])
+        row.pop("gyro.mass", None)
+        if rec["status"] != "ok":
+            for c in kinds:
+                row[f"{c}.endurance_s"] = None
+        front.rows.append(row)
+    front.rows.sort(key=lambda r: r["mass_kg"])
+    return front

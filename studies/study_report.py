@@ -1,0 +1,227 @@
+"""The sections of the study report, assembled from the study's task results (no physics).
+
+Each builder takes the results dict of :func:`studies.study.run_tasks` and returns a report
+section (see :mod:`studies.report`): text, tables whose rows are the JSON's own values, and
+the figures the tasks wrote.
+"""
+from __future__ import annotations
+
+from studies.common import format_value
+
+
+def _table(title, columns, rows, headers=None) -> dict:
+    return {"title": title, "columns": list(columns), "headers": list(headers or columns),
+            "rows": list(rows)}
+
+
+def _failed(results: dict, key: str) -> str | None:
+    r = results.get(key)
+    if r is None:
+        return f"{key}: not run"
+    return None if r["ok"] else r["error"]
+
+
+def _section(sid, title, text="", tables=(), figures=(), error=None, data=None) -> dict:
+    return {"id": sid, "title": title, "text": text, "tables": list(tables),
+            "figures": list(figures), "error": error, "data": data or {}}
+
+
+# --------------------------------------------------------------------------- stability
+def stability(results: dict, scenario) -> dict:
+    err = _failed(results, "stability")
+    if err:
+        return _section("stability", "Stability of the hull (GZ and criteria)", error=err)
+    v = results["stability"]["value"]
+    s = v["summary"]
+    text = (f"Hull `{s['hull']}` at {format_value(s['displacement_kg'])} kg, KG "
+            f"{format_value(s['kg_m'])} m: draught {format_value(s['draught_m'])} m, GM0 "
+            f"{format_value(s['gm0_m'])} m, maximum GZ {format_value(s['max_gz_m'])} m at "
+            f"{format_value(s['angle_of_max_gz_deg'])} deg, vanishing angle "
+            f"{format_value(s['vanishing_angle_deg'])} deg. The criteria are those of the "
+            "thesis (UK MSA small workboats) and two sets that add a GM0 floor. The least "
+            "constant added lever is the thesis's way of crediting the gyro (section 4.3); "
+            "IS Code A 2.1.3 wants the criteria met with the device failed, so the hull's own "
+            "result stands first.")
+    summary = _table("Upright hydrostatics and curve", ["quantity", "value", "unit"], [
+        {"quantity": "displacement", "value": s["displacement_kg"], "unit": "kg"},
+        {"quantity": "draught", "value": s["draught_m"], "unit": "m"},
+        {"quantity": "trim", "value": s["trim_deg"], "unit": "deg"},
+        {"quantity": "KB", "value": s["kb_m"], "unit": "m"},
+        {"quantity": "BM", "value": s["bm_m"], "unit": "m"},
+        {"quantity": "GM0", "value": s["gm0_m"], "unit": "m"},
+        {"quantity": "max GZ", "value": s["max_gz_m"], "unit": "m"},
+        {"quantity": "angle of max GZ", "value": s["angle_of_max_gz_deg"], "unit": "deg"},
+        {"quantity": "vanishing angle", "value": s["vanishing_angle_deg"], "unit": "deg"}])
+    tables = [summary]
+    for name, c in v["criteria"].items():
+        lever = c["required_gz_added_m"]
+        lever_text = (f"least added lever {format_value(lever)} m"
+                      + (f" (binding {c['binding_criterion']})" if c["binding_criterion"] else "")
+                      if lever is not None else f"no constant lever helps ({c['reason']})")
+        tables.append(_table(f"{name}: passes {format_value(c['passes'])}; {lever_text}",
+                             ["name", "value", "required", "unit", "margin", "pass"],
+                             c["criteria"]))
+    return _section("stability", "Stability of the hull (GZ and criteria)", text, tables,
+                    v.get("figures", []))
+
+
+# --------------------------------------------------------------------------- sizing
+def sizing(results: dict, scenario) -> dict:
+    title = "Static sizing of the flywheel (GZ criteria, weight and power)"
+    err = _failed(results, "sizing")
+    if err:
+        return _section("sizing", title, error=err)
+    v = results["sizing"]["value"]
+    st = v["static"]
+    fw = st["flywheel"] or {}
+    text = (f"Status `{st['status']}`" + (f" ({st['reason']})" if st.get("reason") else "")
+            + f", objective {st['objective']}. Active constraints: "
+            + (", ".join(st["active_constraints"]) or "none") + ".")
+    rows = [{"quantity": k, "value": fw.get(k)} for k in (
+        "mass_kg", "radius_m", "thickness_m", "spin_rad_s", "spin_rpm", "angular_momentum_Nms",
+        "rim_speed_m_s", "rim_stress_MPa")]
+    rows += [{"quantity": "gz_added_m", "value": st["gz_added_m"]},
+             {"quantity": "required_gz_added_m", "value": st["required_gz_added_m"]},
+             {"quantity": "max_gyro_torque_Nm", "value": st["max_gyro_torque_Nm"]},
+             {"quantity": "spin_up_time_s", "value": st["spin_up_time_s"]}]
+    for k, val in (st["power_W"] or {}).items():
+        rows.append({"quantity": f"power_W.{k}", "value": val})
+    tables = [_table("Optimal flywheel", ["quantity", "value"], rows)]
+    tables.append(_table("Criteria with the gyro's lever", ["name", "value", "required", "unit",
+                                                             "margin", "pass"], st["criteria"]))
+    if st.get("criteria_without_gyro"):
+        tables.append(_table("Criteria with the gyro failed (IS Code A 2.1.3)",
+                             ["name", "value", "required", "unit", "margin", "pass"],
+                             st["criteria_without_gyro"]))
+    front_rows = v["front"].get("points") or v["front"].get("rows") or []
+    if front_rows:
+        cols = [c for c in ("mass_kg", "power_W", "radius_m", "spin_rad_s", "status")
+                if c in front_rows[0]]
+        tables.append(_table("Mass-power front (epsilon-constraint)", cols, front_rows))
+    return _section("sizing", title, text, tables, v.get("figures", []))
+
+
+def codesign(results: dict, scenario) -> dict:
+    title = "Dynamic co-design (flywheel and periodic torque in the design wave)"
+    err = _failed(results, "codesign")
+    if err:
+        return _section("codesign", title, error=err)
+    v = results["codesign"]["value"]
+    r = v["result"]
+    fw = r["flywheel"] or {}
+    text = (f"Status `{r['status']}`" + (f" ({r['reason']})" if r.get("reason") else "")
+            + f". One period ({format_value(r['period_s'])} s) of the design regular wave, "
+            "the core model's dynamics as constraints with a periodic boundary condition. "
+            "Active: " + (", ".join(r["active_constraints"]) or "none") + ".")
+    rows = [{"quantity": k, "value": fw.get(k)} for k in ("mass_kg", "radius_m", "spin_rad_s",
+                                                          "angular_momentum_Nms")]
+    rows += [{"quantity": k, "value": r.get(k)} for k in (
+        "roll_amplitude_deg", "roll_centre_deg", "max_abs_precession_deg", "max_motor_torque_Nm",
+        "max_gyro_torque_Nm", "spin_up_time_s")]
+    tables = [_table("Co-designed flywheel and orbit", ["quantity", "value"], rows)]
+    if v.get("verification"):
+        ver = v["verification"]
+        tables.append(_table("Check in the core simulator (closed loop, several periods)",
+                             ["quantity", "value"], [{"quantity": k, "value": val}
+                                                     for k, val in ver.items()]))
+    return _section("codesign", title, text, tables, v.get("figures", []))
+
+
+# --------------------------------------------------------------------------- comparison
+COMPARE_COLUMNS = ("controller", "stop_reason", "endurance_s", "max_abs_precession_deg",
+                   "time_over_precession_limit_s", "rms_roll_deg", "roll_reduction_pct",
+                   "max_abs_motor_torque_Nm", "motor_energy_J", "solve_ms_median",
+                   "solver_failures")
+
+
+def comparison(results: dict, scenario) -> dict:
+    title = "Controllers compared: NMPC against pole placement, LQR and the locked gyro"
+    from studies.study import compare_keys
+
+    config = results["_config"]
+    tables, figures, errors = [], [], []
+    for key in compare_keys(config):
+        if key not in results:
+            errors.append(f"{key}: not run")
+            continue
+        r = results[key]
+        if not r["ok"]:
+            errors.append(f"{key}: {r['error']}")
+            continue
+        v = r["value"]
+        rows = [{"controller": name, **m} for name, m in v["controllers"].items()]
+        tables.append(_table(v["title"], COMPARE_COLUMNS, rows))
+        figures += v.get("figures", [])
+    text = (f"Each controller on the same scenario, {config.compare_duration_s:g} s. The NMPC keeps the precession "
+            "within 70 deg (soft); the thesis's pole placement lets it run to 90 deg under "
+            "sustained disturbance, where the gyro is lost. Roll reduction is against the "
+            "locked gyro (the passive reference); `pole` is the scenario's pole placement "
+            "(published gains on the thesis presets). The model has no hydrodynamic roll "
+            "damping (as the thesis), so the locked hull may resonate in an irregular sea.")
+    return _section("comparison", title, text, tables, figures,
+                    error="; ".join(errors) or None)
+
+
+# --------------------------------------------------------------------------- endurance
+def endurance(results: dict, scenario) -> dict:
+    from models.scenario import load_scenario
+    from studies.endurance import DESIGN_PRESET, EnduranceFront
+
+    title = "Flywheel mass against endurance"
+    config = results["_config"]
+    controllers = config.endurance_controllers
+    design = load_scenario(DESIGN_PRESET)
+    duration = config.endurance_duration_s or design.simulation.duration
+    front = EnduranceFront(DESIGN_PRESET, duration, controllers)
+    errors = []
+    for m in config.endurance_masses_kg:
+        r = results.get(f"endurance:{m:g}")
+        if r is None or not r["ok"]:
+            errors.append(f"{m:g} kg: {r['error'] if r else 'not run'}")
+            front.rows.append({"mass_kg": m, "error": r["error"] if r else "not run",
+                               **{f"{c}.endurance_s": None for c in controllers}})
+        else:
+            front.rows.append(r["value"])
+    front.rows.sort(key=lambda row: row["mass_kg"])
+    figures = []
+    out = results.get("_out")
+    if out:
+        from studies.plots_pareto import plot_endurance_front
+
+        plot_endurance_front(front, f"{out}/endurance_front.png")
+        figures.append({"file": "endurance_front.png", "caption": "Endurance against "
+                        "flywheel mass per controller (filled: non-dominated)"})
+    text = (f"Design scenario `{DESIGN_PRESET}`: {design.description}. For each mass the "
+            "flywheel with the most angular momentum the sizing limits allow (stress, fit, "
+            "thickness, spin); endurance is the time until the precession or roll limit, "
+            f"capped at {duration:g} s. The hull alone rolls far past the "
+            "10 deg limit in this sea, so a light flywheel loses the craft and the time held "
+            "grows with mass; `pole` is pole placement on each flywheel's own linearisation at "
+            f"{list(design.controller.poles)} 1/s.")
+    cols = ["mass_kg", "angular_momentum_Nms", "radius_m", "spin_rad_s"]
+    for c in controllers:
+        cols += [f"{c}.endurance_s", f"{c}.stop_reason", f"{c}.on_front"]
+    table = _table("Mass-endurance rows", cols, front.table_rows())
+    return _section("endurance", title, text, [table], figures,
+                    error="; ".join(errors) or None, data=front.to_dict())
+
+
+# --------------------------------------------------------------------------- replication
+def replication(results: dict, scenario) -> dict:
+    title = "Replication of the thesis (Zhang 2014)"
+    rows, errors = [], []
+    for section in results["_config"].replication_sections:
+        r = results.get(f"replication:{section}")
+        if r is None or not r["ok"]:
+            errors.append(f"{section}: {r['error'] if r else 'not run'}")
+            continue
+        rows += r["value"]["rows"]
+    agree = sum(1 for r in rows if r["agrees"])
+    text = (f"{agree} of {len(rows)} published quantities agree with ours; every "
+            "disagreement has a note from the physics or from the thesis's own code.")
+    table = _table("Thesis beside ours", ["case", "quantity", "unit", "thesis", "ours",
+                                          "agrees", "note"], rows)
+    return _section("replication", title, text, [table], error="; ".join(errors) or None)
+
+
+BUILDERS = (stability, sizing, codesign, comparison, endurance, replication)
