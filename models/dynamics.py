@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import functools
 import os
+import fcntl
 import hashlib
 import subprocess
 import tempfile
@@ -99,8 +100,27 @@ CFLAGS = ("-O2", "-fPIC", "-shared")
 
 
 def _build_library(fn: ca.Function, target: Path) -> None:
-    """C code of ``fn`` (CasADi codegen) compiled to the shared library ``target``."""
+    """C code of ``fn`` (CasADi codegen, common subexpressions eliminated) compiled to the
+    shared library ``target``. A lock file makes a second process wait for the first one's
+    build instead of compiling the same function again."""
     target.parent.mkdir(parents=True, exist_ok=True)
+    with open(str(target) + ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not target.exists():
+            _compile_to(_with_cse(fn), target)
+
+
+def _with_cse(fn: ca.Function) -> ca.Function:
+    """``fn`` rebuilt with CasADi's common-subexpression elimination (where supported)."""
+    try:
+        ins = [fn.sx_in(i) for i in range(fn.n_in())]
+        return ca.Function(fn.name(), ins, fn.call(ins), fn.name_in(), fn.name_out(),
+                           {"cse": True})
+    except Exception:  # an MX function or an older CasADi: generate it as it is
+        return fn
+
+
+def _compile_to(fn: ca.Function, target: Path) -> None:
     with tempfile.TemporaryDirectory(dir=target.parent) as tmp:
         source = os.path.join(tmp, fn.name() + ".c")
         cg = ca.CodeGenerator(fn.name() + ".c")

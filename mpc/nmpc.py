@@ -24,7 +24,7 @@ from models.disturbances import Disturbance, disturbance_for
 from models.params import Scenario
 from mpc.base import Controller
 from mpc.heel import SteadyHeel
-from mpc.nmpc_options import NMPCOptions, with_options
+from mpc.nmpc_options import NOMINAL_RATE, NMPCOptions, with_options
 from mpc import ocp
 from mpc.rti import CostData, RTISolver
 
@@ -118,8 +118,11 @@ class NMPC(Controller):
         self.substeps = ocp.substeps_for(self.model, self.p, o.integrator, self.dt)
         self.intervals = int(round(h / self.dt))
         self.damping = ocp.rate_damping(self.model, self.p, self.dt)
+        # The flywheel-dependent scales go into the prediction model as expressions of p
+        # (None), so flywheels of one study share its compiled functions.
+        symbolic_u = H > 0 and math.isclose(o.u_scale, 2.0 * H * NOMINAL_RATE, rel_tol=1e-12)
         key = (self.model, o.integrator, self.dt, self.intervals, self.substeps, o.x_scale,
-               o.u_scale, self.damping)
+               None if symbolic_u else o.u_scale, None)
         step = _prediction(*key)
         hk = np.full(N, h)
         g = self.damping * self.xs[1] / self.us

@@ -36,7 +36,8 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
 
-from models.dynamics import NX, NP, ND, GyroRollModel, compiled
+from models.dynamics import NX, NP, ND, GyroRollModel, compiled, inertias
+from mpc.nmpc_options import NOMINAL_RATE
 
 NZ = NX + 1          # variables per stage block [z_k, v_k]
 NS = 2               # slacks per stage: theta, theta_dot
@@ -68,9 +69,11 @@ def fastest_mode(model: GyroRollModel, p) -> float:
 
 def substeps_for(model: GyroRollModel, p, integrator: str, dt: float) -> int:
     """Integrator substeps per control period ``dt`` (s) so that
-    ``h_sub |lambda_max| <= MAX_H_LAMBDA``."""
+    ``h_sub |lambda_max| <= MAX_H_LAMBDA``, rounded up to a power of two (a few compiled
+    prediction models serve every flywheel)."""
     lam = fastest_mode(model, p)
-    return max(1, int(math.ceil(dt * lam / MAX_H_LAMBDA[integrator] - 1e-9)))
+    need = max(1, int(math.ceil(dt * lam / MAX_H_LAMBDA[integrator] - 1e-9)))
+    return 1 << (need - 1).bit_length()
 
 
 def rate_damping(model: GyroRollModel, p, dt: float) -> float:
@@ -134,6 +137,13 @@ def _stage_expressions(model, integrator, dt, intervals, substeps, x_scale, u_sc
     v = ca.SX.sym("v")
     D = ca.SX.sym("D", ND, 3)
     p = ca.SX.sym("p", NP)
+    # Scales that depend on the flywheel are written in terms of p (same formulas as
+    # rate_damping and NMPCOptions.resolve), so one compiled stage serves every flywheel.
+    J = inertias(p)
+    if u_scale is None:
+        u_scale = 2.0 * J.H * NOMINAL_RATE
+    if damping is None:
+        damping = J.IG22 / dt
     g = damping * float(x_scale[1]) / u_scale
     n_all = intervals * substeps
     hs = dt / substeps

@@ -24,13 +24,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
     for name in COMMAND_MODULES:
-        try:
-            module = importlib.import_module(f"studies.commands.{name}")
-        except ModuleNotFoundError as exc:  # a command whose module is not installed
-            if exc.name != f"studies.commands.{name}":
-                raise
-            continue
-        module.register(sub)
+        importlib.import_module(f"studies.commands.{name}").register(sub)
     return parser
 
 

@@ -46,6 +46,8 @@ class StudyConfig:
     endurance_duration_s: float | None = None  # None: the design preset's duration
     sizing_front_points: int = 12
     replication_sections: tuple = ("chapter4", "sizing", "chapter5")
+    stability_presets: tuple | None = None  # None: every preset
+    stability_duration_s: float = 10.0
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -55,7 +57,8 @@ QUICK = StudyConfig(disturbed_presets=("thesis-disturbed-periodic-wave",),
                     sites=STOCKHOLM_SITES[:1], compare_controllers=("pole", "nmpc", "locked"),
                     compare_duration_s=3.0, endurance_masses_kg=(2.0, 20.0),
                     endurance_controllers=("pole",), endurance_duration_s=3.0,
-                    sizing_front_points=4, replication_sections=("sizing",))
+                    sizing_front_points=4, replication_sections=("sizing",),
+                    stability_presets=("thesis-water-a",), stability_duration_s=2.0)
 
 
 # ============================================================================ the tasks
@@ -149,6 +152,13 @@ def task_endurance(scenario_dict: dict, out: str, mass: float, controllers: tupl
     return endurance_metrics(s, controllers, duration)
 
 
+def task_nmpc_stability(preset: str, out: str, duration: float) -> dict:
+    from studies.nmpc_stability import run_preset
+
+    row, _ = run_preset(preset, duration=duration)
+    return row
+
+
 def task_replication(section: str, out: str) -> dict:
     import importlib
 
@@ -170,6 +180,14 @@ def _run(fn, *args):
 
 def sea_tag(site: str) -> str:
     return "sea-" + site.lower().replace(" ", "-")
+
+
+def stability_presets(config: StudyConfig) -> tuple:
+    """The presets of the NMPC stability table (all built-in ones by default)."""
+    from models.scenario import preset_names
+
+    return tuple(config.stability_presets if config.stability_presets is not None
+                 else preset_names())
 
 
 def compare_keys(config: StudyConfig) -> list[str]:
@@ -205,6 +223,9 @@ def plan(scenario: Scenario, config: StudyConfig) -> list[tuple[str, object, tup
                        config.endurance_duration_s)))
     for section in config.replication_sections:
         tasks.append((f"replication:{section}", task_replication, (section,)))
+    for preset in stability_presets(config):
+        tasks.append((f"nmpc-stability:{preset}", task_nmpc_stability,
+                      (preset, config.stability_duration_s)))
     return tasks
 
 

@@ -162,6 +162,30 @@ def comparison(results: dict, scenario) -> dict:
                     error="; ".join(errors) or None)
 
 
+def nmpc_stability(results: dict, scenario) -> dict:
+    from studies.nmpc_stability import COLUMNS
+    from studies.study import stability_presets
+
+    config = results["_config"]
+    title = "NMPC stability on every preset (RTI with OSQP, projected exact Hessian)"
+    rows, errors = [], []
+    for preset in stability_presets(config):
+        r = results.get(f"nmpc-stability:{preset}")
+        if r is None or not r["ok"]:
+            errors.append(f"{preset}: {r['error'] if r else 'not run'}")
+        else:
+            rows.append(r["value"])
+    held = sum(1 for r in rows if r["stop_reason"] == "duration" and not r["solver_failures"]
+               and not r["fallbacks"])
+    text = (f"The default NMPC on each built-in preset for {config.stability_duration_s:g} s: "
+            f"{held} of {len(rows)} held with no QP failure and no fallback. The exact "
+            "Hessian is projected per stage onto the positive semidefinite cone so OSQP sees "
+            "a convex QP (issue 3); tests/mpc/test_nmpc_stability.py asserts the same rows, "
+            "with the Gauss-Newton Hessian too.")
+    return _section("nmpc-stability", title, text, [_table("Per preset", COLUMNS, rows)],
+                    error="; ".join(errors) or None)
+
+
 # --------------------------------------------------------------------------- endurance
 def endurance(results: dict, scenario) -> dict:
     from models.scenario import load_scenario
@@ -224,4 +248,4 @@ def replication(results: dict, scenario) -> dict:
     return _section("replication", title, text, [table], error="; ".join(errors) or None)
 
 
-BUILDERS = (stability, sizing, codesign, comparison, endurance, replication)
+BUILDERS = (stability, sizing, codesign, comparison, nmpc_stability, endurance, replication)

@@ -25,7 +25,7 @@ def register(sub) -> None:
     p = sub.add_parser("bench", help="time the hot paths (medians in one process)",
                        description="Benchmark simulation, hydrostatics, NMPC, sizing and "
                                    "sweeps; report medians and the targets.")
-    p.add_argument("--only", action="append", choices=BENCH_MODULES + ("study",),
+    p.add_argument("--only", action="append", choices=BENCH_MODULES,
                    help="run only this group; may be repeated")
     p.add_argument("--repeat", type=int, default=5, help="repetitions per timing (default 5)")
     p.add_argument("--json", action="store_true", help="print the timings as JSON")
@@ -41,17 +41,7 @@ def run(args: argparse.Namespace) -> int:
     groups = args.only or [m for m in BENCH_MODULES]
     results: dict = {}
     for name in groups:
-        if name == "study":
-            from studies.benchmarks.study import run as run_study
-
-            results.update(run_study(args.repeat))
-            continue
-        try:
-            module = importlib.import_module(f"studies.benchmarks.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name != f"studies.benchmarks.{name}":
-                raise
-            continue
+        module = importlib.import_module(f"studies.benchmarks.{name}")
         print(f"bench: {name} ...", file=sys.stderr)
         results.update(module.run(args.repeat))
     checks = {}

@@ -54,7 +54,8 @@ def test_report_numbers_equal_the_json(quick_study):
 def test_sections_present_and_sound(quick_study):
     _, report = quick_study
     ids = [s["id"] for s in report["sections"]]
-    assert ids == ["stability", "sizing", "codesign", "comparison", "endurance", "replication"]
+    assert ids == ["stability", "sizing", "codesign", "comparison", "nmpc-stability", "endurance",
+                   "replication"]
     assert all(not s.get("error") for s in report["sections"])
     assert all(t["ok"] for t in report["tasks"].values())
     static = report["results"]["sizing"]["static"]
@@ -72,7 +73,8 @@ def test_a_failing_task_is_reported_and_the_study_goes_on(tmp_path, monkeypatch)
 
     monkeypatch.setattr(study, "task_codesign", broken)
     config = study.StudyConfig(disturbed_presets=(), sites=(), endurance_masses_kg=(),
-                               replication_sections=("sizing",), sizing_front_points=3)
+                               replication_sections=("sizing",), sizing_front_points=3,
+                               stability_presets=())
     report = study.run_study(load_scenario(study.DEFAULT_SCENARIO), tmp_path, workers=1,
                              quiet=True, config=config)
     assert report["tasks"]["codesign"]["ok"] is False

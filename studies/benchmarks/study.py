@@ -1,0 +1,25 @@
+"""The main job's benchmark: the default study end to end (``study_s``), once.
+
+The study compiles its CasADi functions on first use and caches them on disk; ``study_s`` is
+measured with the cache as it is (``study_cold`` says whether the cache was empty), since
+that is what a user sees on a second run. Set ``GYROSTAB_CACHE`` to an empty folder for a
+first-run figure.
+"""
+from __future__ import annotations
+
+import tempfile
+import time
+
+
+def run(repeat: int = 1) -> dict:
+    from models.dynamics import cache_dir
+    from models.scenario import load_scenario
+    from studies.study import DEFAULT_SCENARIO, run_study
+
+    cold = not cache_dir().exists() or not any(cache_dir().iterdir())
+    with tempfile.TemporaryDirectory() as out:
+        t0 = time.perf_counter()
+        report = run_study(load_scenario(DEFAULT_SCENARIO), out, quiet=True)
+        elapsed = time.perf_counter() - t0
+    failed = sum(1 for t in report["tasks"].values() if not t["ok"])
+    return {"study_s": elapsed, "study_cold": cold, "study_failed_tasks": failed}
