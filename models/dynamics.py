@@ -45,6 +45,7 @@ PARAM_NAMES = (
     "spin",                 # Omega, rad/s
     "gyro_cg_height",       # dG, m
     "g",                    # gravity, m/s^2
+    "gyro_shape_factor",    # k of IG33 = k mG rG^2: 0.5 solid disk (thesis), -> 1 thin rim
 )
 STATE_NAMES = ("theta", "theta_dot", "rho", "rho_dot")
 NX, NU, ND, NP = 4, 1, 2, len(PARAM_NAMES)
@@ -56,27 +57,34 @@ def parameter_vector(scenario: Scenario) -> np.ndarray:
     return np.array([
         v.body_mass, v.point_mass, 1.0 if v.point_mass_in_inertia else 0.0,
         v.point_mass_height, v.width, v.height, v.body_cg_height, v.gm0,
-        gy.mass, gy.radius, gy.thickness, gy.spin, gy.cg_height, G,
+        gy.mass, gy.radius, gy.thickness, gy.spin, gy.cg_height, G, gy.shape_factor,
     ], dtype=float)
 
 
 @dataclass(frozen=True)
 class Inertias:
-    """Symbolic inertias (physics.md section 1): flywheel as a solid cylinder, hull as a box."""
+    """Symbolic inertias (physics.md section 1): flywheel as an axisymmetric wheel (a solid
+    cylinder by default, the thesis's), hull as a box."""
 
-    IG11: ca.SX   # transverse flywheel inertia, kg m^2: mG (3 rG^2 + tG^2) / 12
+    IG11: ca.SX   # transverse flywheel inertia, kg m^2: IG33 / 2 + mG tG^2 / 12
     IG22: ca.SX   # = IG11 (axisymmetric wheel), the gimbal axis
-    IG33: ca.SX   # spin-axis inertia, kg m^2: mG rG^2 / 2
+    IG33: ca.SX   # spin-axis inertia, kg m^2: k mG rG^2 (k = 1/2: solid disk)
     IB11: ca.SX   # hull box roll inertia about its CG, kg m^2: mB (hB^2 + wB^2) / 12
     H: ca.SX      # angular momentum IG33 Omega, N m s
 
 
 def inertias(p: ca.SX) -> Inertias:
-    """Flywheel and hull inertias from the parameter vector (thesis ``imp3.m``)."""
+    """Flywheel and hull inertias from the parameter vector (thesis ``imp3.m``).
+
+    ``IG33 = k mG rG^2`` with the shape factor ``k`` (1/2 for the thesis's solid cylinder,
+    towards 1 for a rim-weighted wheel); ``IG11 = IG33 / 2 + mG tG^2 / 12`` (perpendicular-
+    axis theorem for the wheel's plane plus its axial extent), which for ``k = 1/2`` is the
+    thesis's ``mG (3 rG^2 + tG^2) / 12`` exactly.
+    """
     P = dict(zip(PARAM_NAMES, ca.vertsplit(p)))
     mG, rG, tG = P["gyro_mass"], P["gyro_radius"], P["gyro_thickness"]
-    IG11 = mG * (3 * rG ** 2 + tG ** 2) / 12
-    IG33 = mG * rG ** 2 / 2
+    IG33 = P["gyro_shape_factor"] * mG * rG ** 2
+    IG11 = IG33 / 2 + mG * tG ** 2 / 12
     IB11 = P["body_mass"] * (P["height"] ** 2 + P["width"] ** 2) / 12
     return Inertias(IG11, IG11, IG33, IB11, IG33 * P["spin"])
 

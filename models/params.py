@@ -106,6 +106,8 @@ class Gyro:
     thickness: float = _f(0.03, "m", "tG, flywheel thickness")
     spin: float = _f(1047.0, "rad/s", "Omega, flywheel spin (1047 rad/s = 10000 rpm)")
     cg_height: float = _f(0.3, "m", "dG, gyro CG above the pivot")
+    shape_factor: float = _f(0.5, "-", "k of IG33 = k mG rG^2: 0.5 solid disk (thesis), up to "
+                                       "1 for a rim-weighted wheel")
     precession_limit_deg: float = _f(90.0, "deg", "precession angle where the gyro counts as lost "
                                                   "(thesis: 90)")
 
@@ -115,11 +117,12 @@ class Gyro:
         _non_negative(s, self, "spin")
         _finite(s, self, "cg_height")
         _in_range(s, self, "precession_limit_deg", 0.0, 180.0, lo_open=True)
+        _in_range(s, self, "shape_factor", 0.5, 1.0)
 
     @property
     def angular_momentum(self) -> float:
-        """H = IG33 Omega = mG rG^2 / 2 * Omega, N m s (physics.md section 1)."""
-        return 0.5 * self.mass * self.radius ** 2 * self.spin
+        """H = IG33 Omega = k mG rG^2 Omega, N m s (physics.md section 1; k = 1/2 disk)."""
+        return self.shape_factor * self.mass * self.radius ** 2 * self.spin
 
 
 @dataclass(frozen=True)

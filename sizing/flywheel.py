@@ -22,15 +22,21 @@ _IDX = {name: i for i, name in enumerate(PARAM_NAMES)}
 
 
 # ------------------------------------------------------------------ the core model's inertia
-def design_parameter_vector(p_base, mass, radius, thickness, spin):
+def design_parameter_vector(p_base, mass, radius, thickness, spin, shape_factor=None):
     """The model's parameter vector (order :data:`models.dynamics.PARAM_NAMES`) with the gyro
     entries replaced by ``mass`` (kg), ``radius`` (m), ``thickness`` (m), ``spin`` (rad/s),
-    which may be CasADi symbols."""
+    which may be CasADi symbols, and the wheel's ``shape_factor`` (``IG33 = k m r^2``; None
+    keeps ``p_base``'s, or 1/2, the solid disk, where ``p_base`` has none)."""
     entries = [p_base[i] for i in range(len(PARAM_NAMES))]
     entries[_IDX["gyro_mass"]] = mass
     entries[_IDX["gyro_radius"]] = radius
     entries[_IDX["gyro_thickness"]] = thickness
     entries[_IDX["spin"]] = spin
+    k = _IDX["gyro_shape_factor"]
+    if shape_factor is not None:
+        entries[k] = shape_factor
+    elif not isinstance(entries[k], (ca.SX, ca.MX)) and float(entries[k]) == 0.0:
+        entries[k] = 0.5
     return ca.vertcat(*entries)
 
 

@@ -115,3 +115,21 @@ def test_gz_restoring_linearises_to_the_hull_gm0(preset, hull):
     M = float(model_for(s).restoring_moment(x, parameter_vector(s)))
     gz60 = float(np.interp(60.0, curve.angles_deg, curve.gz_m))
     assert M == pytest.approx(-m_all * G * gz60, rel=2e-3)
+
+
+@pytest.mark.parametrize("k", [0.5, 0.75, 1.0])
+def test_wheel_shape_factor(preset, k):
+    """IG33 = k m r^2 and IG11 = IG33/2 + m t^2/12: the thesis's solid cylinder at k = 1/2,
+    a thin ring (m r^2, m r^2/2 + m t^2/12) at k = 1."""
+    import casadi as ca
+    from models.dynamics import inertias
+
+    s = preset("thesis-water-a", f"gyro.shape_factor={k}")
+    J = inertias(ca.DM(parameter_vector(s)))
+    m, r, t = s.gyro.mass, s.gyro.radius, s.gyro.thickness
+    assert float(J.IG33) == pytest.approx(k * m * r ** 2, rel=1e-14)
+    assert float(J.IG11) == pytest.approx(k * m * r ** 2 / 2 + m * t ** 2 / 12, rel=1e-14)
+    if k == 0.5:
+        assert float(J.IG11) == pytest.approx(m * (3 * r ** 2 + t ** 2) / 12, rel=1e-14)
+    assert float(model_for(s).angular_momentum(parameter_vector(s))) == \
+        pytest.approx(s.gyro.angular_momentum, rel=1e-14)
