@@ -37,7 +37,8 @@ def register(sub) -> None:
     p.add_argument("--controller", choices=CONTROLLER_KINDS, help="controller kind "
                    "(default: the scenario's controller.kind)")
     p.add_argument("--gains", metavar="K1,K2,K3,K4", help="explicit gains of u = -K x")
-    p.add_argument("--poles", metavar="P1,P2,P3,P4", help="poles to place (1/s)")
+    p.add_argument("--poles", metavar="P1,P2,P3,P4",
+                   help="poles to place (1/s); write --poles=-20,-20,-20,-20 (with =)")
     p.add_argument("--duration", type=float, metavar="S", help="simulated time, s")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--series", action="store_true", help="with --json: include the time series")
