@@ -331,14 +331,21 @@ class GyroRollModel:
         return compiled(ca.Function("closed_loop_step", [x, Dcol, p, K, umax], [x_next, u, q]))
 
     @functools.lru_cache(maxsize=16)
-    def feedback_batch_simulator(self, dt: float, substeps: int, steps: int,
-                                 runs: int) -> ca.Function:
+    def feedback_batch_simulator(self, dt: float, substeps: int, steps: int, runs: int,
+                                 threads: int = 1) -> ca.Function:
         """``runs`` closed loops at once: ``(X0 (4 x runs), D, p, K, umax) -> X``.
 
-        Each period advances all runs together (the step mapped over the columns of a
-        4 x runs state), so the shared disturbance column is read once per period. ``X`` is
-        4 x (steps runs), period-major: columns ``k runs .. (k + 1) runs - 1`` hold period k.
+        Each period advances a chunk of runs together (the step mapped over the columns of
+        a 4 x chunk state), so the shared disturbance column is read once per period; the
+        ``threads`` chunks (``runs`` divisible by ``threads``) run on as many CPU threads.
+        ``X`` is 4 x (steps runs), chunk-major then period-major: chunk c, period k, run j of
+        the chunk at column ``c steps m + k m + j`` with ``m = runs / threads``.
         """
+        if threads > 1:
+            if runs % threads:
+                raise ValueError(f"runs = {runs} is not divisible by threads = {threads}")
+            chunk = self.feedback_batch_simulator(dt, substeps, steps, runs // threads)
+            return chunk.map(threads, "thread", threads)
         cl = self._closed_loop_step(dt, substeps).map(runs)
         X = ca.MX.sym("X", NX, runs)
         Dcol = ca.MX.sym("D", ND * (2 * substeps + 1))

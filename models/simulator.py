@@ -14,6 +14,7 @@ call.
 from __future__ import annotations
 
 import math
+import os
 import time
 from dataclasses import dataclass, field
 
@@ -24,6 +25,7 @@ from models.dynamics import GyroRollModel, model_for, parameter_vector
 from models.params import Scenario
 
 RECOVERY_BAND_DEG = 1.0  # |roll| below this counts as recovered (issue 2)
+BATCH_CHUNK_MIN = 16     # runs per CPU thread below which a batch stays on one thread
 
 
 @dataclass(frozen=True)
@@ -273,9 +275,16 @@ class Simulator:
         n = x0s.shape[0]
         D = self.disturbance_samples(steps)
         Dflat = D.transpose(2, 0, 1).reshape(-1, steps)
-        batch = self.model.feedback_batch_simulator(self.dt, self.substeps, steps, n)
-        X = batch(x0s.T, Dflat, self.p, np.asarray(K, float).reshape(1, 4), torque_limit or 0.0)
-        X = np.array(X).reshape(4, steps, n).transpose(0, 2, 1)  # period-major -> per run
+        threads = max(1, min(os.cpu_count() or 1, n // BATCH_CHUNK_MIN))
+        m = -(-n // threads)  # runs per thread; the last chunk padded with copies
+        padded = np.vstack([x0s, np.repeat(x0s[-1:], threads * m - n, axis=0)])
+        batch = self.model.feedback_batch_simulator(self.dt, self.substeps, steps,
+                                                    threads * m, threads)
+        X = batch(padded.T, Dflat, self.p, np.asarray(K, float).reshape(1, 4),
+                  torque_limit or 0.0)
+        # chunk-major, period-major -> (4, run, period)
+        X = np.array(X).reshape(4, threads, steps, m).transpose(0, 1, 3, 2)
+        X = X.reshape(4, threads * m, steps)[:, :n]
         X = np.concatenate([x0s.T[:, :, None], X], axis=2)
         t = self.dt * np.arange(steps + 1)
         theta, rho = X[0], X[2]

@@ -4,7 +4,8 @@ Beyond the thesis (issue 5). Decision variables: flywheel mass m, radius r, spin
 :mod:`sizing.static`) and a piecewise-constant gimbal motor torque ``u_k`` on N intervals over one
 period T of the scenario's regular wave (with its steady wind if any). The dynamics are the core
 model's ``model.f(x, u, d, p)`` (:func:`models.dynamics.model_for`) with the parameter vector
-symbolic in the gyro's mass, radius, thickness (``m / (rho pi r^2)``) and spin; they are
+symbolic in the gyro's mass, radius, thickness (``m / (rho pi r^2)``, or the annulus's for the
+rim wheel) and spin, with the wheel's shape factor (``SizingOptions.wheel``); they are
 transcribed by direct multiple shooting (classic RK4, ``substeps`` steps per interval, the
 disturbance sampled at the RK4 stage times as in the simulator) with the periodic boundary
 condition ``x_N = x_0``. Constraints on the orbit, at the shooting nodes:
@@ -41,8 +42,8 @@ from models.dynamics import G, NX, model_for
 from models.errors import ParameterError
 from models.params import Scenario
 from mpc.base import Controller
-from sizing.flywheel import (bearing_friction_torque, design_parameter_vector, flywheel_design,
-                             flywheel_quantities)
+from sizing.flywheel import (annulus_mass, bearing_friction_torque, design_parameter_vector,
+                             flywheel_design, flywheel_quantities, rim_speed_limit)
 from sizing.options import DynamicOptions, SizingOptions
 from sizing.static import (M_REF, M_S, P_REF, R_S, VAR_NAMES, W_S, build_context,
                            limit_rows, objective_weights)
@@ -169,7 +170,8 @@ class _Transcription:
         par = ca.SX.sym("par", 4)   # w_mass, w_power, w_slack(unused), w_momentum(unused)
         m, r, om = wd[0] * M_S, wd[1] * R_S, wd[2] * W_S
         q = flywheel_quantities(m, r, om, ctx.p_base, options, ctx.displacement(m))
-        p = design_parameter_vector(ctx.p_base, m, r, q["thickness_m"], om)
+        p = design_parameter_vector(ctx.p_base, m, r, q["thickness_m"], om,
+                                    options.wheel_shape_factor)
         Sx = ca.DM(X_SCALE)
         X = [Sx * Xs[:, k] for k in range(N)]
         U = [u_s * Us[k] for k in range(N)]
@@ -236,11 +238,10 @@ class _Transcription:
         mat = opt.material_data
         r = min(self.ubx[1] * R_S, 0.8 * self.ctx.radius_hull_max_m)
         r = max(r, self.lbx[1] * R_S)
-        vmax = math.sqrt(8 * mat.allowable_stress_Pa / opt.safety_factor
-                         / ((3 + mat.poisson_ratio) * mat.density_kg_m3))
+        vmax = rim_speed_limit(mat, opt.safety_factor, opt.wheel, opt.shape_factor)
         om = min(0.9 * vmax / r, self.ubx[2] * W_S)
         t = max(opt.thickness_min_m * 2, 0.01)
-        m = mat.density_kg_m3 * math.pi * r ** 2 * t
+        m = annulus_mass(r, t, mat.density_kg_m3, opt.wheel_shape_factor)
         w0 = np.zeros(self.nw)
         w0[:3] = np.clip([m / M_S, r / R_S, om / W_S], self.lbx[:3], self.ubx[:3])
         return w0
@@ -306,8 +307,10 @@ def solve_dynamic(scenario: Scenario, options: SizingOptions | None = None,
             active.append(hi_name)
     if np.any(np.abs(U) >= tr.u_s * (1 - 1e-6)):
         active.append("motor_torque_limit")
-    fw = flywheel_design(m, r, om, options.material_data).to_dict()
-    p = np.array(design_parameter_vector(tr.ctx.p_base, m, r, fw["thickness_m"], om)).ravel()
+    fw = flywheel_design(m, r, om, options.material_data, options.wheel,
+                         options.shape_factor).to_dict()
+    p = np.array(design_parameter_vector(tr.ctx.p_base, m, r, fw["thickness_m"], om,
+                                         fw["shape_factor"])).ravel()
     tau = np.array(tr.model.counter_torque(X.T, p)).ravel()
     return DynamicSizingResult(
         "optimal", None, options.objective, fw,
@@ -364,7 +367,8 @@ def periodic_lqr_gains(result: DynamicSizingResult, scenario: Scenario,
     from models.dynamics import parameter_vector
 
     p = np.array(design_parameter_vector(parameter_vector(scenario), fw["mass_kg"], fw["radius_m"],
-                                         fw["thickness_m"], fw["spin_rad_s"])).ravel()
+                                         fw["thickness_m"], fw["spin_rad_s"],
+                                         fw.get("shape_factor", 0.5))).ravel()
     N = result.intervals
     h = result.period_s / N
     step = interval_function(model, h, dyn.substeps)
@@ -420,7 +424,8 @@ def verify_in_simulator(result: DynamicSizingResult, scenario: Scenario, periods
     h = result.period_s / result.intervals
     sub = max(1, int(math.ceil(h / scenario.simulation.dt - 1e-9)))
     changes = {"gyro": {"mass": fw["mass_kg"], "radius": fw["radius_m"],
-                        "thickness": fw["thickness_m"], "spin": fw["spin_rad_s"]},
+                        "thickness": fw["thickness_m"], "spin": fw["spin_rad_s"],
+                        "shape_factor": fw.get("shape_factor", 0.5)},
                "simulation": {"dt": h / sub, "duration": periods * result.period_s}}
     if not dyn["include_wind"]:
         changes["wind"] = {"kind": "none"}

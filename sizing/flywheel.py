@@ -2,10 +2,23 @@
 bearing friction and spin-up. Every formula names its source; SI units.
 
 The formulas take CasADi symbols or numbers alike, so the NLPs of :mod:`sizing.static` and
-:mod:`sizing.dynamic` and the numeric reports use the same expressions. The flywheel is a solid
-cylinder (physics.md section 1): its inertias and the angular momentum ``H = IG33 Omega`` are
-those of :func:`models.dynamics.inertias`, evaluated on the model's parameter vector with the
-design's mass, radius, thickness and spin put in (:func:`design_parameter_vector`).
+:mod:`sizing.dynamic` and the numeric reports use the same expressions. Its inertias and the
+angular momentum ``H = IG33 Omega`` are those of :func:`models.dynamics.inertias`, evaluated on
+the model's parameter vector with the design's mass, radius, thickness, spin and shape factor put
+in (:func:`design_parameter_vector`); ``IG33 = k m r^2``.
+
+Two wheels (``SizingOptions.wheel``, issue 5):
+
+- ``"disk"``: a solid cylinder (physics.md section 1), ``k = 1/2``, ``t = m / (rho pi r^2)``,
+  largest stress at the centre ``rho (r Omega)^2 (3 + nu) / 8``.
+- ``"rim"``: a rim-weighted wheel modelled as a plain annulus of outer radius ``r`` and inner
+  (bore) radius ``r_i``; its shape factor ``k = (1 + (r_i/r)^2) / 2`` fixes ``r_i = r
+  sqrt(2k - 1)``, the thickness is ``t = m / (rho pi r^2 (1 - (r_i/r)^2))`` and the largest
+  stress is the hoop stress at the bore (:func:`annulus_bore_stress`). The hub and web that carry
+  a real rim on its shaft are neglected (no mass, inertia or stress of their own).
+
+Rim speed, windage (the enclosed-disk envelope of Daily and Nece, the same outer radius and
+faces) and bearings are the same for both.
 """
 from __future__ import annotations
 
@@ -40,6 +53,50 @@ def design_parameter_vector(p_base, mass, radius, thickness, spin, shape_factor=
     return ca.vertcat(*entries)
 
 
+WHEELS = ("disk", "rim")
+DISK_SHAPE_FACTOR = 0.5
+
+
+def wheel_shape_factor(wheel: str, shape_factor=None) -> float:
+    """The shape factor ``k`` of ``IG33 = k m r^2``: 1/2 for the solid disk, ``shape_factor``
+    for the rim wheel."""
+    if wheel == "disk":
+        return DISK_SHAPE_FACTOR
+    if wheel == "rim":
+        if shape_factor is None:
+            raise ValueError("the rim wheel needs its shape factor")
+        return shape_factor
+    raise ValueError(f"unknown wheel {wheel!r} (one of {', '.join(WHEELS)})")
+
+
+def annulus_radius_ratio(shape_factor):
+    """``r_i / r`` of the annulus whose ``IG33 = k m r^2``: from ``k = (1 + (r_i/r)^2) / 2``,
+    ``r_i / r = sqrt(2k - 1)`` (0 at k = 1/2, the solid disk; 1 at k = 1, a thin ring)."""
+    x = 2.0 * shape_factor - 1.0
+    return ca.sqrt(x) if isinstance(x, (ca.SX, ca.MX)) else math.sqrt(max(float(x), 0.0))
+
+
+def annulus_inner_radius(radius, shape_factor):
+    """Bore radius of the annulus, m: ``r_i = r sqrt(2k - 1)``."""
+    return radius * annulus_radius_ratio(shape_factor)
+
+
+def annulus_shape_factor(radius, inner_radius):
+    """``k = (1 + (r_i/r)^2) / 2`` of an annulus (``IG33 = m (r^2 + r_i^2) / 2 = k m r^2``)."""
+    return 0.5 * (1.0 + (inner_radius / radius) ** 2)
+
+
+def annulus_thickness(mass, radius, density, shape_factor):
+    """Thickness of the annulus, m: ``t = m / (rho pi r^2 (1 - (r_i/r)^2))`` with ``(r_i/r)^2 =
+    2k - 1``, i.e. ``m / (rho pi r^2 2 (1 - k))`` (hub and web neglected); the disk's at k = 1/2."""
+    return mass / (density * math.pi * radius ** 2 * 2.0 * (1.0 - shape_factor))
+
+
+def annulus_mass(radius, thickness, density, shape_factor):
+    """Mass of the annulus, kg: ``rho pi r^2 (1 - (r_i/r)^2) t``."""
+    return density * math.pi * radius ** 2 * 2.0 * (1.0 - shape_factor) * thickness
+
+
 def disk_thickness(mass, radius, density):
     """Thickness of a solid disk, m: ``t = m / (rho pi r^2)`` (solid cylinder, physics.md sec. 1)."""
     return mass / (density * math.pi * radius ** 2)
@@ -63,11 +120,53 @@ def rim_stress(density, radius, spin, poisson_ratio):
     return density * (radius * spin) ** 2 * (3.0 + poisson_ratio) / 8.0
 
 
-def rim_speed_limit(material: Material, safety_factor: float) -> float:
-    """Rim speed at which :func:`rim_stress` reaches allowable / safety factor, m/s:
-    ``v_max = sqrt(8 sigma / ((3 + nu) rho))`` (notes/gyro.md section 3)."""
+def annulus_bore_stress(density, radius, spin, poisson_ratio, shape_factor):
+    """Largest stress of a spinning annulus (free bore and rim), Pa: the hoop stress at the bore,
+    ``sigma = rho Omega^2 / 4 ((3 + nu) r^2 + (1 - nu) r_i^2)`` with ``r_i = r sqrt(2k - 1)``
+    (Timoshenko, Strength of Materials II, rotating disk with a central hole; Roark's Formulas
+    for Stress and Strain, rotating annular disk).
+
+    As ``r_i -> 0`` it tends to ``rho (r Omega)^2 (3 + nu) / 4``, twice the solid disk's centre
+    stress (:func:`rim_stress`): the known stress concentration of a small central hole, so a
+    rim wheel only pays off in stress-limited designs once its shape factor is well above 1/2.
+    """
+    ri2 = (2.0 * shape_factor - 1.0) * radius ** 2
+    return density * spin ** 2 / 4.0 * ((3.0 + poisson_ratio) * radius ** 2
+                                        + (1.0 - poisson_ratio) * ri2)
+
+
+def stress_coefficient(poisson_ratio, wheel: str = "disk", shape_factor=None):
+    """``c`` of the wheel's largest stress ``sigma = c rho (r Omega)^2``: ``(3 + nu) / 8`` for the
+    solid disk, ``((3 + nu) + (1 - nu)(2k - 1)) / 4`` for the rim wheel (annulus bore)."""
+    if wheel == "disk":
+        return (3.0 + poisson_ratio) / 8.0
+    k = wheel_shape_factor(wheel, shape_factor)
+    return ((3.0 + poisson_ratio) + (1.0 - poisson_ratio) * (2.0 * k - 1.0)) / 4.0
+
+
+def wheel_stress(density, radius, spin, poisson_ratio, wheel: str = "disk", shape_factor=None):
+    """Largest stress of the wheel, Pa: :func:`rim_stress` (disk) or :func:`annulus_bore_stress`."""
+    if wheel == "disk":
+        return rim_stress(density, radius, spin, poisson_ratio)
+    return annulus_bore_stress(density, radius, spin, poisson_ratio,
+                               wheel_shape_factor(wheel, shape_factor))
+
+
+def wheel_thickness(mass, radius, density, wheel: str = "disk", shape_factor=None):
+    """Thickness of the wheel, m: :func:`disk_thickness` or :func:`annulus_thickness`."""
+    if wheel == "disk":
+        return disk_thickness(mass, radius, density)
+    return annulus_thickness(mass, radius, density, wheel_shape_factor(wheel, shape_factor))
+
+
+def rim_speed_limit(material: Material, safety_factor: float, wheel: str = "disk",
+                    shape_factor=None) -> float:
+    """Rim speed at which the wheel's largest stress reaches allowable / safety factor, m/s:
+    ``v_max = sqrt(sigma / (c rho))`` with ``c`` of :func:`stress_coefficient`; for the disk
+    ``sqrt(8 sigma / ((3 + nu) rho))`` (notes/gyro.md section 3)."""
     sigma = material.allowable_stress_Pa / safety_factor
-    return math.sqrt(8.0 * sigma / ((3.0 + material.poisson_ratio) * material.density_kg_m3))
+    c = stress_coefficient(material.poisson_ratio, wheel, shape_factor)
+    return math.sqrt(sigma / (c * material.density_kg_m3))
 
 
 # -------------------------------------------------------------------------------- windage
@@ -142,14 +241,16 @@ def flywheel_quantities(mass, radius, spin, p_base, options, displacement_kg) ->
     ``radius`` m, ``spin`` rad/s, ``p_base`` the scenario's parameter vector, ``options`` a
     :class:`sizing.options.SizingOptions`, ``displacement_kg`` the displacement (expression).
 
-    Keys: thickness_m, H_Nms (models.dynamics.inertias), IG33_kgm2, rim_speed_m_s,
-    rim_stress_Pa, gyro_torque_Nm (``H theta_dot_max cos(theta_design)``, thesis eq. 4.1),
+    Keys: thickness_m, shape_factor, inner_radius_m, H_Nms (models.dynamics.inertias with the
+    wheel's shape factor), IG33_kgm2, rim_speed_m_s, rim_stress_Pa (the wheel's largest stress:
+    disk centre or annulus bore), gyro_torque_Nm (``H theta_dot_max cos(theta_design)``, thesis eq. 4.1),
     gz_added_m (``gyro_torque / (displacement g)``, thesis eq. 4.4), windage_W, bearing_W,
     power_W, spin_up_energy_J, spin_up_time_s, bearing_load_N, windage_reynolds.
     """
     mat = options.material_data
-    thickness = disk_thickness(mass, radius, mat.density_kg_m3)
-    p = design_parameter_vector(p_base, mass, radius, thickness, spin)
+    wheel, k = options.wheel, options.wheel_shape_factor
+    thickness = wheel_thickness(mass, radius, mat.density_kg_m3, wheel, k)
+    p = design_parameter_vector(p_base, mass, radius, thickness, spin, k)
     J = inertias(p)
     g = p[_IDX["g"]]
     torque = J.H * options.precession_rate_max_rad_s * math.cos(math.radians(options.theta_design_deg))
@@ -160,9 +261,11 @@ def flywheel_quantities(mass, radius, spin, p_base, options, displacement_kg) ->
     bearing = bearing_power(options.bearing_mu, load, options.bearing_bore_m, spin)
     energy = spin_up_energy(J.IG33, spin)
     return {
-        "thickness_m": thickness, "H_Nms": J.H, "IG33_kgm2": J.IG33, "IG11_kgm2": J.IG11,
+        "thickness_m": thickness, "shape_factor": k + 0 * mass,
+        "inner_radius_m": annulus_inner_radius(radius, k), "H_Nms": J.H, "IG33_kgm2": J.IG33, "IG11_kgm2": J.IG11,
         "rim_speed_m_s": rim_speed(radius, spin),
-        "rim_stress_Pa": rim_stress(mat.density_kg_m3, radius, spin, mat.poisson_ratio),
+        "rim_stress_Pa": wheel_stress(mat.density_kg_m3, radius, spin, mat.poisson_ratio, wheel,
+                                      k),
         "gyro_torque_Nm": torque, "gz_added_m": torque / (displacement_kg * g),
         "windage_W": windage, "bearing_W": bearing, "power_W": windage + bearing,
         "spin_up_energy_J": energy, "spin_up_time_s": spin_up_time(energy, options.motor_power_W),
@@ -173,7 +276,9 @@ def flywheel_quantities(mass, radius, spin, p_base, options, displacement_kg) ->
 
 @dataclass(frozen=True)
 class FlywheelDesign:
-    """A solid-disk flywheel and its derived figures (SI; rpm and MPa where named)."""
+    """A flywheel and its derived figures (SI; rpm and MPa where named). ``wheel`` "disk" (solid)
+    or "rim" (annulus of bore ``inner_radius_m``, 0 for the disk), ``shape_factor`` k of
+    ``IG33 = k m r^2``; ``rim_stress_MPa`` is the wheel's largest stress (disk centre or bore)."""
 
     mass_kg: float
     radius_m: float
@@ -183,6 +288,9 @@ class FlywheelDesign:
     rim_speed_m_s: float
     rim_stress_MPa: float
     material: str
+    wheel: str = "disk"
+    shape_factor: float = DISK_SHAPE_FACTOR
+    inner_radius_m: float = 0.0
 
     @property
     def spin_rpm(self) -> float:
@@ -193,17 +301,22 @@ class FlywheelDesign:
                 "thickness_m": self.thickness_m, "spin_rad_s": self.spin_rad_s,
                 "spin_rpm": self.spin_rpm, "angular_momentum_Nms": self.angular_momentum_Nms,
                 "rim_speed_m_s": self.rim_speed_m_s, "rim_stress_MPa": self.rim_stress_MPa,
-                "material": self.material}
+                "material": self.material, "wheel": self.wheel,
+                "shape_factor": self.shape_factor, "inner_radius_m": self.inner_radius_m}
 
 
 def flywheel_design(mass_kg: float, radius_m: float, spin_rad_s: float,
-                    material: Material) -> FlywheelDesign:
-    """The :class:`FlywheelDesign` of a solid disk of the material (H via models.dynamics)."""
-    t = disk_thickness(mass_kg, radius_m, material.density_kg_m3)
-    p = design_parameter_vector(np.zeros(len(PARAM_NAMES)), mass_kg, radius_m, t, spin_rad_s)
+                    material: Material, wheel: str = "disk",
+                    shape_factor: float | None = None) -> FlywheelDesign:
+    """The :class:`FlywheelDesign` of a solid disk (default) or, with ``wheel="rim"`` and its
+    ``shape_factor``, of the annulus, of the material (H via models.dynamics)."""
+    k = wheel_shape_factor(wheel, shape_factor)
+    t = wheel_thickness(mass_kg, radius_m, material.density_kg_m3, wheel, k)
+    p = design_parameter_vector(np.zeros(len(PARAM_NAMES)), mass_kg, radius_m, t, spin_rad_s, k)
     H = float(inertias(p).H)
     return FlywheelDesign(
         float(mass_kg), float(radius_m), float(t), float(spin_rad_s), H,
         float(radius_m * spin_rad_s),
-        float(rim_stress(material.density_kg_m3, radius_m, spin_rad_s,
-                         material.poisson_ratio)) / 1e6, material.name)
+        float(wheel_stress(material.density_kg_m3, radius_m, spin_rad_s,
+                           material.poisson_ratio, wheel, k)) / 1e6, material.name,
+        wheel, float(k), float(annulus_inner_radius(radius_m, k)))

@@ -13,6 +13,7 @@ import math
 from dataclasses import dataclass, field, fields
 
 from models.errors import ParameterError
+from sizing.flywheel import WHEELS, wheel_shape_factor
 from sizing.materials import MATERIALS, Material, material
 
 OBJECTIVES = ("mass", "power", "weighted")
@@ -84,6 +85,13 @@ class SizingOptions:
     allowable_stress_MPa: float | None = _f(None, "MPa", "override of the allowable stress")
     poisson_ratio: float | None = _f(None, "-", "override of the Poisson ratio")
     safety_factor: float = _f(2.0, "-", "the rim stress must stay below allowable / this")
+    # -- wheel shape ---------------------------------------------------------------------
+    wheel: str = _f("disk", "-", "'disk': solid disk, IG33 = m r^2 / 2, stress at the centre; "
+                                 "'rim': rim-weighted wheel, an annulus with IG33 = k m r^2, "
+                                 "bore r_i = r sqrt(2k - 1), stress at the bore (hub and web "
+                                 "neglected)")
+    shape_factor: float = _f(0.8, "-", "k of the 'rim' wheel, in (0.5, 1) (ignored for 'disk', "
+                                       "whose k is 1/2)")
     # -- geometry limits -----------------------------------------------------------------
     clearance_m: float = _f(0.05, "m", "radial clearance between the rim and each hull side: "
                                        "r <= beam / 2 - clearance")
@@ -145,6 +153,9 @@ class SizingOptions:
         _num("poisson_ratio", self.poisson_ratio, -1, 0.5, lo_open=True, hi_open=True,
              optional=True)
         _num("safety_factor", self.safety_factor, 1.0, None)
+        if self.wheel not in WHEELS:
+            raise ParameterError("sizing.wheel", self.wheel, "one of " + ", ".join(WHEELS))
+        _num("shape_factor", self.shape_factor, 0.5, 1.0, lo_open=True, hi_open=True)
         _num("clearance_m", self.clearance_m, 0, None)
         for key in ("radius_min_m", "thickness_min_m", "thickness_max_m", "mass_min_kg",
                     "mass_max_kg", "spin_min_rad_s", "spin_max_rad_s", "motor_power_W",
@@ -196,6 +207,11 @@ class SizingOptions:
         return material(self.material, self.density_kg_m3,
                         None if self.allowable_stress_MPa is None else self.allowable_stress_MPa * 1e6,
                         self.poisson_ratio)
+
+    @property
+    def wheel_shape_factor(self) -> float:
+        """k of ``IG33 = k m r^2`` for the chosen wheel: 1/2 (disk) or :attr:`shape_factor`."""
+        return wheel_shape_factor(self.wheel, self.shape_factor)
 
     @property
     def fixed_dict(self) -> dict[str, float]:

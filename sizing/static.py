@@ -1,7 +1,9 @@
 """Static flywheel sizing (thesis chapter 4.3 done as an optimisation), solved by IPOPT via CasADi.
 
 Decision variables: flywheel mass m (kg), radius r (m), spin Omega (rad/s); the thickness of the
-solid disk follows, ``t = m / (rho pi r^2)``. Minimise the mass, the spin-loss power, or
+solid disk follows, ``t = m / (rho pi r^2)`` (or, for the rim-weighted wheel of
+``SizingOptions.wheel = "rim"``, that of the annulus with the shape factor k,
+``t = m / (rho pi r^2 (1 - (r_i/r)^2))``, :mod:`sizing.flywheel`). Minimise the mass, the spin-loss power, or
 ``m + w P`` subject to (issue 5):
 
 - the criteria set on ``GZ_hull(phi) + GZ_added`` with ``GZ_added = H theta_dot_max
@@ -9,7 +11,7 @@ solid disk follows, ``t = m / (rho pi r^2)``. Minimise the mass, the spin-loss p
   ``GZ_hull`` for the displacement and KG that include the flywheel at its height
   (``count_gyro_mass``), from cross curves computed once (see "criteria rows" below), or a
   tabulated curve, or a given least lever;
-- rim stress ``<=`` allowable / safety factor; ``r <=`` beam / 2 - clearance; thickness, mass and
+- the wheel's largest stress (disk centre, or annulus bore) ``<=`` allowable / safety factor; ``r <=`` beam / 2 - clearance; thickness, mass and
   spin bounds (the spin bound is the bearing speed limit); spin-up time ``<=`` its limit;
   optionally total spin-loss power ``<=`` a cap.
 
@@ -46,7 +48,8 @@ import numpy as np
 from models.dynamics import parameter_vector
 from models.errors import ParameterError
 from models.params import Scenario
-from sizing.flywheel import flywheel_design, flywheel_quantities
+from sizing.flywheel import (annulus_mass, flywheel_design, flywheel_quantities, rim_speed_limit,
+                             wheel_stress)
 from sizing.options import SizingOptions
 
 ANGLES_DEG = np.arange(0.0, 181.0, 1.0)  # the heel grid of `gyrostab gz` and of the model's GZ
@@ -376,11 +379,10 @@ class StaticProblem:
         opt = self.ctx.options
         mat = opt.material_data
         r = hi[1] * R_S
-        vmax = math.sqrt(8 * mat.allowable_stress_Pa / opt.safety_factor
-                         / ((3 + mat.poisson_ratio) * mat.density_kg_m3))
+        vmax = rim_speed_limit(mat, opt.safety_factor, opt.wheel, opt.shape_factor)
         om = min(0.9 * vmax / r, hi[2] * W_S)
         t = 0.5 * (opt.thickness_min_m + min(opt.thickness_max_m, 0.05))
-        m = mat.density_kg_m3 * math.pi * r ** 2 * t
+        m = annulus_mass(r, t, mat.density_kg_m3, opt.wheel_shape_factor)
         x = np.array([m / M_S, r / R_S, om / W_S])
         return np.append(np.clip(x, lo, hi), 0.0)
 
@@ -576,7 +578,7 @@ def _result(prob: StaticProblem, raw: RawSolution | None, status: str, reason: s
                                   opt.to_dict())
     q = prob.quantities(raw.x)
     m, r, om = raw.x[0] * M_S, raw.x[1] * R_S, raw.x[2] * W_S
-    fw = flywheel_design(m, r, om, opt.material_data).to_dict()
+    fw = flywheel_design(m, r, om, opt.material_data, opt.wheel, opt.shape_factor).to_dict()
     crit, crit0, need, ang, gz = exact_criteria(ctx, m, q["gz_added_m"])
     cons = prob.active(raw)
     active = []
@@ -598,20 +600,21 @@ def _limits_reason(prob: StaticProblem) -> str:
     mat = opt.material_data
     b = ctx.bounds
     rho = mat.density_kg_m3
+    k = opt.wheel_shape_factor
     (m_lo, m_hi, *_), (r_lo, r_hi, *_), (w_lo, _, *_) = b["mass"], b["radius"], b["spin"]
-    if m_hi < rho * math.pi * r_lo ** 2 * opt.thickness_min_m:
-        return ("thickness_min: a disk of the least radius and the least thickness weighs "
-                f"{rho * math.pi * r_lo ** 2 * opt.thickness_min_m:.4g} kg > the largest "
-                f"mass {m_hi:.4g} kg")
-    if m_lo > rho * math.pi * r_hi ** 2 * opt.thickness_max_m:
-        return ("thickness_max: a disk of the largest radius and thickness weighs "
-                f"{rho * math.pi * r_hi ** 2 * opt.thickness_max_m:.4g} kg < the least "
-                f"mass {m_lo:.4g} kg")
-    sigma = rho * (r_lo * w_lo) ** 2 * (3 + mat.poisson_ratio) / 8
+    m_thin = annulus_mass(r_lo, opt.thickness_min_m, rho, k)
+    if m_hi < m_thin:
+        return (f"thickness_min: a {opt.wheel} of the least radius and the least thickness "
+                f"weighs {m_thin:.4g} kg > the largest mass {m_hi:.4g} kg")
+    m_thick = annulus_mass(r_hi, opt.thickness_max_m, rho, k)
+    if m_lo > m_thick:
+        return (f"thickness_max: a {opt.wheel} of the largest radius and thickness weighs "
+                f"{m_thick:.4g} kg < the least mass {m_lo:.4g} kg")
+    sigma = wheel_stress(rho, r_lo, w_lo, mat.poisson_ratio, opt.wheel, k)
     if sigma * opt.safety_factor > mat.allowable_stress_Pa:
         return (f"rim_stress: even the least radius and spin give {sigma / 1e6:.4g} MPa > "
                 f"{mat.allowable_stress_Pa / opt.safety_factor / 1e6:.4g} MPa allowed")
-    e = 0.25 * m_lo * r_lo ** 2 * w_lo ** 2
+    e = 0.5 * k * m_lo * r_lo ** 2 * w_lo ** 2
     if e / opt.motor_power_W > opt.spin_up_time_max_s:
         return (f"spin_up_time: even the least mass, radius and spin need "
                 f"{e / opt.motor_power_W:.4g} s > {opt.spin_up_time_max_s:g} s")

@@ -59,7 +59,7 @@ def run(repeat: int = 5) -> dict:
     x0s = np.zeros((1000, 4))
     x0s[:, 2] = np.radians(np.linspace(-10.0, 10.0, 1000))
     K, umax = controller.state_feedback
-    sim.run_batch(K, umax, x0s[:2])
+    sim.run_batch(K, umax, x0s)  # warm-up: builds the batched function
     batch = _median_time(lambda: sim.run_batch(K, umax, x0s), max(1, repeat // 2))
 
     # Equal accuracy: our default error against a fine RK4 reference, then the loosest

@@ -7,6 +7,7 @@ Examples::
     gyrostab size --required-gz-added 0.1374 --thesis-displacement \\
         --fix gyro.radius=0.2 --fix gyro.spin=151.5 --option thickness_min_m=0.001
     gyrostab size --pareto mass-power --points 20 --csv front.csv --plot front.png
+    gyrostab size --wheel rim --shape-factor 0.8 --json
     gyrostab size --mode dynamic --scenario thesis-disturbed-periodic-wave --verify --json
 """
 from __future__ import annotations
@@ -47,6 +48,11 @@ def register(sub) -> None:
                         "(thesis Table 4.3.2)")
     p.add_argument("--material", help="steel, maraging-steel, titanium or cfrp (default steel)")
     p.add_argument("--safety-factor", type=float, help="on the allowable stress (default 2)")
+    p.add_argument("--wheel", choices=("disk", "rim"),
+                   help="solid disk (default, IG33 = m r^2 / 2) or rim-weighted wheel (an "
+                        "annulus, IG33 = k m r^2, bore stress)")
+    p.add_argument("--shape-factor", type=float, metavar="K",
+                   help="k of the rim wheel, in (0.5, 1) (default 0.8)")
     p.add_argument("--enclosure-pressure", type=float, metavar="PA",
                    help="gas pressure around the flywheel, Pa (default 101325)")
     p.add_argument("--motor-power", type=float, metavar="W", help="spin motor power, W")
@@ -82,6 +88,7 @@ def options_from_args(args: argparse.Namespace):
                       ("theta_design", "theta_design_deg"),
                       ("required_gz_added", "required_gz_added_m"), ("gz_table", "gz_table"),
                       ("material", "material"), ("safety_factor", "safety_factor"),
+                      ("wheel", "wheel"), ("shape_factor", "shape_factor"),
                       ("enclosure_pressure", "enclosure_pressure_Pa"),
                       ("motor_power", "motor_power_W"), ("spin_up_limit", "spin_up_time_max_s")):
         value = getattr(args, flag)

@@ -114,11 +114,12 @@ def test_batch_equals_single_runs(preset):
     s = preset("thesis-disturbed-periodic-wave", "simulation.duration=12")
     sim = Simulator(s)
     K = np.asarray(s.controller.gains)
-    rolls = np.radians([2.0, 8.0, 15.0])
-    x0s = np.zeros((3, 4))
+    rolls = np.radians(np.linspace(1.0, 16.0, 37))  # 37 runs: two threads, one run padded
+    x0s = np.zeros((rolls.size, 4))
     x0s[:, 2] = rolls
     out = sim.run_batch(K, 0.0, x0s)
-    for i in range(3):
+    assert out["final_state"].shape == (37, 4)
+    for i in range(0, 37, 4):
         r = sim.run(StateFeedback(K), x0=x0s[i])
         if r.endurance_s is None:
             assert np.isnan(out["endurance_s"][i])

@@ -85,3 +85,20 @@ def test_tighter_roll_target_needs_no_lighter_flywheel(wave, design):
     assert tight.mass_kg >= design.mass_kg * (1 - 1e-6)
     v = verify_in_simulator(tight, wave, periods=3)
     assert v["within_targets"]
+
+
+def test_rim_wheel_codesign_passes_its_shape_factor_to_the_model(wave, design):
+    rim = solve_dynamic(wave, SizingOptions(wheel="rim", shape_factor=0.8), DynamicOptions())
+    assert rim.status == "optimal", rim.reason
+    fw = rim.flywheel
+    assert fw["wheel"] == "rim" and fw["shape_factor"] == 0.8
+    assert fw["angular_momentum_Nms"] == pytest.approx(
+        0.8 * fw["mass_kg"] * fw["radius_m"] ** 2 * fw["spin_rad_s"], rel=1e-10)
+    assert fw["inner_radius_m"] == pytest.approx(fw["radius_m"] * math.sqrt(0.6), rel=1e-12)
+    assert fw["rim_stress_MPa"] <= 150.0 * (1 + 1e-6)            # at the bore
+    assert rim.roll_amplitude_deg <= DynamicOptions().roll_target_deg * (1 + 1e-6)
+    # least thickness and stress bind both wheels; the annulus reaches the momentum lighter
+    assert rim.mass_kg < design.mass_kg
+    # the simulator's plant gets the same k (gyro.shape_factor), so the orbit holds there too
+    v = verify_in_simulator(rim, wave, periods=3)
+    assert v["stop_reason"] == "duration" and v["within_targets"]

@@ -114,3 +114,113 @@ def test_options_order_of_bounds_and_fixed():
     with pytest.raises(ParameterError) as e:
         DynamicOptions(intervals=2)
     assert e.value.key == "sizing.intervals"
+
+
+# ------------------------------------------------------------------ rim-weighted wheel (annulus)
+def test_annulus_closed_forms_at_known_values():
+    r, k, m, rho = 0.3, 0.8, 12.0, 7850.0
+    ri = fw.annulus_inner_radius(r, k)
+    assert ri == pytest.approx(0.3 * math.sqrt(0.6), rel=1e-12)           # 0.23238 m
+    assert ri == pytest.approx(0.2323790007724450, rel=1e-12)
+    assert fw.annulus_shape_factor(r, ri) == pytest.approx(k, rel=1e-12)   # (1 + x^2) / 2
+    t = fw.annulus_thickness(m, r, rho, k)
+    assert t == pytest.approx(m / (rho * math.pi * (r ** 2 - ri ** 2)), rel=1e-12)
+    assert fw.annulus_mass(r, t, rho, k) == pytest.approx(m, rel=1e-12)
+    # Timoshenko / Roark: hoop stress at the bore, rho w^2 / 4 ((3 + nu) r^2 + (1 - nu) r_i^2)
+    s = fw.annulus_bore_stress(rho, r, 500.0, 0.3, k)
+    assert s == pytest.approx(7850 * 500.0 ** 2 / 4 * (3.3 * 0.09 + 0.7 * 0.054), rel=1e-12)
+    assert s == pytest.approx(164.26125e6, rel=1e-9)
+    assert fw.wheel_stress(rho, r, 500.0, 0.3, "rim", k) == s
+    assert fw.wheel_thickness(m, r, rho, "rim", k) == t
+    # the speed limit puts the bore exactly at allowable / safety factor
+    steel = material("steel")
+    v = fw.rim_speed_limit(steel, 2.0, "rim", k)
+    assert fw.annulus_bore_stress(rho, 1.0, v, 0.3, k) == pytest.approx(150e6, rel=1e-12)
+    assert v == pytest.approx(math.sqrt(150e6 / (7850 * (3.3 + 0.7 * 0.6) / 4)), rel=1e-12)
+
+
+def test_annulus_solid_disk_limit_and_small_hole_concentration():
+    r, m, rho, om = 0.25, 8.0, 7850.0, 800.0
+    assert fw.annulus_inner_radius(r, 0.5) == 0.0
+    assert fw.annulus_thickness(m, r, rho, 0.5) == pytest.approx(fw.disk_thickness(m, r, rho),
+                                                                 rel=1e-12)
+    # a vanishing bore doubles the solid disk's centre stress (stress concentration of a hole)
+    assert fw.annulus_bore_stress(rho, r, om, 0.3, 0.5) == pytest.approx(
+        2 * fw.rim_stress(rho, r, om, 0.3), rel=1e-12)
+    assert fw.annulus_bore_stress(rho, r, om, 0.3, 0.5 + 1e-9) == pytest.approx(
+        2 * fw.rim_stress(rho, r, om, 0.3), rel=1e-8)
+    # k -> 1: a thin ring, sigma -> rho v^2
+    assert fw.stress_coefficient(0.3, "rim", 1.0) == pytest.approx(1.0)
+    assert fw.stress_coefficient(0.3, "disk") == pytest.approx(3.3 / 8)
+    assert fw.wheel_shape_factor("disk", 0.9) == 0.5
+
+
+def test_rim_design_momentum_is_the_core_models():
+    from models.dynamics import GyroRollModel, inertias, parameter_vector
+    from models.scenario import replace
+
+    steel = material("steel")
+    k, m, r, om = 0.8, 20.0, 0.2, 1047.0
+    d = fw.flywheel_design(m, r, om, steel, "rim", k)
+    assert d.wheel == "rim" and d.shape_factor == k
+    assert d.angular_momentum_Nms == pytest.approx(k * m * r ** 2 * om, rel=1e-12)
+    assert d.inner_radius_m == pytest.approx(r * math.sqrt(2 * k - 1), rel=1e-12)
+    assert d.thickness_m == pytest.approx(m / (7850 * math.pi * (r ** 2 - d.inner_radius_m ** 2)),
+                                          rel=1e-12)
+    assert d.rim_stress_MPa * 1e6 == pytest.approx(
+        fw.annulus_bore_stress(7850.0, r, om, 0.3, k), rel=1e-12)
+    sc = replace(load_scenario("thesis-water-a"),
+                 gyro={"thickness": d.thickness_m, "shape_factor": k})
+    H = float(GyroRollModel().angular_momentum(parameter_vector(sc)))
+    assert d.angular_momentum_Nms == pytest.approx(H, rel=1e-12)
+    # the core model's IG11 = IG33 / 2 + m t^2 / 12 is the annulus's m (r^2 + r_i^2) / 4 + m t^2 / 12
+    J = inertias(fw.design_parameter_vector(parameter_vector(sc), m, r, d.thickness_m, om, k))
+    assert float(J.IG11) == pytest.approx(m * (r ** 2 + d.inner_radius_m ** 2) / 4
+                                          + m * d.thickness_m ** 2 / 12, rel=1e-12)
+    out = d.to_dict()
+    assert {"wheel", "shape_factor", "inner_radius_m"} <= set(out)
+    disk = fw.flywheel_design(m, r, om, steel).to_dict()
+    assert disk["wheel"] == "disk" and disk["shape_factor"] == 0.5 and disk["inner_radius_m"] == 0
+
+
+def test_rim_quantities_symbolic_and_the_scenario_shape_factor_does_not_leak():
+    import casadi as ca
+    from models.dynamics import parameter_vector
+    from models.scenario import replace
+
+    sc = load_scenario("thesis-water-a")
+    opt = SizingOptions(wheel="rim", shape_factor=0.9)
+    m, r, w = ca.SX.sym("m"), ca.SX.sym("r"), ca.SX.sym("w")
+    q = fw.flywheel_quantities(m, r, w, parameter_vector(sc), opt, 430.0 + m)
+    f = ca.Function("q", [m, r, w], [q["H_Nms"], q["rim_stress_Pa"], q["thickness_m"],
+                                     q["inner_radius_m"], q["spin_up_energy_J"]])
+    H, s, t, ri, e = (float(v) for v in f(5.0, 0.3, 800.0))
+    assert H == pytest.approx(0.9 * 5.0 * 0.09 * 800.0, rel=1e-12)
+    assert s == pytest.approx(fw.annulus_bore_stress(7850.0, 0.3, 800.0, 0.3, 0.9), rel=1e-12)
+    assert t == pytest.approx(5.0 / (7850 * math.pi * 0.09 * 0.2), rel=1e-12)
+    assert ri == pytest.approx(0.3 * math.sqrt(0.8), rel=1e-12)
+    assert e == pytest.approx(0.5 * 0.9 * 5.0 * 0.09 * 800.0 ** 2, rel=1e-12)
+    # the wheel option sets k: a scenario's gyro.shape_factor does not reach a disk design
+    sc8 = replace(sc, gyro={"shape_factor": 0.8})
+    qd = fw.flywheel_quantities(5.0, 0.3, 800.0, parameter_vector(sc8), SizingOptions(), 435.0)
+    assert float(qd["H_Nms"]) == pytest.approx(0.5 * 5.0 * 0.09 * 800.0, rel=1e-12)
+
+
+@pytest.mark.parametrize("key,value", [
+    ("wheel", "ring"), ("wheel", None), ("shape_factor", 0.5), ("shape_factor", 1.0),
+    ("shape_factor", 1.2), ("shape_factor", 0.3), ("shape_factor", float("nan")),
+    ("shape_factor", "heavy")])
+def test_wheel_options_reject_bad_input_naming_the_parameter(key, value):
+    with pytest.raises(ParameterError) as e:
+        SizingOptions(**{"wheel": "rim", key: value})
+    assert e.value.key == f"sizing.{key}"
+
+
+def test_wheel_options_from_items():
+    o = options_from_items(["wheel=rim", "shape_factor=0.9"])
+    assert o.wheel == "rim" and o.wheel_shape_factor == 0.9
+    assert SizingOptions().wheel == "disk" and SizingOptions().wheel_shape_factor == 0.5
+    assert SizingOptions(shape_factor=0.7).wheel_shape_factor == 0.5   # ignored for the disk
+    with pytest.raises(ParameterError) as e:
+        options_from_items(["shape_factor=2"])
+    assert e.value.key == "sizing.shape_factor"

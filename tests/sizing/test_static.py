@@ -205,3 +205,90 @@ def test_bad_input_is_rejected_before_solving(water_a):
     with pytest.raises(ParameterError) as e:
         build_context(land, SizingOptions())
     assert e.value.key == "mode"
+
+
+# ------------------------------------------------------------------ rim-weighted wheel (annulus)
+_STRESS_LIMITED = dict(required_gz_added_m=0.1, count_gyro_mass=False, thickness_min_m=1e-4,
+                       spin_max_rad_s=5000.0)
+
+
+def _crossover_shape_factor(nu: float) -> float:
+    """k at which a stress- and fit-limited rim wheel weighs what the solid disk does:
+    ``k / sqrt(c_rim(k)) = (1/2) / sqrt(c_disk)`` with ``c_disk = (3 + nu) / 8`` and
+    ``c_rim = ((2 + 2 nu) + 2 (1 - nu) k) / 4``, i.e. the quadratic
+    ``16 c_disk k^2 - 2 (1 - nu) k - (2 + 2 nu) = 0``."""
+    cd = (3 + nu) / 8
+    a, b, c = 16 * cd, -2 * (1 - nu), -(2 + 2 * nu)
+    return (-b + math.sqrt(b * b - 4 * a * c)) / (2 * a)
+
+
+def test_rim_wheel_stress_limited_closed_form_and_against_the_disk(water_a):
+    # Stress and hull fit binding: m* = H / (k r_max v_max(k)), v_max from the bore stress.
+    H = 0.1 * 450 * 9.81 / 10.0
+    disk = solve_static(water_a, SizingOptions(**_STRESS_LIMITED))
+    masses = {}
+    for k in (0.6, 0.7, 0.8, 0.9, 0.95):
+        opt = SizingOptions(**_STRESS_LIMITED, wheel="rim", shape_factor=k)
+        res = solve_static(water_a, opt)
+        v = rim_speed_limit(opt.material_data, opt.safety_factor, "rim", k)
+        assert res.status == "optimal"
+        fw = res.flywheel
+        assert fw["wheel"] == "rim" and fw["shape_factor"] == k
+        assert fw["radius_m"] == pytest.approx(0.45, rel=1e-7)
+        assert fw["inner_radius_m"] == pytest.approx(0.45 * math.sqrt(2 * k - 1), rel=1e-7)
+        assert fw["rim_speed_m_s"] == pytest.approx(v, rel=1e-7)
+        assert fw["rim_stress_MPa"] == pytest.approx(150.0, rel=1e-6)
+        assert fw["angular_momentum_Nms"] == pytest.approx(
+            k * fw["mass_kg"] * fw["radius_m"] ** 2 * fw["spin_rad_s"], rel=1e-10)  # k m r^2 Omega
+        assert res.mass_kg == pytest.approx(H / (k * 0.45 * v), rel=1e-6)
+        assert {"required_gz_added", "rim_stress", "radius_hull_fit"} <= set(res.active_constraints)
+        masses[k] = res.mass_kg
+    # Mass ratio disk / rim = (k / sqrt(c_rim)) / (1/2 / sqrt(c_disk)): the bore stress rises
+    # with the bore, so k = 0.8 is only about 6.6 % lighter than the disk (steel, nu = 0.3) ...
+    cd, cr = 3.3 / 8, (3.3 + 0.7 * 0.6) / 4
+    assert disk.mass_kg / masses[0.8] == pytest.approx(0.8 / math.sqrt(cr) / (0.5 / math.sqrt(cd)),
+                                                       rel=1e-6)
+    assert masses[0.8] < disk.mass_kg
+    assert disk.mass_kg / masses[0.8] == pytest.approx(1.0656, abs=1e-3)
+    # ... and a shallow rim (small bore, near-doubled stress) is heavier than the disk; the
+    # break-even k is about 0.743 for nu = 0.3.
+    k0 = _crossover_shape_factor(0.3)
+    assert k0 == pytest.approx(0.7426, abs=1e-3)
+    assert masses[0.6] > disk.mass_kg and masses[0.7] > disk.mass_kg
+    assert masses[0.9] < masses[0.8] < disk.mass_kg
+    at = solve_static(water_a, SizingOptions(**_STRESS_LIMITED, wheel="rim", shape_factor=k0))
+    assert at.mass_kg == pytest.approx(disk.mass_kg, rel=1e-6)
+
+
+def test_rim_wheel_max_momentum_closed_form(water_a):
+    opt = SizingOptions(thickness_min_m=1e-4, spin_max_rad_s=5000.0, wheel="rim",
+                        shape_factor=0.8)
+    res = max_momentum_design(10.0, water_a, opt)
+    v = rim_speed_limit(opt.material_data, opt.safety_factor, "rim", 0.8)
+    assert res.status == "optimal"
+    assert res.flywheel["angular_momentum_Nms"] == pytest.approx(0.8 * 10 * 0.45 * v, rel=1e-6)
+
+
+def test_rim_wheel_on_the_criteria_is_lighter_and_passes(water_a):
+    disk = solve_static(water_a, SizingOptions())
+    rim = solve_static(water_a, SizingOptions(wheel="rim", shape_factor=0.8))
+    assert rim.status == "optimal" and rim.criteria_pass
+    # Here the disk is held by the least thickness and the bearing speed, which the annulus
+    # (0.4 of the disk's face area at k = 0.8) escapes: it is lighter by far more than the 6.6 %
+    # of the purely stress-limited case.
+    assert rim.mass_kg < 0.8 * disk.mass_kg
+    assert {"rim_stress", "thickness_min"} <= set(rim.active_constraints)
+    fw = rim.flywheel
+    assert fw["thickness_m"] == pytest.approx(
+        fw["mass_kg"] / (7850 * math.pi * (fw["radius_m"] ** 2 - fw["inner_radius_m"] ** 2)),
+        rel=1e-9)
+    assert rim.gz_added_m == pytest.approx(rim.required_gz_added_m, rel=1e-6)
+    assert rim.options["wheel"] == "rim" and rim.options["shape_factor"] == 0.8
+    # the same design in a grid check: no feasible box point beats it
+    _grid_check(water_a, SizingOptions(wheel="rim", shape_factor=0.8), n=30)
+
+
+def test_rim_wheel_infeasible_limits_name_the_wheel(water_a):
+    res = solve_static(water_a, SizingOptions(wheel="rim", mass_max_kg=0.5, radius_min_m=0.3,
+                                              thickness_min_m=0.01))
+    assert res.status == "infeasible" and "thickness_min" in res.reason and "rim" in res.reason

@@ -8,7 +8,8 @@ from studies.cli import main
 KEYS = {"status", "flywheel", "gz_added_m", "max_gyro_torque_Nm", "power_W", "spin_up_time_s",
         "criteria", "active_constraints"}
 FLYWHEEL_KEYS = {"mass_kg", "radius_m", "thickness_m", "spin_rad_s", "spin_rpm",
-                 "angular_momentum_Nms", "rim_speed_m_s", "rim_stress_MPa"}
+                 "angular_momentum_Nms", "rim_speed_m_s", "rim_stress_MPa", "wheel",
+                 "shape_factor", "inner_radius_m"}
 
 
 def _json(capsys, argv):
@@ -34,6 +35,21 @@ def test_size_thesis_type_2_from_the_command_line(capsys):
     assert data["flywheel"]["mass_kg"] == pytest.approx(2.9, rel=0.02)
 
 
+def test_size_rim_wheel_from_the_command_line(capsys):
+    rc, data = _json(capsys, ["size", "--wheel", "rim", "--shape-factor", "0.8", "--json"])
+    assert rc == 0 and data["status"] == "optimal"
+    fw = data["flywheel"]
+    assert fw["wheel"] == "rim" and fw["shape_factor"] == 0.8
+    assert fw["inner_radius_m"] == pytest.approx(fw["radius_m"] * 0.6 ** 0.5, rel=1e-12)
+    assert data["options"]["wheel"] == "rim"
+    rc, same = _json(capsys, ["size", "--option", "wheel=rim", "--option", "shape_factor=0.8",
+                              "--json"])
+    assert rc == 0 and same["flywheel"]["mass_kg"] == pytest.approx(fw["mass_kg"], rel=1e-9)
+    rc, disk = _json(capsys, ["size", "--json"])
+    assert disk["flywheel"]["wheel"] == "disk" and disk["flywheel"]["inner_radius_m"] == 0.0
+    assert fw["mass_kg"] < disk["flywheel"]["mass_kg"]
+
+
 def test_size_infeasible_is_a_status_not_an_error(capsys):
     rc, data = _json(capsys, ["size", "--criteria", "mca-workboat-12b38", "--json"])
     assert data["status"] == "infeasible" and "gm0" in data["reason"] and rc == 1
@@ -45,7 +61,10 @@ def test_size_infeasible_is_a_status_not_an_error(capsys):
     (["--option", "mass_min_kg=-1"], "sizing.mass_min_kg"),
     (["--option", "radius_max_m=0.7"], "sizing.radius_max_m"),
     (["--fix", "gyro.radius=0"], "--fix gyro.radius"),
-    (["--option", "spin_max_rad_s=0"], "sizing.spin_max_rad_s")])
+    (["--option", "spin_max_rad_s=0"], "sizing.spin_max_rad_s"),
+    (["--wheel", "rim", "--shape-factor", "1.5"], "sizing.shape_factor"),
+    (["--wheel", "rim", "--shape-factor", "0.5"], "sizing.shape_factor"),
+    (["--option", "wheel=ring"], "sizing.wheel")])
 def test_size_bad_input_names_the_parameter(capsys, argv, key):
     rc = main(["size"] + argv)
     err = capsys.readouterr().err
