@@ -13,9 +13,12 @@ from typing import Optional
 from models.errors import ParameterError
 
 
-def _f(default, unit: str, doc: str, **kw):
-    """A dataclass field with its unit and meaning recorded for the TOML writer."""
+def unit_field(default, unit: str, doc: str, **kw):
+    """A dataclass field with its unit and meaning recorded (the TOML writer prints them)."""
     return field(default=default, metadata={"unit": unit, "doc": doc, **kw})
+
+
+_f = unit_field
 
 
 def _positive(section: str, obj, *names: str) -> None:

@@ -13,6 +13,7 @@ import math
 from dataclasses import dataclass, field, fields
 
 from models.errors import ParameterError
+from models.params import unit_field
 from sizing.flywheel import WHEELS, wheel_shape_factor
 from sizing.materials import MATERIALS, Material, material
 
@@ -23,8 +24,7 @@ _FIX_ALIASES = {"mass": "mass", "gyro.mass": "mass", "radius": "radius", "gyro.r
                 "spin": "spin", "gyro.spin": "spin"}
 
 
-def _f(default, unit: str, doc: str):
-    return field(default=default, metadata={"unit": unit, "doc": doc})
+_f = unit_field  # the same unit-carrying field as the scenario's (models.params)
 
 
 def _num(key, value, lo=None, hi=None, lo_open=False, hi_open=False, optional=False):
