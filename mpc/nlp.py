@@ -13,7 +13,7 @@ import casadi as ca
 import numpy as np
 
 from models.dynamics import ND, NP
-from mpc.ocp import NS, NX, NZ, Layout
+from mpc.ocp import NS, NX, Layout
 from mpc.rti import CostData, Iterate, SolveOutcome
 
 IPOPT_OK = ("Solve_Succeeded", "Solved_To_Acceptable_Level")

@@ -88,10 +88,10 @@ def pareto_front(scenario: Scenario, options: SizingOptions | None = None,
     head, raw_h = _least_power_at_mass(prob, light.mass_kg, raw_l)
     if head is None:
         head, raw_h = light, raw_l
-    tail, raw_t = _solve_checked(prob, (1.0, 0.0, 0.0, 0.0), "mass",
-                                 power_cap_W=frugal.total_power_W * (1 + 1e-7), x0=raw_f.x)
+    tail, _ = _solve_checked(prob, (1.0, 0.0, 0.0, 0.0), "mass",
+                             power_cap_W=frugal.total_power_W * (1 + 1e-7), x0=raw_f.x)
     if tail.status != "optimal":
-        tail, raw_t = frugal, raw_f
+        tail = frugal
     # Power spans decades (windage ~ Omega^2.8): caps evenly spaced in log(power).
     eps = np.geomspace(head.total_power_W, tail.total_power_W, points)
     out = [head]

@@ -12,7 +12,6 @@ on. Everything lands in ``DIR``: ``study.json`` (every number), ``report.md``, `
 from __future__ import annotations
 
 import json
-import math
 import os
 import time
 import traceback

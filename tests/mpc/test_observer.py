@@ -1,12 +1,10 @@
 """Disturbance observer: steady part, amplitude and phase of the wave moment, frequency."""
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pytest
 
-from models.dynamics import model_for, parameter_vector
 from models.scenario import load_scenario
 from models.simulator import Simulator
 from mpc.factory import make_controller

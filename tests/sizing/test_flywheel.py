@@ -1,7 +1,6 @@
 """Flywheel physics: closed forms of inertia, stress, windage, bearings, spin-up; materials; options."""
 import math
 
-import numpy as np
 import pytest
 
 from models.errors import ParameterError
