@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import os
 import sys
 
 import numpy as np
@@ -64,15 +65,28 @@ def scenario_for(args: argparse.Namespace):
     return scenario_from_args(args)
 
 
+def check_writable(flag: str, path: str | None) -> None:
+    """A file can be written at ``path``: its folder exists and is writable (nothing is
+    created); raises a ParameterError naming the option otherwise."""
+    if not path:
+        return
+    folder = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path) or not os.path.isdir(folder) or not os.access(folder, os.W_OK):
+        raise ParameterError(flag, path, "a file path in an existing, writable folder")
+
+
 def write_csv(result, path: str) -> None:
-    """Write the time series of a run to ``path`` (one row per control instant)."""
+    """Write the time series of a run to ``path`` (one row per control instant), through a
+    temporary file so that no half-written file is left behind."""
     series = result.series()
     keys = list(series)
-    with open(path, "w", newline="") as fh:
+    tmp = f"{path}.part"
+    with open(tmp, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(keys)
         for row in zip(*(np.asarray(series[k]) for k in keys)):
             w.writerow([f"{v:.9g}" for v in row])
+    os.replace(tmp, path)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -80,13 +94,8 @@ def run(args: argparse.Namespace) -> int:
     from mpc.factory import make_controller
 
     scenario = scenario_for(args)
-    if args.plot or args.csv:  # fail on an unwritable path before the run, not after
-        for path in filter(None, (args.plot, args.csv)):
-            try:
-                open(path, "a").close()
-            except OSError as exc:
-                raise ParameterError("--plot" if path == args.plot else "--csv", path,
-                                     "a writable file path", reason=str(exc)) from None
+    for flag, path in (("--plot", args.plot), ("--csv", args.csv)):
+        check_writable(flag, path)  # before the run, and without creating the file
     controller = make_controller(scenario)
     result = Simulator(scenario).run(controller, name=scenario.controller.kind)
     if args.csv:

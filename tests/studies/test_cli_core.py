@@ -80,3 +80,11 @@ def test_replicate_chapter5_rows(capsys):
     assert by[("thesis-disturbed-constant", "time the gyro stays effective")]["agrees"]
     assert by[("thesis-land", "max initial roll recovered")]["ours"] == 5.0
     assert all(r["note"] for r in d["rows"] if not r["agrees"])
+
+
+def test_unwritable_output_is_rejected_before_the_run(tmp_path, capsys):
+    missing = tmp_path / "no" / "such" / "run.csv"
+    assert main(["simulate", "--csv", str(missing)]) == 2
+    assert "--csv" in capsys.readouterr().err and not missing.parent.exists()
+    assert main(["simulate", "--plot", str(tmp_path)]) == 2  # a folder, not a file
+    assert list(tmp_path.iterdir()) == []
