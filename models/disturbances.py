@@ -128,13 +128,29 @@ class Disturbance:
         return 2 * math.pi / min(freqs) if freqs else 0.0
 
 
+def wave_draught(scenario: Scenario) -> float:
+    """The draught the wave moment uses, m: ``vessel.draught``, or, when the restoring moment
+    is the hull's GZ curve, the hull's own upright draught at the scenario's displacement
+    (so that restoring and excitation see the same floating position)."""
+    from models.dynamics import gz_key
+
+    key = gz_key(scenario)
+    if key is None:
+        return scenario.vessel.draught
+    from models.hydrostatics import vessel_gz_curve
+
+    return float(vessel_gz_curve(*key).draught_m)
+
+
 def wave_moment_per_amplitude(scenario: Scenario, omega):
-    """Roll moment per metre of wave amplitude at frequencies ``omega``, N m / m."""
+    """Roll moment per metre of wave amplitude at frequencies ``omega``, N m / m (the box
+    forms with the hull's length and beam and :func:`wave_draught`)."""
     v, w = scenario.vessel, scenario.wave
     k = wave_number(omega)
+    T = wave_draught(scenario)
     if w.model == "thesis":
-        return thesis_wave_moment(k, 1.0, v.length, v.width, v.draught, w.water_density)
-    return froude_krylov_moment(k, 1.0, v.length, v.width, v.draught, v.kg, w.water_density)
+        return thesis_wave_moment(k, 1.0, v.length, v.width, T, w.water_density)
+    return froude_krylov_moment(k, 1.0, v.length, v.width, T, v.kg, w.water_density)
 
 
 def disturbance_for(scenario: Scenario) -> Disturbance:
@@ -144,16 +160,19 @@ def disturbance_for(scenario: Scenario) -> Disturbance:
     if scenario.mode == "water" and wave.kind != "none" and wave.height > 0:
         omega_z = 2 * math.pi / wave.period
         amplitude = wave.height / 2  # thesis eq. 5.16: zeta_a = Hs / 2
+        # The thesis's moment goes as cos(w t) (eq. 5.19); the Froude-Krylov moment of an
+        # incident zeta_a cos(w t - k y) goes as sin(w t) (physics.md section 3).
+        lag = -math.pi / 2 if wave.model == "froude-krylov" else 0.0
         if wave.kind in ("constant", "regular"):
             m0 = float(amplitude * wave_moment_per_amplitude(scenario, omega_z))
             if wave.kind == "constant":
                 kw["wave_steady"] = m0                       # thesis 5.3.1: M_wave = F0
             else:
-                kw.update(wave_amp=(m0,), wave_freq=(omega_z,), wave_phase=(0.0,))  # eq. 5.19
+                kw.update(wave_amp=(m0,), wave_freq=(omega_z,), wave_phase=(lag,))  # eq. 5.19
         else:
             a, w_i, ph = irregular_components(wave.height, wave.period, wave.components, wave.seed)
             m = a * wave_moment_per_amplitude(scenario, w_i)
-            kw.update(wave_amp=tuple(m), wave_freq=tuple(w_i), wave_phase=tuple(ph))
+            kw.update(wave_amp=tuple(m), wave_freq=tuple(w_i), wave_phase=tuple(ph + lag))
     if wind.kind != "none":
         arm_force = wind.force * wind.arm                   # thesis eq. 5.14, 5.18
         if wind.kind == "constant":

@@ -25,6 +25,7 @@ from models.dynamics import GyroRollModel, model_for, parameter_vector
 from models.params import Scenario
 
 RECOVERY_BAND_DEG = 1.0  # |roll| below this counts as recovered (issue 2)
+RECOVERY_HOLD_S = 1.0    # ... if it stays there at least this long before the run ends
 BATCH_CHUNK_MIN = 16     # runs per CPU thread below which a batch stays on one thread
 
 
@@ -133,12 +134,17 @@ def run_metrics(t, x, u, gyro_torque, energy, work, stop_reason, endurance) -> d
         if not outside.any():
             recovery = 0.0
         elif not outside[-1]:
-            recovery = float(t[int(np.nonzero(outside)[0][-1]) + 1])
+            settled = float(t[int(np.nonzero(outside)[0][-1]) + 1])
+            # An undamped swing that happens to end inside the band has not recovered.
+            if t[-1] - settled >= min(RECOVERY_HOLD_S, 0.5 * t[-1]):
+                recovery = settled
     # Energy identity, physics.md section 2: E(t) - E(0) = integral of supplied power.
     de = energy[finite] - energy[0]
     wk = work[finite]
+    # Relative to the energy in play: the change, the work, and the energy itself (a run
+    # that conserves its energy exactly has no change and no work to compare with).
     scale = max(float(np.max(np.abs(de), initial=0.0)), float(np.max(np.abs(wk), initial=0.0)),
-                1e-12)
+                float(np.max(np.abs(energy[finite]), initial=0.0)), 1e-12)
     residual = float(np.max(np.abs(de - wk), initial=0.0))
     return {
         "endurance_s": endurance,

@@ -15,6 +15,7 @@ from models.errors import ParameterError
 from models.params import Scenario
 from mpc.base import Controller
 from mpc.linear import lqr
+from mpc.nmpc_options import resolve_torque_limit
 
 #: Natural frequency of the locked gimbal's PD law times the control period (dimensionless):
 #: 0.8 keeps the sampled loop stable (1.0 is not: the torque is held for dt) while |theta| stays a
@@ -25,11 +26,8 @@ LOCK_OMEGA_DT = 0.8
 def nmpc_torque_limit(scenario: Scenario) -> float:
     """The torque limit the NMPC uses: ``controller.torque_limit``, or ``2 H
     precession_rate_limit`` when that is 0 (ControllerSpec.torque_limit doc), N m."""
-    spec = scenario.controller
-    if spec.torque_limit > 0:
-        return float(spec.torque_limit)
-    H = scenario.gyro.angular_momentum
-    return 2.0 * H * spec.precession_rate_limit
+    H = float(model_for(scenario).angular_momentum(parameter_vector(scenario)))
+    return resolve_torque_limit(scenario.controller, H)
 
 
 def saturated_lqr(scenario: Scenario):

@@ -31,7 +31,6 @@ class SteadyHeel:
         x = ca.vertcat(0, 0, rho, 0)
         acc = model.f(x, 0, d, ca.DM(p))[3]
         self._fn = ca.Function("heel_residual", [rho, d], [acc, ca.jacobian(acc, rho)])
-        self._table = None
 
     def __call__(self, d_steady, guess: float = 0.0) -> float:
         """The heel (rad) under the steady disturbance ``d_steady = [M_wave, F_w dW]``, N m;

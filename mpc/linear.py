@@ -38,8 +38,14 @@ def place_gains(A, B, poles) -> np.ndarray:
     poles = np.asarray(poles, complex if np.iscomplexobj(poles) else float)
     ctrb_rank = np.linalg.matrix_rank(control.ctrb(A, B))
     if ctrb_rank < A.shape[0]:
-        raise ParameterError("controller.poles", list(np.real(poles)), "a controllable plant",
-                             reason=f"the linearisation has controllability rank {ctrb_rank} < 4")
+        # The torque reaches the roll only through the gyro's coupling H: rank < 4 means
+        # H = 0 (no spin, or no flywheel).
+        raise ParameterError("gyro.spin", 0.0,
+                             "> 0 rad/s: the motor torque reaches the roll only through the "
+                             "gyro's momentum H = IG33 Omega",
+                             reason=f"poles {[float(v) for v in np.real(poles)]} cannot be "
+                                    f"placed: the linearisation has controllability rank "
+                                    f"{ctrb_rank} < 4")
     if len(set(np.round(poles, 9))) < len(poles):
         K = control.acker(A, B, poles)
     else:

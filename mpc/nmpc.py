@@ -308,8 +308,11 @@ def closed_loop_cost(scenario: Scenario, t, x, u) -> float:
     x = np.asarray(x, float)[: len(u)]
     z = x / xs
     z[:, 2] -= rho_ref / xs[2]
-    v = np.asarray(u, float) / o.u_scale
-    stage = z ** 2 @ np.asarray(o.weights) + o.torque_weight * v ** 2   # mpc.ocp.stage_weight
+    v = np.asarray(u, float) / o.u_scale           # the applied torque, scaled
+    g = ocp.rate_damping(model, p, dt) * xs[1] / o.u_scale
+    M = ocp.stage_weight(o.weights, o.torque_weight, g)
+    w = np.column_stack([z, v + g * z[:, 1]])      # [z, feed-forward]: v = v_ff - g z_1
+    stage = np.einsum("ki,ij,kj->k", w, M, w)
     viol = np.maximum(np.abs(z[:, :2]) - o.bound_scaled[None, :], 0.0)
     soft = (o.soft_l1_weight * viol + o.soft_l2_weight * viol ** 2).sum(axis=1)
     return float(np.sum(stage) * dt + np.sum(soft) * dt / o.prediction_step_s)

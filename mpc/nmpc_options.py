@@ -21,6 +21,9 @@ from models.params import ControllerSpec, Scenario
 DEFAULT_STEP = 0.05
 #: Most stages chosen automatically (longer horizons get a coarser grid).
 MAX_AUTO_STAGES = 50
+#: Control periods per prediction step at most: the stage (and its Hessian) is unrolled over
+#: them and compiled, so the build grows with this (17 periods at dt 3 ms took minutes).
+MAX_INTERVALS = 10
 #: Shortest automatic horizon, s (ControllerSpec.horizon doc).
 MIN_AUTO_HORIZON = 1.0
 #: Scales of the solver's variables, fixed so that the weights never change meaning with
@@ -34,6 +37,14 @@ def with_options(scenario: Scenario, **keys) -> Scenario:
     """``scenario`` with ``controller`` keys replaced (validated by ControllerSpec)."""
     spec = dataclasses.replace(scenario.controller, **keys)
     return dataclasses.replace(scenario, controller=spec)
+
+
+def resolve_torque_limit(spec: ControllerSpec, angular_momentum: float) -> float:
+    """The NMPC's motor torque limit, N m: ``controller.torque_limit``, or ``2 H
+    precession_rate_limit`` when that is 0 (ControllerSpec.torque_limit doc)."""
+    if spec.torque_limit > 0:
+        return float(spec.torque_limit)
+    return 2.0 * angular_momentum * spec.precession_rate_limit
 
 
 @dataclass(frozen=True)
@@ -75,7 +86,7 @@ class NMPCOptions:
         step = spec.prediction_step
         if not step:
             step = max(DEFAULT_STEP, horizon / MAX_AUTO_STAGES)
-            step = max(dt, round(step / dt) * dt)
+            step = max(dt, min(round(step / dt), MAX_INTERVALS) * dt)
         if step > horizon:
             raise ParameterError("controller.prediction_step", step,
                                  f"at most controller.horizon = {horizon:g} s")
@@ -83,6 +94,10 @@ class NMPCOptions:
         if abs(intervals - round(intervals)) > 1e-6 or round(intervals) < 1:
             raise ParameterError("controller.prediction_step", step,
                                  f"a multiple of simulation.dt = {dt:g} s")
+        if round(intervals) > MAX_INTERVALS:  # the stage is unrolled over its periods
+            raise ParameterError("controller.prediction_step", step,
+                                 f"at most {MAX_INTERVALS} control periods "
+                                 f"({MAX_INTERVALS * dt:g} s at simulation.dt = {dt:g} s)")
         step = round(intervals) * dt
         stages = int(math.ceil(horizon / step - 1e-9))
         covered = stages * step
@@ -90,7 +105,7 @@ class NMPCOptions:
             raise ParameterError("controller.horizon", horizon,
                                  f"1 to 400 prediction steps of {step:g} s")
         theta_lim = math.radians(spec.precession_limit_deg)
-        umax = spec.torque_limit or 2.0 * angular_momentum * spec.precession_rate_limit
+        umax = resolve_torque_limit(spec, angular_momentum)
         if not umax > 0:
             raise ParameterError("controller.torque_limit", spec.torque_limit,
                                  "a number > 0 (or a spinning flywheel)")

@@ -91,3 +91,14 @@ def print_table(rows: Iterable[dict], columns: Sequence[str],
                 headers: Sequence[str] | None = None) -> None:
     """Print :func:`format_table` on standard output."""
     sys.stdout.write(format_table(list(rows), columns, headers) + "\n")
+
+
+def write_text_atomic(path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file in the same folder, so a reader
+    (or an interrupted run) never sees a half-written file."""
+    import os
+
+    tmp = f"{path}.part"
+    with open(tmp, "w", newline="") as fh:
+        fh.write(text)
+    os.replace(tmp, path)

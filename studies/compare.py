@@ -7,7 +7,6 @@ gyro, the solver's times and failures, and the NMPC's closed-loop cost.
 """
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -150,9 +149,3 @@ def compare(scenario: Scenario, controllers=None, duration: float | None = None)
     return ComparisonResult(scenario=scenario.name, duration_s=duration,
                             precession_limit_deg=scenario.controller.precession_limit_deg,
                             controllers={n: metrics[n] for n in names}, runs=runs)
-
-
-def with_controller_keys(scenario: Scenario, **keys) -> Scenario:
-    """``scenario`` with ``[controller]`` keys replaced (validated)."""
-    return dataclasses.replace(scenario, controller=dataclasses.replace(scenario.controller,
-                                                                        **keys))

@@ -21,7 +21,7 @@ from pathlib import Path
 
 from models.errors import ParameterError
 from models.params import Scenario
-from studies.common import to_json
+from studies.common import to_json, write_text_atomic
 
 DEFAULT_SCENARIO = "newt-stockholm"
 #: The thesis's Stockholm inner-city sites (Appendix C, Tables 5.3.2-5.3.4): mean period Tz, s.
@@ -315,10 +315,11 @@ def run_study(scenario: Scenario, out, workers: int | None = None, quiet: bool =
                   "added inertia (as the thesis); constant flywheel spin; Froude-Krylov wave "
                   "moments without diffraction.",
     }
-    (out / "study.json").write_text(to_json(report) + "\n")
-    clean = json.loads((out / "study.json").read_text())  # render what the JSON holds
-    (out / "report.md").write_text(render_markdown(clean))
-    (out / "report.html").write_text(render_html(clean, out))
+    text = to_json(report) + "\n"
+    clean = json.loads(text)  # the reports render exactly what the JSON holds
+    write_text_atomic(out / "study.json", text)
+    write_text_atomic(out / "report.md", render_markdown(clean))
+    write_text_atomic(out / "report.html", render_html(clean, out))
     missing = [f for f in linked_files(clean) if not (out / f).exists()]
     if missing:
         raise ParameterError("report", missing, "figures the tasks wrote",

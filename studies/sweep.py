@@ -15,7 +15,6 @@ import json
 import math
 import typing
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
@@ -336,17 +335,22 @@ class ResultTable:
                 "points": len(self.rows), "failed": self.failed}
 
     def write_csv(self, path) -> None:
+        import io
+
+        from studies.common import write_text_atomic
+
         cols = self.columns
-        with open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(cols)
-            for r in self.rows:
-                w.writerow(["" if r.get(c) is None else _csv_cell(r.get(c)) for c in cols])
+        buf = io.StringIO()
+        w = csv.writer(buf)
+        w.writerow(cols)
+        for r in self.rows:
+            w.writerow(["" if r.get(c) is None else _csv_cell(r.get(c)) for c in cols])
+        write_text_atomic(path, buf.getvalue())
 
     def write_json(self, path) -> None:
-        from studies.common import to_json
+        from studies.common import to_json, write_text_atomic
 
-        Path(path).write_text(to_json(self.to_dict()) + "\n")
+        write_text_atomic(path, to_json(self.to_dict()) + "\n")
 
 
 def _csv_cell(value):

@@ -62,7 +62,8 @@ def _table_431() -> list[ReplicationRow]:
                                    "old value + lever x width; to the thesis's 4 decimals"))
     new = THESIS_OLD["gz_at_30_or_more"] + THESIS_LEVER_M
     rows.append(ReplicationRow(case, "new max GZ at >= 30 deg", "m", THESIS_NEW["gz_at_30_or_more"],
-                               round(new, 4), abs(new - 0.46) <= 5e-3, "thesis rounds to 0.46"))
+                               round(new, 4), abs(new - THESIS_NEW["gz_at_30_or_more"]) <= 5e-3,
+                               "the thesis rounds to 2 decimals"))
     return rows
 
 

@@ -10,9 +10,9 @@ return the masses; the torque follows as ``H theta_dot = 606 N m``.
 """
 from __future__ import annotations
 
+from studies.replication.chapter4 import THESIS_LEVER_M, THESIS_LEVER_NM
 from studies.replication.row import ReplicationRow
 
-THESIS_LEVER_M = 0.1374
 CASES = (("Table 4.3.2 type 1", 151.5, 20.0), ("Table 4.3.2 type 2", 1047.0, 2.9))
 TOLERANCE = 0.02   # issue 5: masses within 2 %
 
@@ -44,8 +44,8 @@ def rows() -> list[ReplicationRow]:
             + ("" if res.status == "optimal" else f"; status {res.status}: {res.reason}")))
         torque = res.max_gyro_torque_Nm
         out.append(ReplicationRow(
-            case, "gyro torque H theta_dot", "N m", 606.0,
+            case, "gyro torque H theta_dot", "N m", THESIS_LEVER_NM,
             None if torque is None else round(torque, 1),
-            torque is not None and abs(torque - 606.0) <= 0.01 * 606.0,
-            "0.1374 m x 450 kg x 9.81 m/s^2 = 606.6 N m; within 1 %"))
+            torque is not None and abs(torque - THESIS_LEVER_NM) <= 0.01 * THESIS_LEVER_NM,
+            f"{THESIS_LEVER_M} m x 450 kg x 9.81 m/s^2; within 1 %"))
     return out

@@ -60,3 +60,24 @@ def test_disturbance_kinds(preset):
     np.testing.assert_allclose(d1[0], d0[0][0] * np.cos(2 * math.pi * t / 1.6), rtol=1e-12)
     np.testing.assert_allclose(d1[1], 9 * arm_force * np.cos(2 * math.pi * t / 5.0), rtol=1e-12)
     assert per.longest_period == pytest.approx(5.0)
+
+
+def test_froude_krylov_regular_wave_goes_as_sine(preset):
+    """An incident zeta_a cos(w t) gives a moment in sin(w t) (physics.md section 3)."""
+    s = preset("thesis-disturbed-periodic-wave", "wave.model='froude-krylov'", "wind.kind=none")
+    d = disturbance_for(s)
+    w = 2 * math.pi / s.wave.period
+    t = np.linspace(0.0, 3.0, 31)
+    np.testing.assert_allclose(d(t)[0], d.wave_amp[0] * np.sin(w * t), atol=1e-9)
+
+
+def test_gz_restoring_waves_use_the_hulls_draught(preset):
+    from models.disturbances import wave_draught
+    from models.hydrostatics import vessel_gz_curve
+
+    s = preset("newt-stockholm")
+    v = s.vessel
+    curve = vessel_gz_curve(v.hull, v.length, v.width, v.height,
+                            v.body_mass + v.point_mass + s.gyro.mass, v.kg, None)
+    assert wave_draught(s) == pytest.approx(curve.draught_m) and curve.draught_m > 0.2
+    assert wave_draught(preset("thesis-disturbed-periodic")) == 0.166

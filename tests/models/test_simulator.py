@@ -168,3 +168,14 @@ def test_stroke_impulse_identity(preset, name):
     # A whole stroke from the start to the largest precession reached, at most H.
     k = int(np.argmax(np.abs(r.x[:, 0])))
     assert abs(r.impulse[k]) <= H * 1.000001
+
+
+def test_undamped_swing_is_not_a_recovery(preset):
+    """No spin, no torque: the hull swings undamped at +-20 deg; whatever the last sample,
+    it has not recovered, and its energy is conserved (relative error tiny, not 1)."""
+    for duration in (10.0, 10.37, 11.0):
+        s = preset("thesis-water-a", "gyro.spin=0", "controller.kind='none'",
+                   f"simulation.duration={duration}")
+        r = Simulator(s).run(NoControl())
+        assert r.metrics["recovery_time_s"] is None
+        assert r.metrics["energy_balance_rel_error"] < 1e-6
