@@ -371,9 +371,7 @@ def gz_key(scenario: Scenario):
     v = scenario.vessel
     if scenario.mode != "water" or v.restoring != "gz":
         return None
-    displacement = v.body_mass + v.point_mass + scenario.gyro.mass
-    lcg = v.lcg if v.lcg >= 0 else None
-    return (v.hull, v.length, v.width, v.height, displacement, v.kg, lcg)
+    return (v.hull, v.length, v.width, v.height, scenario.displacement_kg, v.kg, v.lcg_m)
 
 
 def model_for(scenario: Scenario) -> GyroRollModel:

@@ -99,6 +99,11 @@ class Vessel:
         if self.lcg > self.length:
             raise ParameterError(f"{s}.lcg", self.lcg, f"at most vessel.length = {self.length} m")
 
+    @property
+    def lcg_m(self) -> float | None:
+        """LCG from the aft end, m, or None for mid-length (``lcg`` negative)."""
+        return self.lcg if self.lcg >= 0 else None
+
 
 @dataclass(frozen=True)
 class Gyro:
@@ -332,6 +337,12 @@ class Scenario:
         if self.mode == "water" and self.wave.kind != "none" \
                 and self.vessel.draught >= self.vessel.height:
             raise ParameterError("vessel.draught", self.vessel.draught, "less than vessel.height")
+
+    @property
+    def displacement_kg(self) -> float:
+        """m_all = mB + mP + mG, kg: what floats the hull and what the restoring moment
+        multiplies (thesis imp3.m ``mALL``)."""
+        return self.vessel.body_mass + self.vessel.point_mass + self.gyro.mass
 
     def to_dict(self) -> dict:
         out = {"name": self.name, "description": self.description, "mode": self.mode}

@@ -268,7 +268,7 @@ def build_context(scenario: Scenario, options: SizingOptions) -> SizingContext:
     z_g = opt.gyro_height_above_keel_m
     if z_g is None:
         z_g = v.draught + gy.cg_height
-    lcg = v.lcg if v.lcg >= 0 else None
+    lcg = v.lcg_m
     ctx = SizingContext(scenario, opt, parameter_vector(scenario), base_mass, v.kg, z_g, r_hull,
                         required_model(0.0), None, lcg, bounds)
     hull = None

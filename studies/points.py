@@ -227,8 +227,8 @@ def run_gz(scenario, options: dict) -> dict:
 
     v = scenario.vessel
     hull = load_hull_or_table(v.hull, v.length, v.width, v.height)
-    displacement = v.body_mass + v.point_mass + scenario.gyro.mass
-    curve = gz_curve(hull, displacement, v.kg, v.lcg if v.lcg >= 0 else None,
+    displacement = scenario.displacement_kg
+    curve = gz_curve(hull, displacement, v.kg, v.lcg_m,
                      np.arange(0.0, 181.0, 1.0))
     set_name = options.get("criteria") or "msa-small-workboat"
     report = evaluate_criteria(curve.angles_rad, curve.gz_m, curve.gm0_m, set_name)

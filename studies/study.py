@@ -70,11 +70,10 @@ def task_stability(scenario_dict: dict, out: str) -> dict:
 
     s = scenario_from_dict(scenario_dict)
     v = s.vessel
-    mass = v.body_mass + v.point_mass + s.gyro.mass
-    lcg = v.lcg if v.lcg >= 0 else None
     sets = {}
     for name in CRITERIA_SETS:
-        sets[name] = analyse(v.hull, mass, v.kg, lcg, v.length, v.width, v.height, criteria=name)
+        sets[name] = analyse(v.hull, s.displacement_kg, v.kg, v.lcg_m, v.length, v.width,
+                             v.height, criteria=name)
     base = sets[CRITERIA_SETS[0]]
     plot_single(base, os.path.join(out, "stability_gz.png"))
     keep = ("hull", "displacement_kg", "kg_m", "draught_m", "trim_deg", "gm0_m", "kb_m", "bm_m",
