@@ -155,6 +155,9 @@ def run_metrics(t, x, u, gyro_torque, energy, work, stop_reason, endurance) -> d
         "max_abs_gyro_torque_Nm": float(np.max(np.abs(gyro_torque[finite]), initial=0.0)),
         "max_abs_motor_torque_Nm": float(np.max(np.abs(u[np.isfinite(u)]), initial=0.0)),
         "recovery_time_s": recovery,
+        # Motor energy: integral of |u theta_dot| (u held, theta_dot by trapezoid), J.
+        "motor_energy_J": float(np.sum(np.abs(u * 0.5 * (x[:-1, 1] + x[1:, 1])) * np.diff(t)))
+        if u.size else 0.0,
         "energy_balance_rel_error": residual / scale,
     }
 
@@ -253,9 +256,6 @@ class Simulator:
         tau = np.where(good, np.array(self.model.counter_torque(Xg, self.p)).ravel(), np.nan)
         dist = np.vstack([D[:, :, 0].T, D[:, -1:, -1].T])[:k_end + 1]
         metrics = run_metrics(t, X, U, tau, energy, work, stop, endurance)
-        # Motor energy: integral of |u theta_dot| (trapezoid on theta_dot, u held), J.
-        metrics["motor_energy_J"] = float(np.sum(
-            np.abs(U * 0.5 * (X[:-1, 1] + X[1:, 1]))) * self.dt) if U.size else 0.0
         metrics["wall_time_s"] = wall
         stats = controller.stats() if hasattr(controller, "stats") else {}
         K = getattr(controller, "gains", None)
