@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import InputFileError, ParameterError
-from models.hull import Hull
+from gyrostab.models.errors import InputFileError, ParameterError
+from gyrostab.models.hull import Hull
 
 KNUCKLE = -999.0
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.errors import ParameterError
+from gyrostab.models.errors import ParameterError
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.params import Scenario
+from gyrostab.models.params import Scenario
 
 G = 9.81
 
@@ -132,12 +132,12 @@ def wave_draught(scenario: Scenario) -> float:
     """The draught the wave moment uses, m: ``vessel.draught``, or, when the restoring moment
     is the hull's GZ curve, the hull's own upright draught at the scenario's displacement
     (so that restoring and excitation see the same floating position)."""
-    from models.dynamics import gz_key
+    from gyrostab.models.dynamics import gz_key
 
     key = gz_key(scenario)
     if key is None:
         return scenario.vessel.draught
-    from models.hydrostatics import vessel_gz_curve
+    from gyrostab.models.hydrostatics import vessel_gz_curve
 
     return float(vessel_gz_curve(*key).draught_m)
 

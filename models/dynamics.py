@@ -25,7 +25,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from models.params import Scenario
+from gyrostab.models.params import Scenario
 
 G = 9.81  # m/s^2, thesis Tables 5.1.1-5.3.1
 
@@ -360,7 +360,7 @@ class GyroRollModel:
 def _cached_model(mode: str, restoring: str, gz_key) -> GyroRollModel:
     gz = None
     if restoring == "gz" and mode == "water":
-        from models.hydrostatics import vessel_gz_restoring
+        from gyrostab.models.hydrostatics import vessel_gz_restoring
 
         gz = vessel_gz_restoring(*gz_key)
     return GyroRollModel(mode, restoring if mode == "water" else "gm0", gz)

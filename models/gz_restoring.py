@@ -15,7 +15,7 @@ import math
 import casadi as ca
 import numpy as np
 
-from models.errors import ParameterError
+from gyrostab.models.errors import ParameterError
 
 _FINE_DEG = 0.25   # resampling step of the curve, deg
 _PAD_DEG = 10.0    # periodic padding beyond +-180 deg, deg

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import InputFileError, ParameterError
+from gyrostab.models.errors import InputFileError, ParameterError
 
 #: Folder of the hulls shipped with the package.
 HULLS_DIR = Path(__file__).resolve().parent / "hulls"
@@ -397,7 +397,7 @@ def load_hull(spec, length: float | None = None, beam: float | None = None,
     For "box" the dimensions default to NEWT's (2.5 x 1.0 x 1.3 m); any other hull is stretched to
     the dimensions given (m), so the thesis's beam families apply to every hull.
     """
-    from models.britfair import read_britfair
+    from gyrostab.models.britfair import read_britfair
 
     s = str(spec)
     if s == "box":

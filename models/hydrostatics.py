@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.errors import ParameterError
-from models.hull import GZTable, Hull, load_hull
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.hull import GZTable, Hull, load_hull
 
 RHO_SEA = 1025.0  # kg/m^3, thesis Table 4.2.1
 
@@ -480,7 +480,7 @@ def vessel_gz_curve(hull_spec: str, length: float | None, beam: float | None, de
 
     ``hull_spec`` as :func:`models.hull.load_hull` (or a 2-column GZ-table CSV); m, kg.
     """
-    from models.hull import load_hull_or_table
+    from gyrostab.models.hull import load_hull_or_table
 
     hull = load_hull_or_table(hull_spec, length, beam, depth)
     return gz_curve(hull, displacement_kg, kg_m, lcg_m, np.arange(0.0, 181.0, 1.0), True)
@@ -491,7 +491,7 @@ def vessel_gz_restoring(hull_spec: str, length: float | None, beam: float | None
                         depth: float | None, displacement_kg: float, kg_m: float,
                         lcg_m: float | None = None):
     """:class:`models.gz_restoring.GZRestoring` of :func:`vessel_gz_curve` (cached)."""
-    from models.gz_restoring import gz_restoring
+    from gyrostab.models.gz_restoring import gz_restoring
 
     c = vessel_gz_curve(hull_spec, length, beam, depth, displacement_kg, kg_m, lcg_m)
     return gz_restoring(c.angles_rad, c.gz_m)

@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass, field, fields
 from typing import Optional
 
-from models.errors import ParameterError
+from gyrostab.models.errors import ParameterError
 
 
 def unit_field(default, unit: str, doc: str, **kw):

@@ -14,10 +14,10 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 
-from models.errors import InputFileError, ParameterError
-from models.params import SECTIONS, Scenario
+from gyrostab.models.errors import InputFileError, ParameterError
+from gyrostab.models.params import SECTIONS, Scenario
 
-PRESET_PACKAGE = "models.presets"
+PRESET_PACKAGE = "gyrostab.models.presets"
 TOP_KEYS = ("name", "description", "mode")
 
 

@@ -20,9 +20,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from models.disturbances import Disturbance, disturbance_for
-from models.dynamics import GyroRollModel, model_for, parameter_vector
-from models.params import Scenario
+from gyrostab.models.disturbances import Disturbance, disturbance_for
+from gyrostab.models.dynamics import GyroRollModel, model_for, parameter_vector
+from gyrostab.models.params import Scenario
 
 RECOVERY_BAND_DEG = 1.0  # |roll| below this counts as recovered (issue 2)
 RECOVERY_HOLD_S = 1.0    # ... if it stays there at least this long before the run ends

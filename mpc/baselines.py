@@ -10,12 +10,12 @@ import math
 import casadi as ca
 import numpy as np
 
-from models.dynamics import NX, model_for, parameter_vector
-from models.errors import ParameterError
-from models.params import Scenario
-from mpc.base import Controller
-from mpc.linear import lqr
-from mpc.nmpc_options import resolve_torque_limit
+from gyrostab.models.dynamics import NX, model_for, parameter_vector
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.params import Scenario
+from gyrostab.mpc.base import Controller
+from gyrostab.mpc.linear import lqr
+from gyrostab.mpc.nmpc_options import resolve_torque_limit
 
 #: Natural frequency of the locked gimbal's PD law times the control period (dimensionless):
 #: 0.8 keeps the sampled loop stable (1.0 is not: the torque is held for dt) while |theta| stays a

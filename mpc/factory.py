@@ -3,10 +3,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from models.dynamics import model_for, parameter_vector
-from models.errors import ParameterError
-from models.params import CONTROLLER_KINDS, Scenario
-from mpc.linear import NoControl, StateFeedback, lqr, pole_placement
+from gyrostab.models.dynamics import model_for, parameter_vector
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.params import CONTROLLER_KINDS, Scenario
+from gyrostab.mpc.linear import NoControl, StateFeedback, lqr, pole_placement
 
 #: The thesis's design: all four closed-loop poles at -20 1/s (imp3.m, P = [-20 -20 -20 -20]).
 THESIS_POLES = (-20.0, -20.0, -20.0, -20.0)
@@ -36,9 +36,9 @@ def make_controller(scenario: Scenario, kind: str | None = None):
     if kind == "none":
         return NoControl()
     if kind in ("lqr-sat", "locked"):
-        from mpc import baselines
+        from gyrostab.mpc import baselines
 
         return baselines.make(kind, scenario)
-    from mpc.nmpc import NMPC
+    from gyrostab.mpc.nmpc import NMPC
 
     return NMPC.from_scenario(scenario)

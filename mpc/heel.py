@@ -17,7 +17,7 @@ import math
 import casadi as ca
 import numpy as np
 
-from models.dynamics import ND, NX, GyroRollModel
+from gyrostab.models.dynamics import ND, NX, GyroRollModel
 
 MAX_HEEL = math.radians(80.0)
 

@@ -8,8 +8,8 @@ from __future__ import annotations
 import numpy as np
 import control
 
-from models.errors import ParameterError
-from mpc.base import Controller, saturate
+from gyrostab.models.errors import ParameterError
+from gyrostab.mpc.base import Controller, saturate
 
 
 class StateFeedback(Controller):

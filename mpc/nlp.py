@@ -12,9 +12,9 @@ import time
 import casadi as ca
 import numpy as np
 
-from models.dynamics import ND, NP
-from mpc.ocp import NS, NX, Layout
-from mpc.rti import CostData, Iterate, SolveOutcome
+from gyrostab.models.dynamics import ND, NP
+from gyrostab.mpc.ocp import NS, NX, Layout
+from gyrostab.mpc.rti import CostData, Iterate, SolveOutcome
 
 IPOPT_OK = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 

@@ -19,14 +19,14 @@ import time
 
 import numpy as np
 
-from models.dynamics import GyroRollModel, jit_enabled, model_for, parameter_vector
-from models.disturbances import Disturbance, disturbance_for
-from models.params import Scenario
-from mpc.base import Controller
-from mpc.heel import SteadyHeel
-from mpc.nmpc_options import NOMINAL_RATE, NMPCOptions, with_options
-from mpc import ocp
-from mpc.rti import CostData, RTISolver
+from gyrostab.models.dynamics import GyroRollModel, jit_enabled, model_for, parameter_vector
+from gyrostab.models.disturbances import Disturbance, disturbance_for
+from gyrostab.models.params import Scenario
+from gyrostab.mpc.base import Controller
+from gyrostab.mpc.heel import SteadyHeel
+from gyrostab.mpc.nmpc_options import NOMINAL_RATE, NMPCOptions, with_options
+from gyrostab.mpc import ocp
+from gyrostab.mpc.rti import CostData, RTISolver
 
 SOLVER_KINDS = {"osqp-rti": ("rti", "osqp"), "qrqp-rti": ("rti", "qrqp"), "ipopt": ("nlp", None)}
 #: RTI iterations on the first sample of a run (cold start), so the first move is converged.
@@ -141,7 +141,7 @@ class NMPC(Controller):
             self.solver = RTISolver(N, qp, self.cost, engine=engine, hessian=o.hessian,
                                     inner_rates=self.intervals - 1)
         else:
-            from mpc.nlp import IpoptSolver
+            from gyrostab.mpc.nlp import IpoptSolver
 
             self.solver = IpoptSolver(N, step, self.cost, inner=_inner_rates(*key))
         self._offsets = stage_offsets(hk)
@@ -150,7 +150,7 @@ class NMPC(Controller):
         self._heel = SteadyHeel(self.model, self.p)
         self.observer = None
         if o.disturbance == "estimated":
-            from mpc.observer import DisturbanceObserver
+            from gyrostab.mpc.observer import DisturbanceObserver
 
             self.observer = DisturbanceObserver(
                 self.model, self.p, self.dt, dominant_frequencies(self.disturbance),

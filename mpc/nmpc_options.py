@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.disturbances import Disturbance
-from models.errors import ParameterError
-from models.params import ControllerSpec, Scenario
+from gyrostab.models.disturbances import Disturbance
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.params import ControllerSpec, Scenario
 
 #: Default prediction step, s: 20 stages cover 1 s (the speed target of issue 3).
 DEFAULT_STEP = 0.05

@@ -36,8 +36,8 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
 
-from models.dynamics import NX, NP, ND, GyroRollModel, compiled, inertias
-from mpc.nmpc_options import NOMINAL_RATE
+from gyrostab.models.dynamics import NX, NP, ND, GyroRollModel, compiled, inertias
+from gyrostab.mpc.nmpc_options import NOMINAL_RATE
 
 NZ = NX + 1          # variables per stage block [z_k, v_k]
 NS = 2               # slacks per stage: theta, theta_dot

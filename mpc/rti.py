@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from mpc.ocp import NS, NX, NZ, Layout, QPStructure
+from gyrostab.mpc.ocp import NS, NX, NZ, Layout, QPStructure
 
 EIG_FLOOR = 1e-6          # smallest eigenvalue kept in a projected stage block (scaled units)
 HESSIANS = ("projected", "gauss-newton")

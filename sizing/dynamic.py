@@ -37,15 +37,15 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from models.disturbances import disturbance_for
-from models.dynamics import G, NX, model_for
-from models.errors import ParameterError
-from models.params import Scenario
-from mpc.base import Controller
-from sizing.flywheel import (annulus_mass, bearing_friction_torque, design_parameter_vector,
+from gyrostab.models.disturbances import disturbance_for
+from gyrostab.models.dynamics import G, NX, model_for
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.params import Scenario
+from gyrostab.mpc.base import Controller
+from gyrostab.sizing.flywheel import (annulus_mass, bearing_friction_torque, design_parameter_vector,
                              flywheel_design, flywheel_quantities, rim_speed_limit)
-from sizing.options import DynamicOptions, SizingOptions
-from sizing.static import (M_REF, M_S, P_REF, R_S, VAR_NAMES, W_S, build_context,
+from gyrostab.sizing.options import DynamicOptions, SizingOptions
+from gyrostab.sizing.static import (M_REF, M_S, P_REF, R_S, VAR_NAMES, W_S, build_context,
                            limit_rows, objective_weights)
 
 X_SCALE = np.array([1.0, 5.0, 0.1, 0.5])   # rad, rad/s, rad, rad/s
@@ -364,7 +364,7 @@ def periodic_lqr_gains(result: DynamicSizingResult, scenario: Scenario,
     dyn = DynamicOptions(**result.dynamic_options)
     fw = result.flywheel
     model = model_for(scenario)
-    from models.dynamics import parameter_vector
+    from gyrostab.models.dynamics import parameter_vector
 
     p = np.array(design_parameter_vector(parameter_vector(scenario), fw["mass_kg"], fw["radius_m"],
                                          fw["thickness_m"], fw["spin_rad_s"],
@@ -414,8 +414,8 @@ def verify_in_simulator(result: DynamicSizingResult, scenario: Scenario, periods
     roll amplitude and precession stayed within the targets (``within_targets``, 2 % margin
     on the roll amplitude for the sampling between nodes).
     """
-    from models.scenario import replace
-    from models.simulator import Simulator
+    from gyrostab.models.scenario import replace
+    from gyrostab.models.simulator import Simulator
 
     if result.status != "optimal":
         raise ParameterError("result.status", result.status, "'optimal'")

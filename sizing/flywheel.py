@@ -28,8 +28,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from models.dynamics import G, PARAM_NAMES, inertias
-from sizing.materials import Material
+from gyrostab.models.dynamics import G, PARAM_NAMES, inertias
+from gyrostab.sizing.materials import Material
 
 _IDX = {name: i for i, name in enumerate(PARAM_NAMES)}
 

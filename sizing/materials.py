@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
-from models.errors import ParameterError
+from gyrostab.models.errors import ParameterError
 
 
 @dataclass(frozen=True)

@@ -12,10 +12,10 @@ import dataclasses
 import math
 from dataclasses import dataclass, fields
 
-from models.errors import ParameterError
-from models.params import unit_field
-from sizing.flywheel import WHEELS, wheel_shape_factor
-from sizing.materials import MATERIALS, Material, material
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.params import unit_field
+from gyrostab.sizing.flywheel import WHEELS, wheel_shape_factor
+from gyrostab.sizing.materials import MATERIALS, Material, material
 
 OBJECTIVES = ("mass", "power", "weighted")
 #: Names accepted by ``fixed`` (and ``--fix``): the three decision variables.
@@ -181,7 +181,7 @@ class SizingOptions:
             if not isinstance(getattr(self, key), bool):
                 raise ParameterError(f"sizing.{key}", getattr(self, key), "true or false")
         if self.required_gz_added_m is None:
-            from models.criteria import CRITERIA_SETS
+            from gyrostab.models.criteria import CRITERIA_SETS
 
             if self.criteria not in CRITERIA_SETS:
                 raise ParameterError("sizing.criteria", self.criteria,

@@ -1,11 +1,12 @@
-"""The `gyrostab` command line: one sub-command per module in `studies.commands`."""
+"""The `gyrostab` command line: one sub-command per module in `gyrostab.studies.commands`."""
 from __future__ import annotations
 
 import argparse
 import importlib
 import sys
 
-from models.errors import GyrostabError
+from gyrostab import __version__
+from gyrostab.models.errors import GyrostabError
 
 #: Sub-command modules, in the order `gyrostab --help` lists them. Each has
 #: ``register(subparsers)`` that adds its parser and sets ``func(args) -> int``.
@@ -21,10 +22,11 @@ def build_parser() -> argparse.ArgumentParser:
         description="Active gyroscopic roll stabilisation of small, slender craft: "
                     "simulate, compare controllers, size the flywheel, run studies.",
     )
+    parser.add_argument("--version", action="version", version=f"gyrostab {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
     for name in COMMAND_MODULES:
-        importlib.import_module(f"studies.commands.{name}").register(sub)
+        importlib.import_module(f"gyrostab.studies.commands.{name}").register(sub)
     return parser
 
 

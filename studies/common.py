@@ -22,7 +22,7 @@ def add_scenario_args(parser: argparse.ArgumentParser, default: str | None = Non
 
 def scenario_from_args(args: argparse.Namespace):
     """The validated scenario named by ``--scenario`` with the ``--set`` overrides applied."""
-    from models.scenario import load_scenario
+    from gyrostab.models.scenario import load_scenario
 
     return load_scenario(args.scenario, args.overrides)
 

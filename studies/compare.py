@@ -12,9 +12,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from models.errors import ParameterError
-from models.params import Scenario
-from models.simulator import SimulationResult, Simulator
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.params import Scenario
+from gyrostab.models.simulator import SimulationResult, Simulator
 
 #: Controller names of the comparison: (controller kind, [controller] keys replaced).
 CONTROLLERS = {
@@ -62,11 +62,11 @@ def parse_controllers(text: str | None, scenario: Scenario) -> tuple:
 
 def build_controller(scenario: Scenario, name: str):
     """The controller a comparison name stands for, built for ``scenario``."""
-    from mpc.factory import make_controller
+    from gyrostab.mpc.factory import make_controller
 
     kind, keys = CONTROLLERS[name]
     if kind == "nmpc":
-        from mpc.nmpc import NMPC
+        from gyrostab.mpc.nmpc import NMPC
 
         return NMPC.from_scenario(scenario, name=name, **keys)
     controller = make_controller(scenario, kind)
@@ -102,7 +102,7 @@ class ComparisonResult:
 
 
 def _metrics(scenario: Scenario, run: SimulationResult, limit_rad: float) -> dict:
-    from mpc.nmpc import closed_loop_cost
+    from gyrostab.mpc.nmpc import closed_loop_cost
 
     m = dict(run.metrics)
     st = run.controller_stats or {}

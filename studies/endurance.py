@@ -20,8 +20,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from models.errors import ParameterError
-from models.params import Scenario
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.params import Scenario
 
 DEFAULT_CONTROLLERS = ("pole", "nmpc")
 DESIGN_PRESET = "design-wave-hold"
@@ -37,10 +37,10 @@ def endurance_metrics(scenario: Scenario, controllers=DEFAULT_CONTROLLERS,
                       duration: float | None = None, sizing_options=None) -> dict:
     """For the scenario's ``gyro.mass``: the max-momentum flywheel and each controller's
     endurance (s, capped at ``duration``), stop reason, peak precession and roll RMS."""
-    from models.scenario import replace
-    from models.simulator import Simulator
-    from mpc.factory import make_controller
-    from sizing.static import max_momentum_design
+    from gyrostab.models.scenario import replace
+    from gyrostab.models.simulator import Simulator
+    from gyrostab.mpc.factory import make_controller
+    from gyrostab.sizing.static import max_momentum_design
 
     duration = scenario.simulation.duration if duration is None else float(duration)
     design = max_momentum_design(scenario.gyro.mass, scenario, sizing_options)
@@ -145,8 +145,8 @@ def mass_endurance_front(scenario: Scenario, masses, controllers=DEFAULT_CONTROL
     """The front over ``masses`` (kg), each mass a point of a parameter study (``what =
     "endurance"``) run by ``executor`` (local processes by default); a mass that fails is a
     row with its error."""
-    from studies.executors import LocalExecutor, open_study_dir, run_study
-    from studies.sweep import Axis, StudyDefinition
+    from gyrostab.studies.executors import LocalExecutor, open_study_dir, run_study
+    from gyrostab.studies.sweep import Axis, StudyDefinition
 
     kinds = tuple(controllers)
     if not kinds:

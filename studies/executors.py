@@ -28,9 +28,9 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from pathlib import Path
 
-from models.errors import GyrostabError, ParameterError
-from studies.progress import Progress
-from studies.sweep import ResultTable, StudyDefinition, collect
+from gyrostab.models.errors import GyrostabError, ParameterError
+from gyrostab.studies.progress import Progress
+from gyrostab.studies.sweep import ResultTable, StudyDefinition, collect
 
 POINTS_FILE, STUDY_FILE = "points.jsonl", "study.json"
 CONNECT_TIMEOUT_S = 5.0  # how long to try to reach a Dask scheduler
@@ -57,7 +57,7 @@ def error_text(exc: BaseException) -> str:
 
 def run_tasks(tasks, what: str, base: dict, options: dict) -> list[dict]:
     """Run points one after the other; a record per point (``status`` ok or failed)."""
-    from studies.points import run_point
+    from gyrostab.studies.points import run_point
 
     out = []
     for t in tasks:
@@ -89,7 +89,7 @@ def _worker_init(what: str, base: dict, options: dict) -> None:
         except OSError:
             pass
     _HELD_LOCKS.clear()
-    from studies.points import warm_up
+    from gyrostab.studies.points import warm_up
 
     warm_up(what, base, options)
 
@@ -132,7 +132,7 @@ class PointStore:
         return list(self._records)
 
     def append(self, record: dict) -> None:
-        from studies.common import to_json
+        from gyrostab.studies.common import to_json
 
         self._records.append(record)
         if self._fh is not None:
@@ -161,7 +161,7 @@ def _differences(old: dict, new: dict) -> list[str]:
 def open_study_dir(out, definition: StudyDefinition) -> PointStore:
     """The store of study directory ``out``: created with ``study.json`` on the first run; on a
     resume the stored definition must equal ``definition``. Locked while the study runs."""
-    from studies.common import _clean
+    from gyrostab.studies.common import _clean
 
     out = Path(out)
     try:
@@ -268,7 +268,7 @@ class LocalExecutor:
         self.close()
         ctx = _mp_context()
         if ctx.get_start_method() == "fork":
-            from studies.points import warm_up
+            from gyrostab.studies.points import warm_up
 
             warm_up(what, base, options)  # compiled once here, inherited by every worker
         self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_worker_init,
@@ -441,7 +441,7 @@ class DaskExecutor:
                                  "import gyrostab (install it on every worker)",
                                  reason=error_text(exc)) from None
         try:
-            from studies.points import warm_up
+            from gyrostab.studies.points import warm_up
 
             self.client.run(warm_up, what, base, options)  # CasADi objects once per worker
         except Exception:  # noqa: BLE001 - warming is best effort
@@ -469,7 +469,7 @@ class DaskExecutor:
 
 def _import_points() -> bool:
     """Run on every Dask worker before a study: gyrostab must be importable there."""
-    import studies.points  # noqa: F401
+    import gyrostab.studies.points  # noqa: F401
 
     return True
 

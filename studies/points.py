@@ -16,14 +16,14 @@ import typing
 
 import numpy as np
 
-from models.errors import ParameterError
+from gyrostab.models.errors import ParameterError
 
 try:
     import tomllib
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
-from models.params import SECTIONS
-from models.scenario import apply_overrides, scenario_from_dict
+from gyrostab.models.params import SECTIONS
+from gyrostab.models.scenario import apply_overrides, scenario_from_dict
 
 #: Names of the gains' columns, in the state order of u = -K x.
 STATE_NAMES = ("theta", "theta_dot", "rho", "rho_dot")
@@ -108,7 +108,7 @@ def _hints(section: str) -> dict:
 
 
 def _fast_scenario(base: dict, overrides):
-    from models.scenario import _coerce
+    from gyrostab.models.scenario import _coerce
 
     scenario = _base_scenario(json.dumps(base, sort_keys=True))
     changes: dict = {}
@@ -126,8 +126,8 @@ def _fast_scenario(base: dict, overrides):
 def run_simulate(scenario, options: dict) -> dict:
     """Closed-loop run: the simulator's metrics and the controller's gains ``gain.theta`` ...
     ``gain.rho_dot`` (N m per rad or per rad/s)."""
-    from models.simulator import Simulator
-    from mpc.factory import make_controller
+    from gyrostab.models.simulator import Simulator
+    from gyrostab.mpc.factory import make_controller
 
     kind = options.get("controller") or scenario.controller.kind
     controller = make_controller(scenario, kind)
@@ -163,7 +163,7 @@ def _controller_rows(d) -> dict:
 def run_compare(scenario, options: dict) -> dict:
     """Controllers on the same scenario (:func:`studies.compare.compare`, names as
     ``gyrostab compare``): columns ``CONTROLLER.metric``."""
-    from studies.compare import compare
+    from gyrostab.studies.compare import compare
 
     controllers = options.get("controllers") or None
     result = compare(scenario, controllers, options.get("duration"))
@@ -193,8 +193,8 @@ def _criteria_columns(rows, prefix: str) -> dict:
 def run_size(scenario, options: dict) -> dict:
     """Static flywheel sizing (:func:`sizing.static.solve_static`, ``options["size_options"]``
     as ``--option KEY=VALUE`` items): the design, power, lever and criteria, flattened."""
-    from sizing.options import options_from_items
-    from sizing.static import solve_static
+    from gyrostab.sizing.options import options_from_items
+    from gyrostab.sizing.static import solve_static
 
     result = solve_static(scenario, options_from_items(options.get("size_options") or ()))
     d = result.to_dict()
@@ -221,9 +221,9 @@ GZ_SUMMARY = ("gm0_m", "max_gz_m", "angle_of_max_gz_deg", "vanishing_angle_deg",
 def run_gz(scenario, options: dict) -> dict:
     """GZ curve of the scenario's hull (``vessel.hull``, length, width, height; displacement
     body_mass + point_mass + gyro.mass, kg; KG m) and the stability criteria on it."""
-    from models.criteria import evaluate_criteria, required_added_lever
-    from models.hydrostatics import gz_curve
-    from models.hull import load_hull_or_table
+    from gyrostab.models.criteria import evaluate_criteria, required_added_lever
+    from gyrostab.models.hydrostatics import gz_curve
+    from gyrostab.models.hull import load_hull_or_table
 
     v = scenario.vessel
     hull = load_hull_or_table(v.hull, v.length, v.width, v.height)
@@ -247,7 +247,7 @@ def run_gz(scenario, options: dict) -> dict:
 def run_endurance(scenario, options: dict) -> dict:
     """The mass-endurance point: the max-momentum flywheel of ``gyro.mass`` and each
     controller's endurance (:func:`studies.endurance.endurance_metrics`)."""
-    from studies.endurance import DEFAULT_CONTROLLERS, endurance_metrics
+    from gyrostab.studies.endurance import DEFAULT_CONTROLLERS, endurance_metrics
 
     return endurance_metrics(scenario, tuple(options.get("controllers") or DEFAULT_CONTROLLERS),
                              options.get("duration"))
@@ -293,13 +293,13 @@ def warm_up(what: str, base: dict, options: dict | None = None) -> None:
         if what == "simulate":
             run_point(what, base, (), opts)
         elif what == "compare":
-            import studies.compare  # noqa: F401
+            import gyrostab.studies.compare  # noqa: F401
         elif what == "size":
-            import sizing.static  # noqa: F401
+            import gyrostab.sizing.static  # noqa: F401
         elif what == "gz":
-            import models.hydrostatics  # noqa: F401
+            import gyrostab.models.hydrostatics  # noqa: F401
         elif what == "endurance":
-            import sizing.static  # noqa: F401
-            import studies.endurance  # noqa: F401
+            import gyrostab.sizing.static  # noqa: F401
+            import gyrostab.studies.endurance  # noqa: F401
     except Exception:  # noqa: BLE001 - warming is best effort
         pass

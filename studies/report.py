@@ -11,7 +11,7 @@ import base64
 import html
 from pathlib import Path
 
-from studies.common import format_value
+from gyrostab.studies.common import format_value
 
 
 def _md_table(table: dict) -> list[str]:

@@ -19,9 +19,9 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from models.errors import ParameterError
-from models.params import Scenario
-from studies.common import to_json, write_text_atomic
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.params import Scenario
+from gyrostab.studies.common import to_json, write_text_atomic
 
 DEFAULT_SCENARIO = "newt-stockholm"
 #: The thesis's Stockholm inner-city sites (Appendix C, Tables 5.3.2-5.3.4): mean period Tz, s.
@@ -65,8 +65,8 @@ QUICK = StudyConfig(disturbed_presets=("thesis-disturbed-periodic-wave",),
 # returns a JSON-ready dict.
 
 def task_stability(scenario_dict: dict, out: str) -> dict:
-    from models.scenario import scenario_from_dict
-    from studies.commands.gz import analyse, plot_single
+    from gyrostab.models.scenario import scenario_from_dict
+    from gyrostab.studies.commands.gz import analyse, plot_single
 
     s = scenario_from_dict(scenario_dict)
     v = s.vessel
@@ -90,11 +90,11 @@ def task_stability(scenario_dict: dict, out: str) -> dict:
 
 
 def task_sizing(scenario_dict: dict, out: str, front_points: int = 12) -> dict:
-    from models.scenario import scenario_from_dict
-    from sizing.options import SizingOptions
-    from sizing.pareto import pareto_front
-    from sizing.plots import plot_front, plot_gz
-    from sizing.static import solve_static
+    from gyrostab.models.scenario import scenario_from_dict
+    from gyrostab.sizing.options import SizingOptions
+    from gyrostab.sizing.pareto import pareto_front
+    from gyrostab.sizing.plots import plot_front, plot_gz
+    from gyrostab.sizing.static import solve_static
 
     s = scenario_from_dict(scenario_dict)
     options = SizingOptions()
@@ -112,9 +112,9 @@ def task_sizing(scenario_dict: dict, out: str, front_points: int = 12) -> dict:
 
 
 def task_codesign(scenario_dict: dict, out: str) -> dict:
-    from models.scenario import scenario_from_dict
-    from sizing.dynamic import solve_dynamic, verify_in_simulator
-    from sizing.plots import plot_orbit
+    from gyrostab.models.scenario import scenario_from_dict
+    from gyrostab.sizing.dynamic import solve_dynamic, verify_in_simulator
+    from gyrostab.sizing.plots import plot_orbit
 
     s = scenario_from_dict(scenario_dict)
     res = solve_dynamic(s)
@@ -129,9 +129,9 @@ def task_codesign(scenario_dict: dict, out: str) -> dict:
 
 def task_compare(scenario_dict: dict, out: str, tag: str, title: str, controllers: tuple,
                  duration: float) -> dict:
-    from models.scenario import scenario_from_dict
-    from studies.compare import compare
-    from studies.plots_compare import plot_comparison
+    from gyrostab.models.scenario import scenario_from_dict
+    from gyrostab.studies.compare import compare
+    from gyrostab.studies.plots_compare import plot_comparison
 
     s = scenario_from_dict(scenario_dict)
     res = compare(s, controllers, duration)
@@ -143,15 +143,15 @@ def task_compare(scenario_dict: dict, out: str, tag: str, title: str, controller
 
 def task_endurance(scenario_dict: dict, out: str, mass: float, controllers: tuple,
                    duration: float | None) -> dict:
-    from models.scenario import replace, scenario_from_dict
-    from studies.endurance import endurance_metrics
+    from gyrostab.models.scenario import replace, scenario_from_dict
+    from gyrostab.studies.endurance import endurance_metrics
 
     s = replace(scenario_from_dict(scenario_dict), gyro={"mass": float(mass)})
     return endurance_metrics(s, controllers, duration)
 
 
 def task_nmpc_stability(preset: str, out: str, duration: float) -> dict:
-    from studies.nmpc_stability import run_preset
+    from gyrostab.studies.nmpc_stability import run_preset
 
     row, _ = run_preset(preset, duration=duration)
     return row
@@ -160,7 +160,7 @@ def task_nmpc_stability(preset: str, out: str, duration: float) -> dict:
 def task_replication(section: str, out: str) -> dict:
     import importlib
 
-    module = importlib.import_module(f"studies.replication.{section}")
+    module = importlib.import_module(f"gyrostab.studies.replication.{section}")
     return {"section": section, "rows": [r.to_dict() for r in module.rows()]}
 
 
@@ -182,7 +182,7 @@ def sea_tag(site: str) -> str:
 
 def stability_presets(config: StudyConfig) -> tuple:
     """The presets of the NMPC stability table (all built-in ones by default)."""
-    from models.scenario import preset_names
+    from gyrostab.models.scenario import preset_names
 
     return tuple(config.stability_presets if config.stability_presets is not None
                  else preset_names())
@@ -196,7 +196,7 @@ def compare_keys(config: StudyConfig) -> list[str]:
 
 def plan(scenario: Scenario, config: StudyConfig) -> list[tuple[str, object, tuple]]:
     """The study's tasks: (key, function, arguments without the output folder)."""
-    from models.scenario import load_scenario, replace
+    from gyrostab.models.scenario import load_scenario, replace
 
     base = scenario.to_dict()
     cmp = (config.compare_controllers, config.compare_duration_s)
@@ -273,8 +273,8 @@ def run_study(scenario: Scenario, out, workers: int | None = None, quiet: bool =
               config: StudyConfig | None = None) -> dict:
     """Run every task, write ``study.json``, ``report.md``, ``report.html`` and the figures
     into ``out``; returns the report dict (the content of ``study.json``)."""
-    from studies.report import linked_files, render_html, render_markdown
-    from studies.study_report import BUILDERS
+    from gyrostab.studies.report import linked_files, render_html, render_markdown
+    from gyrostab.studies.study_report import BUILDERS
 
     out = Path(out)
     if out.exists() and not out.is_dir():

@@ -6,7 +6,7 @@ the figures the tasks wrote.
 """
 from __future__ import annotations
 
-from studies.common import format_value
+from gyrostab.studies.common import format_value
 
 
 def _table(title, columns, rows, headers=None) -> dict:
@@ -136,7 +136,7 @@ COMPARE_COLUMNS = ("controller", "stop_reason", "endurance_s", "max_abs_precessi
 
 def comparison(results: dict, scenario) -> dict:
     title = "Controllers compared: NMPC against pole placement, LQR and the locked gyro"
-    from studies.study import compare_keys
+    from gyrostab.studies.study import compare_keys
 
     config = results["_config"]
     tables, figures, errors = [], [], []
@@ -163,8 +163,8 @@ def comparison(results: dict, scenario) -> dict:
 
 
 def nmpc_stability(results: dict, scenario) -> dict:
-    from studies.nmpc_stability import COLUMNS
-    from studies.study import stability_presets
+    from gyrostab.studies.nmpc_stability import COLUMNS
+    from gyrostab.studies.study import stability_presets
 
     config = results["_config"]
     title = "NMPC stability on every preset (RTI with OSQP, projected exact Hessian)"
@@ -188,8 +188,8 @@ def nmpc_stability(results: dict, scenario) -> dict:
 
 # --------------------------------------------------------------------------- endurance
 def endurance(results: dict, scenario) -> dict:
-    from models.scenario import load_scenario
-    from studies.endurance import DESIGN_PRESET, EnduranceFront
+    from gyrostab.models.scenario import load_scenario
+    from gyrostab.studies.endurance import DESIGN_PRESET, EnduranceFront
 
     title = "Flywheel mass against endurance"
     config = results["_config"]
@@ -210,7 +210,7 @@ def endurance(results: dict, scenario) -> dict:
     figures = []
     out = results.get("_out")
     if out:
-        from studies.plots_pareto import plot_endurance_front
+        from gyrostab.studies.plots_pareto import plot_endurance_front
 
         plot_endurance_front(front, f"{out}/endurance_front.png")
         figures.append({"file": "endurance_front.png", "caption": "Endurance against "

@@ -18,9 +18,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from models.errors import ParameterError
-from models.params import SECTIONS
-from models.scenario import TOP_KEYS, apply_overrides, scenario_from_dict
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.params import SECTIONS
+from gyrostab.models.scenario import TOP_KEYS, apply_overrides, scenario_from_dict
 
 try:
     import tomllib
@@ -337,7 +337,7 @@ class ResultTable:
     def write_csv(self, path) -> None:
         import io
 
-        from studies.common import write_text_atomic
+        from gyrostab.studies.common import write_text_atomic
 
         cols = self.columns
         buf = io.StringIO()
@@ -348,7 +348,7 @@ class ResultTable:
         write_text_atomic(path, buf.getvalue())
 
     def write_json(self, path) -> None:
-        from studies.common import to_json, write_text_atomic
+        from gyrostab.studies.common import to_json, write_text_atomic
 
         write_text_atomic(path, to_json(self.to_dict()) + "\n")
 

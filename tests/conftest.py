@@ -9,7 +9,7 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 @pytest.fixture
 def preset():
     """``preset(name, *overrides)`` -> validated Scenario."""
-    from models.scenario import load_scenario
+    from gyrostab.models.scenario import load_scenario
 
     def make(name, *overrides):
         return load_scenario(name, list(overrides))

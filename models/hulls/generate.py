@@ -14,8 +14,8 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1]))
 
-from models.britfair import write_britfair  # noqa: E402
-from models.hull import Hull, box_hull, round_bilge_hull  # noqa: E402
+from gyrostab.models.britfair import write_britfair  # noqa: E402
+from gyrostab.models.hull import Hull, box_hull, round_bilge_hull  # noqa: E402
 
 
 def main() -> None:

@@ -17,11 +17,11 @@ def _median(fn, repeat: int) -> float:
 
 
 def run(repeat: int = 3) -> dict:
-    from models.scenario import load_scenario
-    from sizing.dynamic import solve_dynamic
-    from sizing.options import DynamicOptions, SizingOptions
-    from sizing.pareto import pareto_front
-    from sizing.static import solve_static
+    from gyrostab.models.scenario import load_scenario
+    from gyrostab.sizing.dynamic import solve_dynamic
+    from gyrostab.sizing.options import DynamicOptions, SizingOptions
+    from gyrostab.sizing.pareto import pareto_front
+    from gyrostab.sizing.static import solve_static
 
     static_sc = load_scenario("thesis-water-a")
     wave_sc = load_scenario("thesis-disturbed-periodic-wave")

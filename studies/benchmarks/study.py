@@ -12,9 +12,9 @@ import time
 
 
 def run(repeat: int = 1) -> dict:
-    from models.dynamics import cache_dir
-    from models.scenario import load_scenario
-    from studies.study import DEFAULT_SCENARIO, run_study
+    from gyrostab.models.dynamics import cache_dir
+    from gyrostab.models.scenario import load_scenario
+    from gyrostab.studies.study import DEFAULT_SCENARIO, run_study
 
     cold = not cache_dir().exists() or not any(cache_dir().iterdir())
     with tempfile.TemporaryDirectory() as out:

@@ -5,7 +5,7 @@ import argparse
 import importlib
 import sys
 
-from studies.common import print_json, print_table
+from gyrostab.studies.common import print_json, print_table
 
 #: Targets on the 2-core reference machine (issues 2-6): key -> (bound, "max" or "min").
 TARGETS = {
@@ -20,7 +20,7 @@ TARGETS = {
 
 
 def register(sub) -> None:
-    from studies.benchmarks import BENCH_MODULES
+    from gyrostab.studies.benchmarks import BENCH_MODULES
 
     p = sub.add_parser("bench", help="time the hot paths (medians in one process)",
                        description="Benchmark simulation, hydrostatics, NMPC, sizing and "
@@ -33,15 +33,15 @@ def register(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from models.errors import ParameterError
-    from studies.benchmarks import BENCH_MODULES
+    from gyrostab.models.errors import ParameterError
+    from gyrostab.studies.benchmarks import BENCH_MODULES
 
     if args.repeat < 1:
         raise ParameterError("--repeat", args.repeat, "an integer >= 1")
     groups = args.only or [m for m in BENCH_MODULES]
     results: dict = {}
     for name in groups:
-        module = importlib.import_module(f"studies.benchmarks.{name}")
+        module = importlib.import_module(f"gyrostab.studies.benchmarks.{name}")
         print(f"bench: {name} ...", file=sys.stderr)
         results.update(module.run(args.repeat))
     checks = {}

@@ -3,13 +3,13 @@ from __future__ import annotations
 
 import argparse
 
-from studies.common import add_scenario_args, print_json, print_table, scenario_from_args
+from gyrostab.studies.common import add_scenario_args, print_json, print_table, scenario_from_args
 
 DEFAULT_SCENARIO = "thesis-disturbed-periodic-wave"
 
 
 def register(subparsers) -> argparse.ArgumentParser:
-    from studies.compare import CONTROLLERS, DEFAULT_CONTROLLERS
+    from gyrostab.studies.compare import CONTROLLERS, DEFAULT_CONTROLLERS
 
     parser = subparsers.add_parser(
         "compare", help="compare controllers (pole, LQR, NMPC, locked gyro) on one scenario",
@@ -31,13 +31,13 @@ def register(subparsers) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from studies.compare import TABLE_COLUMNS, compare, parse_controllers
+    from gyrostab.studies.compare import TABLE_COLUMNS, compare, parse_controllers
 
     scenario = scenario_from_args(args)
     names = parse_controllers(args.controllers, scenario)
     result = compare(scenario, names, args.duration)
     if args.plot:
-        from studies.plots_compare import plot_comparison
+        from gyrostab.studies.plots_compare import plot_comparison
 
         plot_comparison(result, args.plot)
     if args.json:

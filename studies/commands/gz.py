@@ -11,12 +11,12 @@ import itertools
 
 import numpy as np
 
-from models.criteria import (CRITERIA_SETS, binding_criterion, criterion_values, evaluate_criteria,
+from gyrostab.models.criteria import (CRITERIA_SETS, binding_criterion, criterion_values, evaluate_criteria,
                              lever_infeasibility_reason, required_lever_from_values)
-from models.errors import ParameterError
-from models.hull import GZTable, load_hull_or_table
-from models.hydrostatics import gz_curve, upright_hydrostatics
-from studies.common import print_json, print_table
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.hull import GZTable, load_hull_or_table
+from gyrostab.models.hydrostatics import gz_curve, upright_hydrostatics
+from gyrostab.studies.common import print_json, print_table
 
 FAMILY_KEYS = ("mass", "kg", "beam", "lcg", "length", "depth")
 DEFAULTS = {"mass": 450.0, "kg": 0.4}

@@ -4,9 +4,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from models.errors import ParameterError
-from models.params import CONTROLLER_KINDS
-from studies.common import add_scenario_args, print_json, print_table, scenario_from_args
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.params import CONTROLLER_KINDS
+from gyrostab.studies.common import add_scenario_args, print_json, print_table, scenario_from_args
 
 
 def register(sub) -> None:
@@ -40,8 +40,8 @@ def parse_controllers(text: str) -> tuple[str, ...]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from studies.endurance import mass_endurance_front, parse_mass_range
-    from studies.executors import LocalExecutor
+    from gyrostab.studies.endurance import mass_endurance_front, parse_mass_range
+    from gyrostab.studies.executors import LocalExecutor
 
     scenario = scenario_from_args(args)
     kinds = parse_controllers(args.controllers)
@@ -54,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
     if args.csv:
         front.write_csv(args.csv)
     if args.plot:
-        from studies.plots_pareto import plot_endurance_front
+        from gyrostab.studies.plots_pareto import plot_endurance_front
 
         plot_endurance_front(front, args.plot)
     if args.json:

@@ -5,16 +5,16 @@ import argparse
 import importlib
 import sys
 
-from studies.common import format_table, print_json
+from gyrostab.studies.common import format_table, print_json
 
 
 def collect_rows(sections=None) -> list:
     """Rows of every replication section (``studies.replication.SECTIONS``)."""
-    from studies.replication import SECTIONS
+    from gyrostab.studies.replication import SECTIONS
 
     rows = []
     for name in sections or SECTIONS:
-        module = importlib.import_module(f"studies.replication.{name}")
+        module = importlib.import_module(f"gyrostab.studies.replication.{name}")
         rows.extend(module.rows())
     return rows
 
@@ -31,8 +31,8 @@ def register(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from models.errors import ParameterError
-    from studies.replication import SECTIONS
+    from gyrostab.models.errors import ParameterError
+    from gyrostab.studies.replication import SECTIONS
 
     for name in args.section or ():
         if name not in SECTIONS:

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import argparse
 
-from studies.common import print_json, print_table
+from gyrostab.studies.common import print_json, print_table
 
 
 def register(sub) -> None:
@@ -25,7 +25,7 @@ def register(sub) -> None:
 
 
 def run_list(args: argparse.Namespace) -> int:
-    from models.scenario import load_scenario, preset_names
+    from gyrostab.models.scenario import load_scenario, preset_names
 
     rows = [{"name": n, "mode": (s := load_scenario(n)).mode, "description": s.description}
             for n in preset_names()]
@@ -37,7 +37,7 @@ def run_list(args: argparse.Namespace) -> int:
 
 
 def run_show(args: argparse.Namespace) -> int:
-    from models.scenario import load_scenario, scenario_to_toml
+    from gyrostab.models.scenario import load_scenario, scenario_to_toml
 
     scenario = load_scenario(args.name, args.overrides)
     if args.json:

@@ -8,9 +8,9 @@ import sys
 
 import numpy as np
 
-from models.errors import ParameterError
-from models.params import CONTROLLER_KINDS
-from studies.common import add_scenario_args, print_json, print_table, scenario_from_args
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.params import CONTROLLER_KINDS
+from gyrostab.studies.common import add_scenario_args, print_json, print_table, scenario_from_args
 
 METRIC_UNITS = {
     "endurance_s": "s", "stop_reason": "", "max_abs_precession_deg": "deg",
@@ -90,8 +90,8 @@ def write_csv(result, path: str) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from models.simulator import Simulator
-    from mpc.factory import make_controller
+    from gyrostab.models.simulator import Simulator
+    from gyrostab.mpc.factory import make_controller
 
     scenario = scenario_for(args)
     for flag, path in (("--plot", args.plot), ("--csv", args.csv)):
@@ -101,7 +101,7 @@ def run(args: argparse.Namespace) -> int:
     if args.csv:
         write_csv(result, args.csv)
     if args.plot:
-        from studies.plots import plot_run
+        from gyrostab.studies.plots import plot_run
 
         plot_run([result], args.plot, precession_limit_deg=scenario.gyro.precession_limit_deg)
     if args.json:

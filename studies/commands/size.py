@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import argparse
 
-from models.errors import ParameterError
-from studies.common import add_scenario_args, print_json, print_table, scenario_from_args
+from gyrostab.models.errors import ParameterError
+from gyrostab.studies.common import add_scenario_args, print_json, print_table, scenario_from_args
 
 DEFAULT_SCENARIO = {"static": "thesis-water-a", "dynamic": "thesis-disturbed-periodic-wave"}
 
@@ -80,7 +80,7 @@ def register(sub) -> None:
 
 def options_from_args(args: argparse.Namespace):
     """The :class:`sizing.options.SizingOptions` of the command line (validated)."""
-    from sizing.options import SizingOptions, options_from_items
+    from gyrostab.sizing.options import SizingOptions, options_from_items
 
     kw = {"objective": args.objective, "fixed": tuple(args.fix)}
     for flag, key in (("criteria", "criteria"), ("power_weight", "power_weight_kg_per_W"),
@@ -102,7 +102,7 @@ def options_from_args(args: argparse.Namespace):
 
 
 def dynamic_options_from_args(args: argparse.Namespace):
-    from sizing.options import DynamicOptions
+    from gyrostab.sizing.options import DynamicOptions
 
     kw = {}
     for flag, key in (("roll_target", "roll_target_deg"),
@@ -115,7 +115,7 @@ def dynamic_options_from_args(args: argparse.Namespace):
 
 
 def _write_json(obj, path) -> None:
-    from studies.common import to_json
+    from gyrostab.studies.common import to_json
 
     with open(path, "w") as fh:
         fh.write(to_json(obj) + "\n")
@@ -154,14 +154,14 @@ def run(args: argparse.Namespace) -> int:
     if args.mode == "dynamic":
         if args.pareto:
             raise ParameterError("--pareto", args.pareto, "only with --mode static")
-        from sizing.dynamic import solve_dynamic, verify_in_simulator
+        from gyrostab.sizing.dynamic import solve_dynamic, verify_in_simulator
 
         res = solve_dynamic(scenario, options, dynamic_options_from_args(args))
         out = res.to_dict()
         if args.verify and res.status == "optimal":
             out["simulation"] = verify_in_simulator(res, scenario)
         if args.plot:
-            from sizing.plots import plot_orbit
+            from gyrostab.sizing.plots import plot_orbit
 
             plot_orbit(res, args.plot)
         if args.json_out:
@@ -184,7 +184,7 @@ def run(args: argparse.Namespace) -> int:
                 print("simulated: " + ", ".join(f"{k} {v}" for k, v in out["simulation"].items()))
         return 0 if res.status == "optimal" else 1
     if args.pareto:
-        from sizing.pareto import pareto_front
+        from gyrostab.sizing.pareto import pareto_front
 
         front = pareto_front(scenario, options, args.points)
         if args.csv:
@@ -192,7 +192,7 @@ def run(args: argparse.Namespace) -> int:
         if args.json_out:
             front.write_json(args.json_out)
         if args.plot:
-            from sizing.plots import plot_front
+            from gyrostab.sizing.plots import plot_front
 
             plot_front(front, args.plot)
         if args.json:
@@ -201,11 +201,11 @@ def run(args: argparse.Namespace) -> int:
             print_table(front.rows(), ["index", "status", "mass_kg", "power_W", "radius_m",
                                        "spin_rpm", "angular_momentum_Nms", "active_constraints"])
         return 0
-    from sizing.static import solve_static
+    from gyrostab.sizing.static import solve_static
 
     res = solve_static(scenario, options)
     if args.plot:
-        from sizing.plots import plot_gz
+        from gyrostab.sizing.plots import plot_gz
 
         plot_gz(res, args.plot)
     if args.json_out:

@@ -4,11 +4,11 @@ from __future__ import annotations
 import argparse
 import sys
 
-from studies.common import add_scenario_args, scenario_from_args
+from gyrostab.studies.common import add_scenario_args, scenario_from_args
 
 
 def register(sub) -> None:
-    from studies.study import DEFAULT_SCENARIO
+    from gyrostab.studies.study import DEFAULT_SCENARIO
 
     p = sub.add_parser("study", help="the main job: GZ, sizing, co-design, controllers, "
                                      "mass-endurance front and replication, as one report",
@@ -27,8 +27,8 @@ def register(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from studies.common import print_json
-    from studies.study import QUICK, run_study
+    from gyrostab.studies.common import print_json
+    from gyrostab.studies.study import QUICK, run_study
 
     scenario = scenario_from_args(args)
     report = run_study(scenario, args.out, args.workers, quiet=args.quiet or args.json,

@@ -4,9 +4,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from models.errors import ParameterError
-from models.params import CONTROLLER_KINDS
-from studies.common import add_scenario_args, print_json, print_table, scenario_from_args
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.params import CONTROLLER_KINDS
+from gyrostab.studies.common import add_scenario_args, print_json, print_table, scenario_from_args
 
 MAX_PRINTED_METRICS = 8
 
@@ -59,7 +59,7 @@ def _controllers(text: str | None, what: str) -> list[str]:
         return []
     kinds = [k.strip() for k in text.split(",") if k.strip()]
     if what == "compare":
-        from studies.compare import CONTROLLERS
+        from gyrostab.studies.compare import CONTROLLERS
 
         allowed = tuple(CONTROLLERS)
     else:
@@ -75,7 +75,7 @@ def _controllers(text: str | None, what: str) -> list[str]:
 
 def definition_from_args(args: argparse.Namespace):
     """The checked study definition of the command line (nothing runs yet)."""
-    from studies.sweep import make_definition
+    from gyrostab.studies.sweep import make_definition
 
     kinds = _controllers(args.controller, args.what)
     if args.duration is not None:
@@ -98,7 +98,7 @@ def definition_from_args(args: argparse.Namespace):
     if args.option:
         if args.what != "size":
             raise ParameterError("--option", args.option[0], "only with --what size")
-        from sizing.options import options_from_items
+        from gyrostab.sizing.options import options_from_items
 
         options_from_items(args.option)  # unknown or bad options fail before any point
         options["size_options"] = list(args.option)
@@ -106,7 +106,7 @@ def definition_from_args(args: argparse.Namespace):
         raise ParameterError("--criteria", args.criteria, "only with --what gz (size: "
                              "--option criteria=SET)")
     if args.what == "gz" and args.criteria:
-        from models.criteria import criteria_set
+        from gyrostab.models.criteria import criteria_set
 
         criteria_set(args.criteria)
         options["criteria"] = args.criteria
@@ -115,7 +115,7 @@ def definition_from_args(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
-    from studies.executors import make_executor, open_study_dir, run_study, write_results
+    from gyrostab.studies.executors import make_executor, open_study_dir, run_study, write_results
 
     definition = definition_from_args(args)
     executor = make_executor(args.scheduler, args.workers)  # connects: fails before any point
@@ -127,7 +127,7 @@ def run(args: argparse.Namespace) -> int:
                               quiet=args.quiet)
         except KeyboardInterrupt:
             if args.out and store is not None:
-                from studies.sweep import collect
+                from gyrostab.studies.sweep import collect
 
                 write_results(args.out, collect(definition, store.records()))
                 print(f"gyrostab sweep: stopped; run the same command again to resume "
@@ -141,7 +141,7 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         written = write_results(args.out, table)
         if not args.no_plots:
-            from studies.plots_sweep import plot_sweep
+            from gyrostab.studies.plots_sweep import plot_sweep
 
             written += plot_sweep(table, f"{args.out}/plots", grid=definition.sample is None)
     if args.json:

@@ -14,10 +14,10 @@ import math
 
 import numpy as np
 
-from models.criteria import binding_criterion, criterion_values, required_lever_from_values
-from models.hull import load_hull
-from models.hydrostatics import gz_curve
-from studies.replication.row import ReplicationRow
+from gyrostab.models.criteria import binding_criterion, criterion_values, required_lever_from_values
+from gyrostab.models.hull import load_hull
+from gyrostab.models.hydrostatics import gz_curve
+from gyrostab.studies.replication.row import ReplicationRow
 
 SET = "msa-small-workboat"
 G = 9.81

@@ -7,12 +7,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from models.dynamics import model_for, parameter_vector
-from models.scenario import load_scenario
-from models.simulator import Simulator
-from mpc.factory import THESIS_POLES, make_controller
-from mpc.linear import place_gains
-from studies.replication.row import ReplicationRow
+from gyrostab.models.dynamics import model_for, parameter_vector
+from gyrostab.models.scenario import load_scenario
+from gyrostab.models.simulator import Simulator
+from gyrostab.mpc.factory import THESIS_POLES, make_controller
+from gyrostab.mpc.linear import place_gains
+from gyrostab.studies.replication.row import ReplicationRow
 
 #: Relative tolerance for "agrees" on times and torques.
 REL_TOL = 0.15

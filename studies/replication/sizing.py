@@ -10,8 +10,8 @@ return the masses; the torque follows as ``H theta_dot = 606 N m``.
 """
 from __future__ import annotations
 
-from studies.replication.chapter4 import THESIS_LEVER_M, THESIS_LEVER_NM
-from studies.replication.row import ReplicationRow
+from gyrostab.studies.replication.chapter4 import THESIS_LEVER_M, THESIS_LEVER_NM
+from gyrostab.studies.replication.row import ReplicationRow
 
 CASES = (("Table 4.3.2 type 1", 151.5, 20.0), ("Table 4.3.2 type 2", 1047.0, 2.9))
 TOLERANCE = 0.02   # issue 5: masses within 2 %
@@ -19,7 +19,7 @@ TOLERANCE = 0.02   # issue 5: masses within 2 %
 
 def thesis_options(spin_rad_s: float):
     """The sizing options that reproduce one column of Table 4.3.2."""
-    from sizing.options import SizingOptions
+    from gyrostab.sizing.options import SizingOptions
 
     return SizingOptions(required_gz_added_m=THESIS_LEVER_M, count_gyro_mass=False,
                          precession_rate_max_rad_s=10.0, theta_design_deg=0.0,
@@ -28,8 +28,8 @@ def thesis_options(spin_rad_s: float):
 
 
 def rows() -> list[ReplicationRow]:
-    from models.scenario import load_scenario
-    from sizing.static import solve_static
+    from gyrostab.models.scenario import load_scenario
+    from gyrostab.sizing.static import solve_static
 
     scenario = load_scenario("thesis-water-a")   # m_all = 290 + 140 + 20 = 450 kg
     out = []

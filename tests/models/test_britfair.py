@@ -2,10 +2,10 @@
 import numpy as np
 import pytest
 
-from models.britfair import read_britfair, write_britfair
-from models.errors import InputFileError
-from models.hull import HULLS_DIR, box_hull, round_bilge_hull
-from models.hydrostatics import gz_curve
+from gyrostab.models.britfair import read_britfair, write_britfair
+from gyrostab.models.errors import InputFileError
+from gyrostab.models.hull import HULLS_DIR, box_hull, round_bilge_hull
+from gyrostab.models.hydrostatics import gz_curve
 
 SAMPLE = """BOX10
 1

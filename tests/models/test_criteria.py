@@ -4,12 +4,12 @@ import math
 import numpy as np
 import pytest
 
-from models.criteria import (CRITERIA_SETS, criterion_values, evaluate_criteria,
+from gyrostab.models.criteria import (CRITERIA_SETS, criterion_values, evaluate_criteria,
                              lever_infeasibility_reason, required_added_lever,
                              required_lever_from_values)
-from models.errors import ParameterError
-from models.hull import box_hull
-from models.hydrostatics import gz_curve
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.hull import box_hull
+from gyrostab.models.hydrostatics import gz_curve
 
 
 def _ref_curve(T):

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from models.disturbances import (disturbance_for, froude_krylov_moment, irregular_components,
+from gyrostab.models.disturbances import (disturbance_for, froude_krylov_moment, irregular_components,
                                  ittc_spectrum, thesis_wave_moment)
 
 
@@ -72,8 +72,8 @@ def test_froude_krylov_regular_wave_goes_as_sine(preset):
 
 
 def test_gz_restoring_waves_use_the_hulls_draught(preset):
-    from models.disturbances import wave_draught
-    from models.hydrostatics import vessel_gz_curve
+    from gyrostab.models.disturbances import wave_draught
+    from gyrostab.models.hydrostatics import vessel_gz_curve
 
     s = preset("newt-stockholm")
     v = s.vessel

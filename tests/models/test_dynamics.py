@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from models.dynamics import G, model_for, parameter_vector
+from gyrostab.models.dynamics import G, model_for, parameter_vector
 
 
 def _f(model, x, u, d, p):
@@ -84,7 +84,7 @@ def test_counter_torque_is_minus_h_cos_theta_theta_dot(preset):
 def test_gyro_parameters_are_symbolic(preset):
     """The model is differentiable in flywheel mass, radius and spin (for the sizing)."""
     import casadi as ca
-    from models.dynamics import PARAM_NAMES
+    from gyrostab.models.dynamics import PARAM_NAMES
 
     m = model_for(preset("thesis-water-a"))
     J = ca.jacobian(m.angular_momentum_expr, m.p)
@@ -99,7 +99,7 @@ def test_gyro_parameters_are_symbolic(preset):
 @pytest.mark.parametrize("hull", ["box", "newt-round-bilge"])
 def test_gz_restoring_linearises_to_the_hull_gm0(preset, hull):
     """With restoring = 'gz' the upright stiffness is m_all g GM0 of the hull's own curve."""
-    from models.hydrostatics import vessel_gz_curve
+    from gyrostab.models.hydrostatics import vessel_gz_curve
 
     s = preset("thesis-water-a", "vessel.restoring='gz'", f"vessel.hull='{hull}'")
     v = s.vessel
@@ -122,7 +122,7 @@ def test_wheel_shape_factor(preset, k):
     """IG33 = k m r^2 and IG11 = IG33/2 + m t^2/12: the thesis's solid cylinder at k = 1/2,
     a thin ring (m r^2, m r^2/2 + m t^2/12) at k = 1."""
     import casadi as ca
-    from models.dynamics import inertias
+    from gyrostab.models.dynamics import inertias
 
     s = preset("thesis-water-a", f"gyro.shape_factor={k}")
     J = inertias(ca.DM(parameter_vector(s)))

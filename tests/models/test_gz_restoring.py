@@ -5,10 +5,10 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from models.errors import ParameterError
-from models.gz_restoring import gz_restoring
-from models.hull import box_hull, load_hull
-from models.hydrostatics import gz_curve
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.gz_restoring import gz_restoring
+from gyrostab.models.hull import box_hull, load_hull
+from gyrostab.models.hydrostatics import gz_curve
 
 
 @pytest.fixture(scope="module")

@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from models.errors import InputFileError, ParameterError
-from models.hull import (GZTable, Hull, box_hull, load_hull, load_hull_or_table, read_gz_table_csv,
+from gyrostab.models.errors import InputFileError, ParameterError
+from gyrostab.models.hull import (GZTable, Hull, box_hull, load_hull, load_hull_or_table, read_gz_table_csv,
                          read_offsets_csv, round_bilge_hull)
 
 

@@ -4,10 +4,10 @@ import math
 import numpy as np
 import pytest
 
-import models.hydrostatics as hs
-from models.errors import ParameterError
-from models.hull import GZTable, box_hull, load_hull
-from models.hydrostatics import (cross_curves, gz_curve, upright_hydrostatics, vessel_gz_curve)
+import gyrostab.models.hydrostatics as hs
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.hull import GZTable, box_hull, load_hull
+from gyrostab.models.hydrostatics import (cross_curves, gz_curve, upright_hydrostatics, vessel_gz_curve)
 
 RHO = 1025.0
 

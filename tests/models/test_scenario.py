@@ -1,8 +1,8 @@
 """Scenario TOML: presets, overrides, the full TOML writer, validation messages."""
 import pytest
 
-from models.errors import InputFileError, ParameterError
-from models.scenario import load_scenario, preset_names, scenario_from_dict, scenario_to_toml
+from gyrostab.models.errors import InputFileError, ParameterError
+from gyrostab.models.scenario import load_scenario, preset_names, scenario_from_dict, scenario_to_toml
 
 THESIS_PRESETS = {"thesis-land", "thesis-water-a", "thesis-water-b", "thesis-disturbed-constant",
                   "thesis-disturbed-periodic-wave", "thesis-disturbed-periodic"}

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from models.dynamics import G
-from models.simulator import Simulator
-from mpc.factory import make_controller
-from mpc.linear import NoControl, StateFeedback
+from gyrostab.models.dynamics import G
+from gyrostab.models.simulator import Simulator
+from gyrostab.mpc.factory import make_controller
+from gyrostab.mpc.linear import NoControl, StateFeedback
 
 
 def test_no_spin_roll_is_the_free_pendulum(preset):

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import pytest
 
-from models.scenario import load_scenario
-from models.simulator import Simulator
+from gyrostab.models.scenario import load_scenario
+from gyrostab.models.simulator import Simulator
 
 
 class RunCache:
@@ -15,7 +15,7 @@ class RunCache:
 
     def get(self, preset: str, duration: float, overrides=(), **opts):
         """``(scenario, result, controller)`` of the NMPC with ``opts`` on ``preset``."""
-        from mpc.nmpc import NMPC
+        from gyrostab.mpc.nmpc import NMPC
 
         key = (preset, tuple(overrides), tuple(sorted(opts.items())))
         have = self._runs.get(key)

@@ -2,10 +2,10 @@
 import numpy as np
 import pytest
 
-from models.dynamics import model_for, parameter_vector
-from models.errors import ParameterError
-from mpc.factory import make_controller
-from mpc.linear import lqr_gains, place_gains
+from gyrostab.models.dynamics import model_for, parameter_vector
+from gyrostab.models.errors import ParameterError
+from gyrostab.mpc.factory import make_controller
+from gyrostab.mpc.linear import lqr_gains, place_gains
 
 
 @pytest.mark.parametrize("name", ["thesis-water-a", "thesis-land", "thesis-water-b"])
@@ -48,7 +48,7 @@ def test_explicit_gains_win_over_default_poles(preset):
 
 
 def test_bad_gains_rejected():
-    from mpc.linear import StateFeedback
+    from gyrostab.mpc.linear import StateFeedback
 
     with pytest.raises(ParameterError, match="controller.gains"):
         StateFeedback([1, 2, np.nan, 4])

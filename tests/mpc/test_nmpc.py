@@ -6,12 +6,12 @@ import math
 import numpy as np
 import pytest
 
-from models.errors import ParameterError
-from models.scenario import load_scenario
-from models.simulator import Simulator
-from mpc.factory import make_controller
-from mpc.nmpc import NMPC, closed_loop_cost
-from mpc.rti import SolveOutcome
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.scenario import load_scenario
+from gyrostab.models.simulator import Simulator
+from gyrostab.mpc.factory import make_controller
+from gyrostab.mpc.nmpc import NMPC, closed_loop_cost
+from gyrostab.mpc.rti import SolveOutcome
 
 WIDE = dict(precession_limit_deg=89.0, precession_rate_limit=100.0, torque_limit=1e5)
 

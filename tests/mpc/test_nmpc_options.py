@@ -1,9 +1,9 @@
 """NMPC option resolution: the prediction step's unrolled size is bounded."""
 import pytest
 
-from models.disturbances import disturbance_for
-from models.errors import ParameterError
-from mpc.nmpc_options import MAX_INTERVALS, NMPCOptions
+from gyrostab.models.disturbances import disturbance_for
+from gyrostab.models.errors import ParameterError
+from gyrostab.mpc.nmpc_options import MAX_INTERVALS, NMPCOptions
 
 
 def test_auto_prediction_step_stays_within_the_unrolled_bound(preset):

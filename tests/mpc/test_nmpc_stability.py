@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import pytest
 
-from models.scenario import preset_names
-from studies.nmpc_stability import COLUMNS, format_table, stability_row
+from gyrostab.models.scenario import preset_names
+from gyrostab.studies.nmpc_stability import COLUMNS, format_table, stability_row
 
 #: Long enough for every preset's transient and several wave periods; the shared 60 s
 #: holds (test_nmpc.py) serve the two periodic presets.
@@ -45,7 +45,7 @@ def test_gauss_newton_hessian_is_stable_on_the_disturbed_presets(nmpc_runs, pres
 
 
 def test_stability_table_rows_and_format():
-    from studies.nmpc_stability import stability_table
+    from gyrostab.studies.nmpc_stability import stability_table
 
     rows = stability_table(["thesis-water-b"], duration=0.3)
     assert [r["preset"] for r in rows] == ["thesis-water-b"]

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from models.scenario import load_scenario
-from models.simulator import Simulator
-from mpc.factory import make_controller
-from mpc.observer import DisturbanceObserver
+from gyrostab.models.scenario import load_scenario
+from gyrostab.models.simulator import Simulator
+from gyrostab.mpc.factory import make_controller
+from gyrostab.mpc.observer import DisturbanceObserver
 
 
 def _run(scenario, duration):

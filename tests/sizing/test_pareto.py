@@ -5,11 +5,11 @@ import json
 import numpy as np
 import pytest
 
-from models.errors import ParameterError
-from models.scenario import load_scenario
-from sizing.options import SizingOptions
-from sizing.pareto import dominated, pareto_front
-from sizing.static import solve_static
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.scenario import load_scenario
+from gyrostab.sizing.options import SizingOptions
+from gyrostab.sizing.pareto import dominated, pareto_front
+from gyrostab.sizing.static import solve_static
 
 
 @pytest.fixture(scope="module")

@@ -5,13 +5,13 @@ import math
 import numpy as np
 import pytest
 
-from models.errors import ParameterError
-from models.scenario import load_scenario, replace
-from sizing.flywheel import rim_speed_limit
-from sizing.options import SizingOptions
-from sizing.static import (M_S, R_S, W_S, StaticProblem, build_context, max_momentum_design,
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.scenario import load_scenario, replace
+from gyrostab.sizing.flywheel import rim_speed_limit
+from gyrostab.sizing.options import SizingOptions
+from gyrostab.sizing.static import (M_S, R_S, W_S, StaticProblem, build_context, max_momentum_design,
                            objective_weights, solve_static)
-from studies.replication.sizing import thesis_options
+from gyrostab.studies.replication.sizing import thesis_options
 
 
 @pytest.fixture(scope="module")
@@ -175,8 +175,8 @@ def test_inconsistent_limits_are_infeasible(water_a):
 
 
 def test_table_path_matches_the_hull_path(water_a, tmp_path):
-    from models.hull import load_hull
-    from models.hydrostatics import gz_curve
+    from gyrostab.models.hull import load_hull
+    from gyrostab.models.hydrostatics import gz_curve
 
     c = gz_curve(load_hull("box"), 450.0, 0.4, angles_deg=np.arange(0, 181, 1.0))
     path = tmp_path / "box.csv"

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from studies.cli import main
+from gyrostab.studies.cli import main
 
 SIMULATE_KEYS = {"scenario", "controller", "gains", "duration_s", "dt_s", "endurance_s",
                  "stop_reason", "max_abs_precession_deg", "max_abs_roll_deg", "rms_roll_deg",

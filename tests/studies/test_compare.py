@@ -5,9 +5,9 @@ import json
 
 import pytest
 
-from models.errors import ParameterError
-from models.scenario import load_scenario
-from studies.compare import compare, parse_controllers
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.scenario import load_scenario
+from gyrostab.studies.compare import compare, parse_controllers
 
 KEYS = ("time_over_precession_limit_s", "motor_energy_J", "roll_reduction_pct",
         "solve_ms_median", "solve_ms_p99", "solver_failures", "rms_roll_deg",
@@ -33,7 +33,7 @@ def test_compare_reports_every_metric_and_the_locked_reference():
 
 
 def test_compare_command_json_and_plot(tmp_path, capsys):
-    from studies.cli import main
+    from gyrostab.studies.cli import main
 
     png = tmp_path / "cmp.png"
     rc = main(["compare", "--scenario", "thesis-water-a", "--controllers", "pole,locked",

@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from models.errors import ParameterError
-from models.scenario import load_scenario, replace
-from studies.endurance import (EnduranceFront, endurance_metrics, mass_endurance_front,
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.scenario import load_scenario, replace
+from gyrostab.studies.endurance import (EnduranceFront, endurance_metrics, mass_endurance_front,
                                nondominated, parse_mass_range)
 
 
@@ -32,14 +32,14 @@ def test_endurance_grows_with_the_flywheel():
     assert heavy["angular_momentum_Nms"] > 10 * light["angular_momentum_Nms"]
     assert light["pole.endurance_s"] < heavy["pole.endurance_s"] <= 6.0
     assert light["pole.stop_reason"] in ("roll_limit", "precession_limit")
-    from sizing.static import max_momentum_design
+    from gyrostab.sizing.static import max_momentum_design
 
     d = max_momentum_design(30.0, s)
     assert heavy["angular_momentum_Nms"] == pytest.approx(d.flywheel["angular_momentum_Nms"])
 
 
 def test_front_of_a_small_study_is_nondominated():
-    from studies.executors import SerialExecutor
+    from gyrostab.studies.executors import SerialExecutor
 
     s = load_scenario("design-wave-hold", ["simulation.duration=4"])
     front = mass_endurance_front(s, [2.0, 12.0, 25.0], ("pole",), executor=SerialExecutor())
@@ -55,7 +55,7 @@ def test_front_of_a_small_study_is_nondominated():
 
 
 def test_failed_mass_is_a_row_with_its_error():
-    from studies.executors import SerialExecutor
+    from gyrostab.studies.executors import SerialExecutor
 
     s = load_scenario("design-wave-hold", ["simulation.duration=2"])
     front = mass_endurance_front(s, [2.0, 5000.0], ("pole",), executor=SerialExecutor())
@@ -73,7 +73,7 @@ def test_bad_mass_range(text, points, key):
 
 
 def test_pareto_command_rejects_bad_input_before_running(capsys):
-    from studies.cli import main
+    from gyrostab.studies.cli import main
 
     assert main(["pareto", "--controllers", "pole,warp"]) == 2
     assert "--controllers" in capsys.readouterr().err

@@ -9,21 +9,19 @@ import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pytest
 
-from models.errors import ParameterError
-from models.scenario import load_scenario
-from studies import executors as ex
-from studies.cli import main
-from studies.executors import (DaskExecutor, LocalExecutor, PointStore, SerialExecutor,
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.scenario import load_scenario
+from gyrostab.studies import executors as ex
+from gyrostab.studies.cli import main
+from gyrostab.studies.executors import (DaskExecutor, LocalExecutor, PointStore, SerialExecutor,
                                open_study_dir, run_study)
-from studies.points import run_point
-from studies.progress import Progress
-from studies.sweep import make_definition
+from gyrostab.studies.points import run_point
+from gyrostab.studies.progress import Progress
+from gyrostab.studies.sweep import make_definition
 
-ROOT = Path(__file__).resolve().parents[2]
 SHORT = ["simulation.duration=0.5", "controller.gains=none"]
 # 12 points; gyro.radius = 0.6 m does not fit the 1 m beam: 4 failed rows.
 VARY = ["gyro.radius=0.1,0.6,0.2", "initial.roll_deg=5:20:4"]
@@ -211,8 +209,8 @@ def test_cli_ctrl_c_then_resume(tmp_path):
     args = ["sweep", "--set", "simulation.duration=20", "--set", "controller.gains=none",
             "--vary", "gyro.mass=10:40:20", "--vary", "initial.roll_deg=2:20:10",
             "--workers", "2", "--out", str(out), "--quiet", "--no-plots", "--json"]
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.Popen([sys.executable, "-m", "studies", *args], cwd=tmp_path, env=env,
+    env = dict(os.environ)
+    proc = subprocess.Popen([sys.executable, "-m", "gyrostab", *args], cwd=tmp_path, env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             start_new_session=True)
     points = out / ex.POINTS_FILE

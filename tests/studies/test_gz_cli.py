@@ -5,9 +5,9 @@ import json
 import numpy as np
 import pytest
 
-from models.errors import ParameterError
-from models.hull import HULLS_DIR
-from studies.commands import gz
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.hull import HULLS_DIR
+from gyrostab.studies.commands import gz
 
 
 def _run(argv, capsys):

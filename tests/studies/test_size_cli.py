@@ -3,7 +3,7 @@ import json
 
 import pytest
 
-from studies.cli import main
+from gyrostab.studies.cli import main
 
 KEYS = {"status", "flywheel", "gz_added_m", "max_gyro_torque_Nm", "power_W", "spin_up_time_s",
         "criteria", "active_constraints"}
@@ -91,7 +91,7 @@ def test_size_dynamic_verify(capsys):
 
 
 def test_replication_rows_table_4_3_2():
-    from studies.replication.sizing import rows
+    from gyrostab.studies.replication.sizing import rows
 
     r = rows()
     assert len(r) == 4 and all(row.agrees for row in r)
@@ -100,7 +100,7 @@ def test_replication_rows_table_4_3_2():
 
 
 def test_bench_keys():
-    from studies.benchmarks.sizing import run
+    from gyrostab.studies.benchmarks.sizing import run
 
     out = run(repeat=1)
     assert set(out) == {"sizing_static_s", "sizing_dynamic_s", "sizing_pareto_20_s"}

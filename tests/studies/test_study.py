@@ -5,10 +5,10 @@ import re
 
 import pytest
 
-from models.scenario import load_scenario
-from studies import study
-from studies.common import format_value
-from studies.report import linked_files, render_markdown
+from gyrostab.models.scenario import load_scenario
+from gyrostab.studies import study
+from gyrostab.studies.common import format_value
+from gyrostab.studies.report import linked_files, render_markdown
 
 
 @pytest.fixture(scope="module")
@@ -85,7 +85,7 @@ def test_a_failing_task_is_reported_and_the_study_goes_on(tmp_path, monkeypatch)
 
 
 def test_bad_output_folder_and_workers(tmp_path):
-    from models.errors import ParameterError
+    from gyrostab.models.errors import ParameterError
 
     f = tmp_path / "file"
     f.write_text("x")

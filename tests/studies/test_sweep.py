@@ -9,12 +9,12 @@ import types
 
 import pytest
 
-from models.errors import ParameterError
-from models.scenario import load_scenario
-from studies import points as pts
-from studies.cli import main
-from studies.executors import SerialExecutor, run_study
-from studies.sweep import (collect, grid_points, lhs_points, make_definition, parse_vary,
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.scenario import load_scenario
+from gyrostab.studies import points as pts
+from gyrostab.studies.cli import main
+from gyrostab.studies.executors import SerialExecutor, run_study
+from gyrostab.studies.sweep import (collect, grid_points, lhs_points, make_definition, parse_vary,
                            point_id)
 
 SHORT = ["simulation.duration=0.5", "controller.gains=none"]
@@ -120,9 +120,9 @@ def test_compare_dispatch_with_a_fake(base, monkeypatch):
         return Result([{"controller": c, "max_abs_roll_deg": scenario.gyro.mass, "series": [1] * 50,
                         "wall_time_s": 1.0} for c in (controllers or ["pole", "lqr"])])
 
-    fake = types.ModuleType("studies.compare")
+    fake = types.ModuleType("gyrostab.studies.compare")
     fake.compare = compare
-    monkeypatch.setitem(sys.modules, "studies.compare", fake)
+    monkeypatch.setitem(sys.modules, "gyrostab.studies.compare", fake)
     m = pts.run_point("compare", base, ["gyro.mass=12.0"], {"controllers": ["pole", "none"]})
     assert m == {"pole.max_abs_roll_deg": 12.0, "none.max_abs_roll_deg": 12.0}
 

@@ -1,6 +1,0 @@
-"""`python -m studies` runs the `gyrostab` command line."""
-import sys
-
-from studies.cli import main
-
-sys.exit(main())
