@@ -9,6 +9,8 @@ from typing import Any, Iterable, Sequence
 
 import numpy as np
 
+from gyrostab.models.atomic import write_text_atomic  # noqa: F401  (re-exported for studies)
+
 
 def add_scenario_args(parser: argparse.ArgumentParser, default: str | None = None) -> None:
     """Add ``--scenario NAME|FILE`` and repeated ``--set section.key=value``."""
@@ -91,14 +93,3 @@ def print_table(rows: Iterable[dict], columns: Sequence[str],
                 headers: Sequence[str] | None = None) -> None:
     """Print :func:`format_table` on standard output."""
     sys.stdout.write(format_table(list(rows), columns, headers) + "\n")
-
-
-def write_text_atomic(path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same folder, so a reader
-    (or an interrupted run) never sees a half-written file."""
-    import os
-
-    tmp = f"{path}.part"
-    with open(tmp, "w", newline="") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
