@@ -13,18 +13,12 @@ derived from the expressions built here; nothing outside this module writes the 
 from __future__ import annotations
 
 import functools
-import os
-import fcntl
-import hashlib
-import subprocess
-import tempfile
-import warnings
 from dataclasses import dataclass
-from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
+from gyrostab.models.compile_cache import compiled
 from gyrostab.models.params import Scenario
 
 G = 9.81  # m/s^2, thesis Tables 5.1.1-5.3.1
@@ -87,84 +81,6 @@ def inertias(p: ca.SX) -> Inertias:
     IG11 = IG33 / 2 + mG * tG ** 2 / 12
     IB11 = P["body_mass"] * (P["height"] ** 2 + P["width"] ** 2) / 12
     return Inertias(IG11, IG11, IG33, IB11, IG33 * P["spin"])
-
-
-def jit_enabled() -> bool:
-    """Whether hot CasADi functions are compiled to C (set GYROSTAB_JIT=0 to turn off)."""
-    return os.environ.get("GYROSTAB_JIT", "1") not in ("0", "false", "no")
-
-
-def cache_dir() -> Path:
-    """Where compiled CasADi functions are kept across runs ($GYROSTAB_CACHE, else
-    ~/.cache/gyrostab): a function is compiled once per machine, not once per process."""
-    root = os.environ.get("GYROSTAB_CACHE") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
-        "gyrostab")
-    return Path(root) / f"casadi-{ca.__version__}"
-
-
-_LOADED: dict = {}
-CFLAGS = ("-O2", "-fPIC", "-shared")
-
-
-def _build_library(fn: ca.Function, target: Path) -> None:
-    """C code of ``fn`` (CasADi codegen, common subexpressions eliminated) compiled to the
-    shared library ``target``. A lock file makes a second process wait for the first one's
-    build instead of compiling the same function again."""
-    target.parent.mkdir(parents=True, exist_ok=True)
-    with open(str(target) + ".lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        if not target.exists():
-            _compile_to(_with_cse(fn), target)
-
-
-def _with_cse(fn: ca.Function) -> ca.Function:
-    """``fn`` rebuilt with CasADi's common-subexpression elimination (where supported)."""
-    try:
-        ins = [fn.sx_in(i) for i in range(fn.n_in())]
-        return ca.Function(fn.name(), ins, fn.call(ins), fn.name_in(), fn.name_out(),
-                           {"cse": True})
-    except Exception:  # an MX function or an older CasADi: generate it as it is
-        return fn
-
-
-def _compile_to(fn: ca.Function, target: Path) -> None:
-    with tempfile.TemporaryDirectory(dir=target.parent) as tmp:
-        source = os.path.join(tmp, fn.name() + ".c")
-        cg = ca.CodeGenerator(fn.name() + ".c")
-        cg.add(fn)
-        cg.generate(tmp + os.sep)
-        library = os.path.join(tmp, "lib.so")
-        cc = os.environ.get("CC", "gcc")
-        subprocess.run([cc, *CFLAGS, source, "-o", library, "-lm"], check=True,
-                       capture_output=True, text=True)
-        os.replace(library, target)  # atomic: concurrent builders of one key are safe
-
-
-def compiled(fn: ca.Function) -> ca.Function:
-    """``fn`` as compiled C (CasADi code generation and the system compiler; about 3x faster
-    than CasADi's virtual machine on the plant step), cached on disk by a hash of the
-    function, or ``fn`` itself where no compiler works (same results, slower).
-
-    The compiled function evaluates only (no derivatives): compile the final function.
-    """
-    if not jit_enabled():
-        return fn
-    key = hashlib.sha1((fn.serialize() + " ".join(CFLAGS)).encode()).hexdigest()[:20]
-    if key in _LOADED:
-        return _LOADED[key]
-    target = cache_dir() / f"{fn.name()}-{key}.so"
-    try:
-        if not target.exists():
-            _build_library(fn, target)
-        out = ca.external(fn.name(), str(target))
-    except Exception as exc:  # no working compiler: the virtual machine gives the same numbers
-        detail = getattr(exc, "stderr", "") or str(exc)
-        warnings.warn(f"gyrostab: C compilation of {fn.name()} failed ({detail[:200]}); "
-                      "using CasADi's virtual machine (slower, same results)", RuntimeWarning)
-        out = fn
-    _LOADED[key] = out
-    return out
 
 
 class GyroRollModel:

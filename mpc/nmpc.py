@@ -19,7 +19,8 @@ import time
 
 import numpy as np
 
-from gyrostab.models.dynamics import GyroRollModel, jit_enabled, model_for, parameter_vector
+from gyrostab.models.compile_cache import jit_enabled
+from gyrostab.models.dynamics import GyroRollModel, model_for, parameter_vector
 from gyrostab.models.disturbances import Disturbance, disturbance_for
 from gyrostab.models.params import Scenario
 from gyrostab.mpc.base import Controller

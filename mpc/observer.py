@@ -23,7 +23,8 @@ import math
 import casadi as ca
 import numpy as np
 
-from gyrostab.models.dynamics import ND, NP, NX, GyroRollModel, compiled
+from gyrostab.models.compile_cache import compiled
+from gyrostab.models.dynamics import ND, NP, NX, GyroRollModel
 
 #: Default noise levels: moment random walks in N m / sqrt(s), measurement noise in N m.
 BIAS_WALK, HARMONIC_WALK, MOMENT_NOISE = 50.0, 150.0, 5.0

@@ -36,7 +36,8 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
 
-from gyrostab.models.dynamics import NX, NP, ND, GyroRollModel, compiled, inertias
+from gyrostab.models.compile_cache import compiled
+from gyrostab.models.dynamics import NX, NP, ND, GyroRollModel, inertias
 from gyrostab.mpc.nmpc_options import NOMINAL_RATE
 
 NZ = NX + 1          # variables per stage block [z_k, v_k]
@@ -242,7 +243,7 @@ def qp_data_function(step: ca.Function, N: int, inner: ca.Function | None = None
     """All stages in one call: ``(W, Zn, Lam, D, p) -> (J, defect, H)`` with ``W`` (5 x N),
     ``Zn`` and ``Lam`` (4 x N), ``D`` (2 x 3N), ``p`` (NP x 1, repeated); outputs
     horizontally stacked per stage. The stage function is compiled to C where a compiler
-    works (:func:`models.dynamics.compiled`) and mapped, so the build time does not grow
+    works (:func:`models.compile_cache.compiled`) and mapped, so the build time does not grow
     with ``N``."""
     st = compiled(stage_derivatives(step))
     W = ca.MX.sym("W", NZ, N)

@@ -11,7 +11,7 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from gyrostab.models.dynamics import compiled
+from gyrostab.models.compile_cache import compiled
 from gyrostab.models.scenario import load_scenario
 from gyrostab.models.simulator import Simulator
 from gyrostab.mpc.factory import make_controller

@@ -12,7 +12,7 @@ import time
 
 
 def run(repeat: int = 1) -> dict:
-    from gyrostab.models.dynamics import cache_dir
+    from gyrostab.models.compile_cache import cache_dir
     from gyrostab.models.scenario import load_scenario
     from gyrostab.studies.study import DEFAULT_SCENARIO, run_study
 
