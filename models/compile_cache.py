@@ -301,16 +301,16 @@ def _descendants(pid: int) -> list[int]:
 def run_compiler(cmd: list[str], env: dict) -> None:
     """Run the compiler in this process's group; on any interruption (an exception, a
     KeyboardInterrupt) kill it and what it started (cc1, as) before re-raising."""
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env=env)
-    try:
-        out, err = proc.communicate()
-    except BaseException:
-        for pid in [*_descendants(proc.pid), proc.pid]:
-            with contextlib.suppress(OSError):
-                os.kill(pid, signal.SIGKILL)
-        proc.wait()
-        raise
+    with subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                          env=env) as proc:
+        try:
+            out, err = proc.communicate()
+        except BaseException:
+            for pid in [*_descendants(proc.pid), proc.pid]:
+                with contextlib.suppress(OSError):
+                    os.kill(pid, signal.SIGKILL)
+            proc.wait()
+            raise
     if proc.returncode:
         raise subprocess.CalledProcessError(proc.returncode, cmd, out, err)
 
@@ -386,7 +386,8 @@ def compiled(fn: ca.Function) -> ca.Function:
     except Exception as exc:  # no working compiler: the virtual machine gives the same numbers
         detail = getattr(exc, "stderr", "") or str(exc)
         warnings.warn(f"gyrostab: C compilation of {fn.name()} failed ({detail[:200]}); "
-                      "using CasADi's virtual machine (slower, same results)", RuntimeWarning)
+                      "using CasADi's virtual machine (slower, same results)", RuntimeWarning,
+                      stacklevel=2)
         out = fn
     _LOADED[stem] = out
     return out

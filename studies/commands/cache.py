@@ -59,7 +59,8 @@ def run_info(args: argparse.Namespace) -> int:
                 for a in s["artifacts"]]
         print_table(rows, ["name", "kB", "state"])
     for t in s["temporaries"]:
-        print(f"temporary: {t['name']}" + (" (stale)" if t["stale"] else " (kept: its build may be running)"))
+        kept = " (stale)" if t["stale"] else " (kept: its build may be running)"
+        print(f"temporary: {t['name']}{kept}")
     return 0
 
 
