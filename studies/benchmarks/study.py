@@ -12,11 +12,11 @@ import time
 
 
 def run(repeat: int = 1) -> dict:
-    from gyrostab.models.compile_cache import cache_dir
+    from gyrostab.models.compile_cache import artifacts
     from gyrostab.models.scenario import load_scenario
     from gyrostab.studies.study import DEFAULT_SCENARIO, run_study
 
-    cold = not cache_dir().exists() or not any(cache_dir().iterdir())
+    cold = not any(a.state == "ok" for a in artifacts())  # locks alone are no warm cache
     with tempfile.TemporaryDirectory() as out:
         t0 = time.perf_counter()
         report = run_study(load_scenario(DEFAULT_SCENARIO), out, quiet=True)
