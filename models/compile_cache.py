@@ -11,7 +11,7 @@ warning.
 
 Builds run in a temporary folder ``tmp-build-<pid>-<host>-*`` of the cache, the compiler in
 the caller's process group (a Ctrl-C or a kill of the group stops it too) and killed with its
-children if the build is interrupted; the library and then the manifest are renamed into
+children if the build is interrupted; the manifest and then the library are renamed into
 place (:mod:`gyrostab.models.atomic`). The folder is removed when the build ends, at exit, or,
 if the process was killed, by the next process that uses the cache once its pid is gone. A lock
 file per artifact makes a second process wait for the first one's build.
@@ -334,9 +334,11 @@ def _build(fn: ca.Function, key: dict, library: Path) -> None:
                     "size_bytes": built.stat().st_size, "sha256": file_sha256(built),
                     "key": key, "built_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ",
                                                            time.gmtime())}
-        os.replace(built, library)
+        # Manifest first: a run killed between the two renames leaves a manifest without a
+        # library, which the next run rebuilds silently (readers wait on the lock meanwhile).
         write_text_atomic(library.with_suffix(".json"),
                           json.dumps(manifest, indent=1, sort_keys=True) + "\n")
+        os.replace(built, library)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
         _ACTIVE_BUILDS.discard(tmp)
