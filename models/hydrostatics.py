@@ -413,16 +413,16 @@ def _angles(angles_deg) -> np.ndarray:
 
 
 def gz_curve(hull: Hull | GZTable, displacement_kg: float | None = None, kg_m: float | None = None,
-             lcg_m: float | None = None, angles_deg=np.arange(0, 181, 1), free_trim: bool = True,
+             lcg_m: float | None = None, angles_deg=None, free_trim: bool = True,
              water_density: float = RHO_SEA) -> GZCurve:
     """GZ (m) at the heels ``angles_deg`` for a displacement (kg) and centre of gravity (m).
 
-    Heels are normally 0..180 deg (range and step are the caller's); negative heels are allowed
-    (GZ is odd for a symmetric hull).
+    Heels are normally 0..180 deg (range and step are the caller's; default 0..180 deg in 1 deg
+    steps); negative heels are allowed (GZ is odd for a symmetric hull).
     Free trim: at each heel the trim is solved so B is under G; fixed trim: held at the upright
     value. A :class:`GZTable` is resampled (linear) and its mass and KG are not used.
     """
-    a = _angles(angles_deg)
+    a = _angles(np.arange(0.0, 181.0, 1.0) if angles_deg is None else angles_deg)
     if isinstance(hull, GZTable):
         gz = hull.gz_at(np.radians(a))
         gmax, amax, av = curve_summary(a, gz)

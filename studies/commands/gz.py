@@ -80,9 +80,10 @@ def _parse_families(specs: list[str]) -> dict[str, list[float]]:
 
 
 def analyse(hull_spec: str, mass=None, kg=None, lcg=None, length=None, beam=None, depth=None,
-            criteria: str = "msa-small-workboat", angles_deg=np.arange(0, 181, 1.0),
+            criteria: str = "msa-small-workboat", angles_deg=None,
             free_trim: bool = True, gz_added: float | None = None) -> dict:
-    """Everything `gyrostab gz` reports for one hull and loading, as a JSON-ready dict."""
+    """Everything `gyrostab gz` reports for one hull and loading, as a JSON-ready dict
+    (``angles_deg`` heels, deg; default 0..180 deg in 1 deg steps)."""
     hull = load_hull_or_table(hull_spec, length, beam, depth)
     mass = DEFAULTS["mass"] if mass is None else mass
     kg = DEFAULTS["kg"] if kg is None else kg
