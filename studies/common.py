@@ -1,13 +1,19 @@
-"""Shared pieces of the command line: scenario arguments, JSON and table output."""
+"""Shared pieces of the command line: scenario arguments, output-path checks, JSON, table and
+CSV output."""
 from __future__ import annotations
 
 import argparse
+import csv
+import io
 import json
 import math
+import os
 import sys
 from typing import Any, Iterable, Sequence
 
 import numpy as np
+
+from gyrostab.models.errors import ParameterError
 
 
 def add_scenario_args(parser: argparse.ArgumentParser, default: str | None = None) -> None:
@@ -81,9 +87,9 @@ def format_table(rows: Iterable[dict], columns: Sequence[str],
     headers = list(headers or columns)
     cells = [[format_value(row.get(c)) for c in columns] for row in rows]
     widths = [max([len(h)] + [len(r[i]) for r in cells]) for i, h in enumerate(headers)]
-    line = "  ".join(h.ljust(w) for h, w in zip(headers, widths))
+    line = "  ".join(h.ljust(w) for h, w in zip(headers, widths, strict=True))
     out = [line.rstrip(), "  ".join("-" * w for w in widths)]
-    out += ["  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in cells]
+    out += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in cells]
     return "\n".join(out)
 
 
@@ -96,9 +102,89 @@ def print_table(rows: Iterable[dict], columns: Sequence[str],
 def write_text_atomic(path, text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file in the same folder, so a reader
     (or an interrupted run) never sees a half-written file."""
-    import os
-
     tmp = f"{path}.part"
     with open(tmp, "w", newline="") as fh:
         fh.write(text)
     os.replace(tmp, path)
+
+
+def check_writable(flag: str, path) -> None:
+    """A file can be written at ``path``: its folder exists and is writable (nothing is
+    created); raises a ParameterError naming the option otherwise. ``None`` passes."""
+    if not path:
+        return
+    path = os.fspath(path)
+    folder = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path) or not os.path.isdir(folder) or not os.access(folder, os.W_OK):
+        raise ParameterError(flag, path, "a file path in an existing, writable folder")
+
+
+def check_writable_dir(flag: str, path) -> None:
+    """A folder can be written at ``path``: it is a writable folder, or it does not exist yet
+    and its parent folder does and is writable (nothing is created); raises a ParameterError
+    naming the option otherwise. ``None`` passes."""
+    if not path:
+        return
+    path = os.fspath(path)
+    if os.path.isdir(path):
+        if os.access(path, os.W_OK):
+            return
+    elif not os.path.exists(path):
+        parent = os.path.dirname(os.path.abspath(path))
+        if os.path.isdir(parent) and os.access(parent, os.W_OK):
+            return
+    raise ParameterError(flag, path, "a writable folder, or a new one in an existing, "
+                                     "writable folder")
+
+
+def check_outputs(args: argparse.Namespace, files: Sequence[str] = ("csv", "json_out", "plot"),
+                  folders: Sequence[str] = ("out",)) -> None:
+    """Check every output option of ``args`` that is set (file options ``--csv``,
+    ``--json-out``, ``--plot``; folder option ``--out``) before anything is computed."""
+    for name in files:
+        check_writable("--" + name.replace("_", "-"), getattr(args, name, None))
+    for name in folders:
+        check_writable_dir("--" + name.replace("_", "-"), getattr(args, name, None))
+
+
+def csv_cell(value: Any) -> Any:
+    """One CSV cell: None and non-finite numbers empty, floats in full precision (``repr``),
+    numpy scalars as Python, lists as JSON."""
+    if value is None:
+        return ""
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float):
+        return repr(value) if math.isfinite(value) else ""
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return json.dumps(_clean(value))
+    return value
+
+
+def write_csv(path, rows: Iterable[dict], columns: Sequence[str] | None = None) -> list[str]:
+    """Write ``rows`` (dicts) as CSV to ``path`` through a temporary file (atomic), a column
+    per key of ``columns`` (default: every key of the rows, in first-seen order); returns the
+    columns written."""
+    rows = list(rows)
+    cols = list(columns) if columns is not None else list(
+        dict.fromkeys(k for r in rows for k in r))
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(cols)
+    for r in rows:
+        w.writerow([csv_cell(r.get(c)) for c in cols])
+    write_text_atomic(path, buf.getvalue())
+    return cols
+
+
+def add_csv_arg(parser: argparse.ArgumentParser, what: str = "the printed rows") -> None:
+    """Add ``--csv FILE``: write ``what`` as CSV."""
+    parser.add_argument("--csv", metavar="FILE", help=f"write {what} as CSV")
+
+
+def note_written(args: argparse.Namespace, *paths) -> None:
+    """``wrote PATH`` on standard error for each output written, unless ``--quiet``."""
+    if getattr(args, "quiet", False):
+        return
+    for path in filter(None, paths):
+        print(f"wrote {path}", file=sys.stderr)

@@ -2,15 +2,13 @@
 from __future__ import annotations
 
 import argparse
-import csv
-import os
-import sys
 
 import numpy as np
 
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import CONTROLLER_KINDS
-from gyrostab.studies.common import add_scenario_args, print_json, print_table, scenario_from_args
+from gyrostab.studies.common import (add_scenario_args, check_outputs, note_written, print_json,
+                                     print_table, scenario_from_args, write_csv)
 
 METRIC_UNITS = {
     "endurance_s": "s", "stop_reason": "", "max_abs_precession_deg": "deg",
@@ -31,6 +29,7 @@ def _floats(text: str, name: str, n: int = 4) -> list[float]:
 
 
 def register(sub) -> None:
+    """Add the ``simulate`` parser to the sub-command parsers ``sub``."""
     p = sub.add_parser("simulate", help="simulate one scenario in closed loop",
                        description="Simulate one scenario in closed loop and report the "
                                    "metrics (endurance, roll, torques, energy balance).")
@@ -45,6 +44,7 @@ def register(sub) -> None:
     p.add_argument("--series", action="store_true", help="with --json: include the time series")
     p.add_argument("--csv", metavar="FILE", help="write the time series as CSV")
     p.add_argument("--plot", metavar="FILE", help="write a PNG plot (thesis Figures 5.1.2-5.3.4)")
+    p.add_argument("--quiet", action="store_true", help="no 'wrote FILE' lines")
     p.set_defaults(func=run)
 
 
@@ -65,43 +65,30 @@ def scenario_for(args: argparse.Namespace):
     return scenario_from_args(args)
 
 
-def check_writable(flag: str, path: str | None) -> None:
-    """A file can be written at ``path``: its folder exists and is writable (nothing is
-    created); raises a ParameterError naming the option otherwise."""
-    if not path:
-        return
-    folder = os.path.dirname(os.path.abspath(path))
-    if os.path.isdir(path) or not os.path.isdir(folder) or not os.access(folder, os.W_OK):
-        raise ParameterError(flag, path, "a file path in an existing, writable folder")
-
-
-def write_csv(result, path: str) -> None:
-    """Write the time series of a run to ``path`` (one row per control instant), through a
-    temporary file so that no half-written file is left behind."""
+def write_series_csv(result, path: str) -> None:
+    """Write the time series of a run to ``path`` (one row per control instant, 9 significant
+    digits, the units in the column names), atomically (:func:`studies.common.write_csv`)."""
     series = result.series()
     keys = list(series)
-    tmp = f"{path}.part"
-    with open(tmp, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(keys)
-        for row in zip(*(np.asarray(series[k]) for k in keys)):
-            w.writerow([f"{v:.9g}" for v in row])
-    os.replace(tmp, path)
+    columns = [np.asarray(series[k]) for k in keys]
+    rows = [{k: f"{v:.9g}" for k, v in zip(keys, row, strict=True)}
+            for row in zip(*columns, strict=True)]
+    write_csv(path, rows, keys)
 
 
 def run(args: argparse.Namespace) -> int:
-    from gyrostab.models.simulator import Simulator
-    from gyrostab.mpc.factory import make_controller
+    """Run ``gyrostab simulate``; returns the exit status."""
+    from gyrostab.models.simulator import Simulator  # lazy: keeps the CLI start-up fast
+    from gyrostab.mpc.factory import make_controller  # lazy: keeps the CLI start-up fast
 
     scenario = scenario_for(args)
-    for flag, path in (("--plot", args.plot), ("--csv", args.csv)):
-        check_writable(flag, path)  # before the run, and without creating the file
+    check_outputs(args)  # before the run, and without creating the files
     controller = make_controller(scenario)
     result = Simulator(scenario).run(controller, name=scenario.controller.kind)
     if args.csv:
-        write_csv(result, args.csv)
+        write_series_csv(result, args.csv)
     if args.plot:
-        from gyrostab.studies.plots import plot_run
+        from gyrostab.studies.plots import plot_run  # lazy: matplotlib only for --plot
 
         plot_run([result], args.plot, precession_limit_deg=scenario.gyro.precession_limit_deg)
     if args.json:
@@ -113,6 +100,5 @@ def run(args: argparse.Namespace) -> int:
           f"duration {d['duration_s']:g} s  dt {d['dt_s']:g} s")
     rows = [{"metric": k, "value": d.get(k), "unit": u} for k, u in METRIC_UNITS.items()]
     print_table(rows, ["metric", "value", "unit"])
-    for path in filter(None, (args.csv, args.plot)):
-        print(f"wrote {path}", file=sys.stderr)
+    note_written(args, args.csv, args.plot)
     return 0
