@@ -3,13 +3,15 @@ from __future__ import annotations
 
 import argparse
 
-from gyrostab.studies.common import add_scenario_args, print_json, print_table, scenario_from_args
+from gyrostab.studies.common import (add_csv_arg, add_scenario_args, check_outputs, print_json,
+                                     print_table, scenario_from_args, write_csv)
 
 DEFAULT_SCENARIO = "thesis-disturbed-periodic-wave"
 
 
 def register(subparsers) -> argparse.ArgumentParser:
-    from gyrostab.studies.compare import CONTROLLERS, DEFAULT_CONTROLLERS
+    """Add the ``compare`` parser to the sub-command parsers ``subparsers``."""
+    from gyrostab.studies.compare import CONTROLLERS, DEFAULT_CONTROLLERS  # lazy: start-up
 
     parser = subparsers.add_parser(
         "compare", help="compare controllers (pole, LQR, NMPC, locked gyro) on one scenario",
@@ -26,18 +28,33 @@ def register(subparsers) -> argparse.ArgumentParser:
                         help='print {"scenario": ..., "controllers": {NAME: metrics}}')
     parser.add_argument("--plot", default=None, metavar="FILE",
                         help="write a PNG overlaying roll, precession, torque, gyro torque")
+    add_csv_arg(parser, "a row of metrics per controller (every scalar metric)")
     parser.set_defaults(func=run)
     return parser
 
 
+def csv_rows(result) -> tuple[list[dict], list[str]]:
+    """The rows of ``--csv`` (one per controller) and their columns: the table's, then every
+    other scalar metric (the nested solver statistics left out)."""
+    from gyrostab.studies.compare import TABLE_COLUMNS  # lazy: start-up
+
+    rows = [{k: v for k, v in r.items() if not isinstance(v, dict)} for r in result.rows()]
+    extra = [k for k in dict.fromkeys(k for r in rows for k in r) if k not in TABLE_COLUMNS]
+    return rows, list(TABLE_COLUMNS) + extra
+
+
 def run(args: argparse.Namespace) -> int:
-    from gyrostab.studies.compare import TABLE_COLUMNS, compare, parse_controllers
+    """Run ``gyrostab compare``; returns the exit status."""
+    from gyrostab.studies.compare import TABLE_COLUMNS, compare, parse_controllers  # lazy
 
     scenario = scenario_from_args(args)
     names = parse_controllers(args.controllers, scenario)
+    check_outputs(args)  # before the runs, and without creating the files
     result = compare(scenario, names, args.duration)
+    if args.csv:
+        write_csv(args.csv, *csv_rows(result))
     if args.plot:
-        from gyrostab.studies.plots_compare import plot_comparison
+        from gyrostab.studies.plots_compare import plot_comparison  # lazy: matplotlib
 
         plot_comparison(result, args.plot)
     if args.json:
@@ -48,4 +65,6 @@ def run(args: argparse.Namespace) -> int:
         print_table(result.rows(), TABLE_COLUMNS)
         if args.plot:
             print(f"plot written to {args.plot}")
+        if args.csv:
+            print(f"table written to {args.csv}")
     return 0

@@ -2,14 +2,15 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import CONTROLLER_KINDS
-from gyrostab.studies.common import add_scenario_args, print_json, print_table, scenario_from_args
+from gyrostab.studies.common import (add_csv_arg, add_scenario_args, check_outputs, note_written,
+                                     print_json, print_table, scenario_from_args, write_csv)
 
 
 def register(sub) -> None:
+    """Add the ``pareto`` parser to the sub-command parsers ``sub``."""
     p = sub.add_parser("pareto", help="flywheel mass against endurance, per controller",
                        description="For each flywheel mass, the flywheel with the most angular "
                                    "momentum the sizing limits allow, and how long each "
@@ -23,13 +24,14 @@ def register(sub) -> None:
     p.add_argument("--workers", type=int, metavar="N", help="local processes (default: cores)")
     p.add_argument("--out", metavar="DIR", help="keep the points here (resumable)")
     p.add_argument("--json", action="store_true", help="print the front as JSON")
-    p.add_argument("--csv", metavar="FILE", help="write the rows as CSV")
+    add_csv_arg(p, "the rows (one per mass)")
     p.add_argument("--plot", metavar="FILE", help="write the PNG plot")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--quiet", action="store_true", help="no progress bar or 'wrote' lines")
     p.set_defaults(func=run)
 
 
 def parse_controllers(text: str) -> tuple[str, ...]:
+    """The controller kinds of ``--controllers A,B`` (checked against the known kinds)."""
     kinds = tuple(k.strip() for k in text.split(",") if k.strip())
     for k in kinds:
         if k not in CONTROLLER_KINDS:
@@ -40,21 +42,23 @@ def parse_controllers(text: str) -> tuple[str, ...]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from gyrostab.studies.endurance import mass_endurance_front, parse_mass_range
-    from gyrostab.studies.executors import LocalExecutor
+    """Run ``gyrostab pareto``; returns the exit status."""
+    from gyrostab.studies.endurance import mass_endurance_front, parse_mass_range  # lazy
+    from gyrostab.studies.executors import LocalExecutor  # lazy: start-up
 
     scenario = scenario_from_args(args)
     kinds = parse_controllers(args.controllers)
     masses = parse_mass_range(args.mass_range, args.points)
     if args.workers is not None and args.workers < 1:
         raise ParameterError("--workers", args.workers, "an integer >= 1")
+    check_outputs(args)  # before the runs, and without creating anything
     with LocalExecutor(args.workers) as executor:
         front = mass_endurance_front(scenario, masses, kinds, args.duration, executor,
                                      out=args.out, quiet=args.quiet or args.json)
     if args.csv:
-        front.write_csv(args.csv)
+        write_csv(args.csv, front.table_rows())
     if args.plot:
-        from gyrostab.studies.plots_pareto import plot_endurance_front
+        from gyrostab.studies.plots_pareto import plot_endurance_front  # lazy: matplotlib
 
         plot_endurance_front(front, args.plot)
     if args.json:
@@ -65,6 +69,5 @@ def run(args: argparse.Namespace) -> int:
         cols += [f"{c}.endurance_s", f"{c}.on_front"]
     print(f"scenario {front.scenario}: endurance capped at {front.duration_s:g} s")
     print_table(front.table_rows(), cols + ["error"])
-    for path in filter(None, (args.csv, args.plot)):
-        print(f"wrote {path}", file=sys.stderr)
+    note_written(args, args.csv, args.plot)
     return 0

@@ -15,12 +15,14 @@ from __future__ import annotations
 import argparse
 
 from gyrostab.models.errors import ParameterError
-from gyrostab.studies.common import add_scenario_args, print_json, print_table, scenario_from_args
+from gyrostab.studies.common import (add_scenario_args, check_outputs, print_json, print_table,
+                                     scenario_from_args, to_json, write_csv, write_text_atomic)
 
 DEFAULT_SCENARIO = {"static": "thesis-water-a", "dynamic": "thesis-disturbed-periodic-wave"}
 
 
 def register(sub) -> None:
+    """Add the ``size`` parser to the sub-command parsers ``sub``."""
     p = sub.add_parser("size", help="size the flywheel (criteria, Pareto front, co-design)",
                        description="Optimal flywheel mass, radius and spin: for the GZ-area "
                                    "criteria at least mass or power (static), the mass-power "
@@ -70,7 +72,8 @@ def register(sub) -> None:
                    help="dynamic: simulate the design in the core simulator and report")
     p.add_argument("--pareto", choices=("mass-power",), help="compute the Pareto front")
     p.add_argument("--points", type=int, default=20, help="points of the front (default 20)")
-    p.add_argument("--csv", metavar="FILE", help="write the front as CSV")
+    p.add_argument("--csv", metavar="FILE", help="write the printed rows as CSV (the front with "
+                   "--pareto, else quantity,value rows of the design)")
     p.add_argument("--json-out", metavar="FILE", help="write the result (or front) as JSON")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--plot", metavar="FILE",
@@ -80,7 +83,7 @@ def register(sub) -> None:
 
 def options_from_args(args: argparse.Namespace):
     """The :class:`sizing.options.SizingOptions` of the command line (validated)."""
-    from gyrostab.sizing.options import SizingOptions, options_from_items
+    from gyrostab.sizing.options import SizingOptions, options_from_items  # lazy: start-up
 
     kw = {"objective": args.objective, "fixed": tuple(args.fix)}
     for flag, key in (("criteria", "criteria"), ("power_weight", "power_weight_kg_per_W"),
@@ -102,7 +105,8 @@ def options_from_args(args: argparse.Namespace):
 
 
 def dynamic_options_from_args(args: argparse.Namespace):
-    from gyrostab.sizing.options import DynamicOptions
+    """The :class:`sizing.options.DynamicOptions` of the command line (validated)."""
+    from gyrostab.sizing.options import DynamicOptions  # lazy: start-up
 
     kw = {}
     for flag, key in (("roll_target", "roll_target_deg"),
@@ -115,21 +119,16 @@ def dynamic_options_from_args(args: argparse.Namespace):
 
 
 def _write_json(obj, path) -> None:
-    from gyrostab.studies.common import to_json
-
-    with open(path, "w") as fh:
-        fh.write(to_json(obj) + "\n")
+    write_text_atomic(path, to_json(obj) + "\n")
 
 
-def _print_static(res) -> None:
-    print(f"status: {res.status}" + (f" ({res.reason})" if res.reason else ""))
+def static_rows(res) -> list[dict]:
+    """The quantity/value rows of a static design (flywheel, lever, torque, powers in W,
+    spin-up time in s, displacement in kg, KG in m); empty without a design."""
     if res.flywheel is None:
-        if res.active_constraints:
-            print("binding: " + ", ".join(res.active_constraints))
-        return
-    fw = res.flywheel
-    rows = [{"quantity": k, "value": v} for k, v in fw.items()]
-    rows += [{"quantity": "gz_added_m", "value": res.gz_added_m},
+        return []
+    rows = [{"quantity": k, "value": v} for k, v in res.flywheel.items()]
+    return rows + [{"quantity": "gz_added_m", "value": res.gz_added_m},
              {"quantity": "required_gz_added_m", "value": res.required_gz_added_m},
              {"quantity": "max_gyro_torque_Nm", "value": res.max_gyro_torque_Nm},
              {"quantity": "power_windage_W", "value": res.power_W["windage"]},
@@ -138,61 +137,77 @@ def _print_static(res) -> None:
              {"quantity": "spin_up_time_s", "value": res.spin_up_time_s},
              {"quantity": "displacement_kg", "value": res.displacement_kg},
              {"quantity": "kg_m", "value": res.kg_m}]
-    print_table(rows, ["quantity", "value"])
+
+
+def dynamic_rows(res, out: dict) -> list[dict]:
+    """The quantity/value rows of a co-design (``out`` its ``to_dict()``); empty without one."""
+    if not res.flywheel:
+        return []
+    return ([{"quantity": k, "value": v} for k, v in res.flywheel.items()]
+            + [{"quantity": f"power_{k}_W", "value": v} for k, v in res.power_W.items()]
+            + [{"quantity": k, "value": out[k]} for k in (
+                "roll_amplitude_deg", "roll_centre_deg", "max_abs_precession_deg",
+                "max_motor_torque_Nm", "max_gyro_torque_Nm", "spin_up_time_s")])
+
+
+def _print_static(res) -> None:
+    print(f"status: {res.status}" + (f" ({res.reason})" if res.reason else ""))
+    if res.flywheel is None:
+        if res.active_constraints:
+            print("binding: " + ", ".join(res.active_constraints))
+        return
+    print_table(static_rows(res), ["quantity", "value"])
     print(f"criteria {res.criteria_set} with the gyro:")
     print_table(res.criteria, ["name", "value", "required", "unit", "margin", "pass"])
     print("active constraints: " + ", ".join(res.active_constraints))
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``gyrostab size``; returns the exit status (1 when no optimal design)."""
     if args.points is not None and not 2 <= args.points <= 500:
         raise ParameterError("--points", args.points, "an integer in [2, 500]")
     if args.scenario is None:
         args.scenario = DEFAULT_SCENARIO[args.mode]
     scenario = scenario_from_args(args)
     options = options_from_args(args)
+    if args.mode == "dynamic" and args.pareto:
+        raise ParameterError("--pareto", args.pareto, "only with --mode static")
+    check_outputs(args)  # before the solve, and without creating the files
     if args.mode == "dynamic":
-        if args.pareto:
-            raise ParameterError("--pareto", args.pareto, "only with --mode static")
-        from gyrostab.sizing.dynamic import solve_dynamic, verify_in_simulator
+        from gyrostab.sizing.dynamic import solve_dynamic, verify_in_simulator  # lazy: CasADi
 
         res = solve_dynamic(scenario, options, dynamic_options_from_args(args))
         out = res.to_dict()
         if args.verify and res.status == "optimal":
             out["simulation"] = verify_in_simulator(res, scenario)
         if args.plot:
-            from gyrostab.sizing.plots import plot_orbit
+            from gyrostab.sizing.plots import plot_orbit  # lazy: matplotlib
 
             plot_orbit(res, args.plot)
         if args.json_out:
             _write_json(res.to_dict(series=True), args.json_out)
+        if args.csv:
+            write_csv(args.csv, dynamic_rows(res, out), ["quantity", "value"])
         if args.json:
             print_json(out)
         else:
             print(f"status: {res.status}" + (f" ({res.reason})" if res.reason else ""))
             if res.flywheel:
-                print_table([{"quantity": k, "value": v} for k, v in res.flywheel.items()]
-                            + [{"quantity": f"power_{k}_W", "value": v}
-                               for k, v in res.power_W.items()]
-                            + [{"quantity": k, "value": out[k]} for k in (
-                                "roll_amplitude_deg", "roll_centre_deg",
-                                "max_abs_precession_deg", "max_motor_torque_Nm",
-                                "max_gyro_torque_Nm", "spin_up_time_s")],
-                            ["quantity", "value"])
+                print_table(dynamic_rows(res, out), ["quantity", "value"])
                 print("active constraints: " + ", ".join(res.active_constraints))
             if "simulation" in out:
                 print("simulated: " + ", ".join(f"{k} {v}" for k, v in out["simulation"].items()))
         return 0 if res.status == "optimal" else 1
     if args.pareto:
-        from gyrostab.sizing.pareto import pareto_front
+        from gyrostab.sizing.pareto import CSV_COLUMNS, pareto_front  # lazy: CasADi
 
         front = pareto_front(scenario, options, args.points)
         if args.csv:
-            front.write_csv(args.csv)
+            write_csv(args.csv, front.rows(), CSV_COLUMNS)
         if args.json_out:
-            front.write_json(args.json_out)
+            _write_json(front.to_dict(), args.json_out)
         if args.plot:
-            from gyrostab.sizing.plots import plot_front
+            from gyrostab.sizing.plots import plot_front  # lazy: matplotlib
 
             plot_front(front, args.plot)
         if args.json:
@@ -201,15 +216,17 @@ def run(args: argparse.Namespace) -> int:
             print_table(front.rows(), ["index", "status", "mass_kg", "power_W", "radius_m",
                                        "spin_rpm", "angular_momentum_Nms", "active_constraints"])
         return 0
-    from gyrostab.sizing.static import solve_static
+    from gyrostab.sizing.static import solve_static  # lazy: CasADi
 
     res = solve_static(scenario, options)
     if args.plot:
-        from gyrostab.sizing.plots import plot_gz
+        from gyrostab.sizing.plots import plot_gz  # lazy: matplotlib
 
         plot_gz(res, args.plot)
     if args.json_out:
         _write_json(res, args.json_out)
+    if args.csv:
+        write_csv(args.csv, static_rows(res), ["quantity", "value"])
     if args.json:
         print_json(res)
     else:
