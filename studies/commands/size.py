@@ -128,15 +128,16 @@ def static_rows(res) -> list[dict]:
     if res.flywheel is None:
         return []
     rows = [{"quantity": k, "value": v} for k, v in res.flywheel.items()]
-    return rows + [{"quantity": "gz_added_m", "value": res.gz_added_m},
-             {"quantity": "required_gz_added_m", "value": res.required_gz_added_m},
-             {"quantity": "max_gyro_torque_Nm", "value": res.max_gyro_torque_Nm},
-             {"quantity": "power_windage_W", "value": res.power_W["windage"]},
-             {"quantity": "power_bearing_W", "value": res.power_W["bearing"]},
-             {"quantity": "power_total_W", "value": res.power_W["total"]},
-             {"quantity": "spin_up_time_s", "value": res.spin_up_time_s},
-             {"quantity": "displacement_kg", "value": res.displacement_kg},
-             {"quantity": "kg_m", "value": res.kg_m}]
+    return rows + [
+        {"quantity": "gz_added_m", "value": res.gz_added_m},
+        {"quantity": "required_gz_added_m", "value": res.required_gz_added_m},
+        {"quantity": "max_gyro_torque_Nm", "value": res.max_gyro_torque_Nm},
+        {"quantity": "power_windage_W", "value": res.power_W["windage"]},
+        {"quantity": "power_bearing_W", "value": res.power_W["bearing"]},
+        {"quantity": "power_total_W", "value": res.power_W["total"]},
+        {"quantity": "spin_up_time_s", "value": res.spin_up_time_s},
+        {"quantity": "displacement_kg", "value": res.displacement_kg},
+        {"quantity": "kg_m", "value": res.kg_m}]
 
 
 def dynamic_rows(res, out: dict) -> list[dict]:

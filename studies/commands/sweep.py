@@ -6,12 +6,14 @@ import sys
 
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import CONTROLLER_KINDS
-from gyrostab.studies.common import add_scenario_args, print_json, print_table, scenario_from_args
+from gyrostab.studies.common import (add_csv_arg, add_scenario_args, check_outputs, note_written,
+                                     print_json, print_table, scenario_from_args, write_csv)
 
 MAX_PRINTED_METRICS = 8
 
 
 def register(sub) -> None:
+    """Add the ``sweep`` parser to the sub-command parsers ``sub``."""
     p = sub.add_parser(
         "sweep", help="parameter study: a grid or Latin hypercube over scenario keys",
         description="Run one command (simulate, size, compare or gz) at every point of a grid "
@@ -50,6 +52,7 @@ def register(sub) -> None:
                    help="on a resume, run the points that failed before again")
     p.add_argument("--no-plots", action="store_true", help="with --out: write no plots")
     p.add_argument("--json", action="store_true", help="print the result table as JSON")
+    add_csv_arg(p, "the result table (every metric, as results.csv)")
     p.add_argument("--quiet", action="store_true", help="no progress bar or summary line")
     p.set_defaults(func=run)
 
@@ -59,7 +62,7 @@ def _controllers(text: str | None, what: str) -> list[str]:
         return []
     kinds = [k.strip() for k in text.split(",") if k.strip()]
     if what == "compare":
-        from gyrostab.studies.compare import CONTROLLERS
+        from gyrostab.studies.compare import CONTROLLERS  # lazy: start-up
 
         allowed = tuple(CONTROLLERS)
     else:
@@ -75,7 +78,7 @@ def _controllers(text: str | None, what: str) -> list[str]:
 
 def definition_from_args(args: argparse.Namespace):
     """The checked study definition of the command line (nothing runs yet)."""
-    from gyrostab.studies.sweep import make_definition
+    from gyrostab.studies.sweep import make_definition  # lazy: start-up
 
     kinds = _controllers(args.controller, args.what)
     if args.duration is not None:
@@ -98,7 +101,7 @@ def definition_from_args(args: argparse.Namespace):
     if args.option:
         if args.what != "size":
             raise ParameterError("--option", args.option[0], "only with --what size")
-        from gyrostab.sizing.options import options_from_items
+        from gyrostab.sizing.options import options_from_items  # lazy: start-up
 
         options_from_items(args.option)  # unknown or bad options fail before any point
         options["size_options"] = list(args.option)
@@ -106,7 +109,7 @@ def definition_from_args(args: argparse.Namespace):
         raise ParameterError("--criteria", args.criteria, "only with --what gz (size: "
                              "--option criteria=SET)")
     if args.what == "gz" and args.criteria:
-        from gyrostab.models.criteria import criteria_set
+        from gyrostab.models.criteria import criteria_set  # lazy: start-up
 
         criteria_set(args.criteria)
         options["criteria"] = args.criteria
@@ -115,9 +118,12 @@ def definition_from_args(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
-    from gyrostab.studies.executors import make_executor, open_study_dir, run_study, write_results
+    """Run ``gyrostab sweep``; returns the exit status."""
+    from gyrostab.studies.executors import (  # lazy: start-up
+        make_executor, open_study_dir, run_study, write_results)
 
     definition = definition_from_args(args)
+    check_outputs(args)  # before connecting or running, and without creating anything
     executor = make_executor(args.scheduler, args.workers)  # connects: fails before any point
     store = None
     try:
@@ -127,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
                               quiet=args.quiet)
         except KeyboardInterrupt:
             if args.out and store is not None:
-                from gyrostab.studies.sweep import collect
+                from gyrostab.studies.sweep import collect  # lazy: only on an interrupt
 
                 write_results(args.out, collect(definition, store.records()))
                 print(f"gyrostab sweep: stopped; run the same command again to resume "
@@ -138,10 +144,12 @@ def run(args: argparse.Namespace) -> int:
             store.close()
         executor.close()
     written = []
+    if args.csv:
+        write_csv(args.csv, table.rows, table.columns)
     if args.out:
         written = write_results(args.out, table)
         if not args.no_plots:
-            from gyrostab.studies.plots_sweep import plot_sweep
+            from gyrostab.studies.plots_sweep import plot_sweep  # lazy: matplotlib
 
             written += plot_sweep(table, f"{args.out}/plots", grid=definition.sample is None)
     if args.json:
@@ -154,6 +162,7 @@ def run(args: argparse.Namespace) -> int:
         _print(table)
     if written and not args.quiet:
         print(f"wrote {len(written)} files to {args.out}", file=sys.stderr)
+    note_written(args, args.csv)
     return 0
 
 
