@@ -3,5 +3,17 @@
 Timings are medians over ``repeat`` runs in one process; they are never asserted in tests.
 """
 
-#: Benchmark modules, run in this order by `gyrostab bench`.
-BENCH_MODULES = ("core", "hydro", "nmpc", "sizing", "sweep", "study")
+#: Benchmark modules (the keys of ``gyrostab bench --only``) and what each times, in the order
+#: `gyrostab bench` runs them.
+BENCH_GROUPS = {
+    "core": "20 s closed-loop simulation, 1000-run batch, speed-up on restarted solve_ivp",
+    "hydro": "one free-trim GZ curve (0..180 deg) of the 40-section Britfair hull",
+    "nmpc": "NMPC RTI step time (OSQP, qrqp) against converged IPOPT, closed-loop cost ratio",
+    "sizing": "static sizing, dynamic co-design, 20-point mass-power front",
+    "sweep": "pole-placement sweep throughput on all local cores (400 points per study)",
+    "study": "the default study end to end (minutes; opt-in)",
+}
+BENCH_MODULES = tuple(BENCH_GROUPS)
+
+#: Groups run by a plain `gyrostab bench`; the others only when named in ``--only``.
+DEFAULT_GROUPS = tuple(g for g in BENCH_MODULES if g != "study")

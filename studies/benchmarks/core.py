@@ -30,6 +30,11 @@ def _median_time(fn, repeat: int) -> float:
     return statistics.median(times)
 
 
+def _held_rhs(f, u, dist, p):
+    """The right-hand side ``(t, y) -> dx/dt`` with the control ``u`` held over the period."""
+    return lambda t, y: np.array(f(y, u, dist(t), p)).ravel()
+
+
 def restarted_solve_ivp(sim: Simulator, controller, rtol: float, atol: float) -> np.ndarray:
     """The thesis's method (imp3.m): one ``solve_ivp`` per control period with the torque
     held, restarted from the last state; RHS from the same CasADi model."""
@@ -42,14 +47,17 @@ def restarted_solve_ivp(sim: Simulator, controller, rtol: float, atol: float) ->
     dist = sim.disturbance
     for k in range(steps):
         u = controller(k * dt, x)
-        rhs = lambda t, y: np.array(f(y, u, dist(t), p)).ravel()  # noqa: E731
-        sol = solve_ivp(rhs, (k * dt, (k + 1) * dt), x, method="RK45", rtol=rtol, atol=atol)
+        sol = solve_ivp(_held_rhs(f, u, dist, p), (k * dt, (k + 1) * dt), x, method="RK45",
+                        rtol=rtol, atol=atol)
         x = sol.y[:, -1]
         X.append(x)
     return np.array(X)
 
 
 def run(repeat: int = 5) -> dict:
+    """Keys: ``simulate_20s_ms``, ``simulate_batch_1000_s``, ``reference_solve_ivp_20s_ms``,
+    ``speedup_vs_solve_ivp``, ``accuracy_rad`` and ``reference_accuracy_rad`` (largest error
+    in precession and roll against a fine RK4 run, rad), ``reference_rtol``."""
     scenario = load_scenario(CASE, ["simulation.duration=20"])
     sim = Simulator(scenario)
     controller = make_controller(scenario)
