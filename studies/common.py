@@ -28,7 +28,7 @@ def add_scenario_args(parser: argparse.ArgumentParser, default: str | None = Non
 
 def scenario_from_args(args: argparse.Namespace):
     """The validated scenario named by ``--scenario`` with the ``--set`` overrides applied."""
-    from gyrostab.models.scenario import load_scenario
+    from gyrostab.models.scenario import load_scenario  # lazy: only when a command runs
 
     return load_scenario(args.scenario, args.overrides)
 

@@ -24,7 +24,7 @@ def plot_run(results, path: str, precession_limit_deg: float | None = None,
             axes[0].axhline(sign * precession_limit_deg, color="k", ls="--", lw=0.8)
     labels = ["gyro (precession) angle [deg]", "vehicle (roll) angle [deg]",
               "gimbal motor torque [N m]", "gyro counter torque [N m]"]
-    for ax, lab in zip(axes, labels):
+    for ax, lab in zip(axes, labels, strict=True):
         ax.set_ylabel(lab)
         ax.grid(True, alpha=0.4)
     axes[-1].set_xlabel("time [s]")

@@ -1,18 +1,17 @@
 """Plot of a controller comparison: roll, precession (limit drawn), motor and gyro torque."""
 from __future__ import annotations
 
-import numpy as np
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 
 def plot_comparison(result, path: str) -> str:
     """Overlay every controller's run of a :class:`studies.compare.ComparisonResult` in a
     four-panel PNG at ``path``: roll (deg), precession (deg, with +-limit and +-90 deg),
     motor torque (N m) and the gyro's counter torque ``-H cos(theta) theta_dot`` (N m)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     names = list(result.controllers)
     fig, axes = plt.subplots(4, 1, figsize=(10, 10), sharex=True)
     for n in names:

@@ -85,7 +85,7 @@ def plot_metric(table, metric: str, path, grid: bool = True) -> None:
         if grid:
             xs, ys = np.unique(xa), np.unique(ya)
             Z = np.full((len(ys), len(xs)), np.nan)
-            for xi, yi, zi in zip(xa, ya, y):
+            for xi, yi, zi in zip(xa, ya, y, strict=True):
                 Z[np.searchsorted(ys, yi), np.searchsorted(xs, xi)] = zi
             im = ax.imshow(Z, origin="lower", aspect="auto", cmap="viridis")
             ax.set_xticks(range(len(xs)))
@@ -102,7 +102,7 @@ def plot_metric(table, metric: str, path, grid: bool = True) -> None:
     else:
         n = len(keys)
         fig, axes = plt.subplots(1, n, figsize=(4.5 * n, 3.8), squeeze=False, sharey=True)
-        for ax, key in zip(axes[0], keys):
+        for ax, key in zip(axes[0], keys, strict=True):
             x, labels = _axis_values(rows, key)
             if n == 1:
                 order = np.argsort(x, kind="stable")

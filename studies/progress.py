@@ -39,6 +39,7 @@ class Progress:
 
     @property
     def todo(self) -> int:
+        """Points left to run in this run (the total less those already done)."""
         return self.total - self.skipped
 
     def rate(self) -> float:
@@ -68,6 +69,7 @@ class Progress:
                 self._draw()
 
     def line(self) -> str:
+        """The bar: points finished of the total, failures, rate (points/s), time left."""
         finished = self.skipped + self.done
         frac = finished / self.total if self.total else 1.0
         fill = int(round(frac * self.WIDTH))
@@ -80,6 +82,7 @@ class Progress:
         self.stream.flush()
 
     def summary(self) -> str:
+        """The closing line: points run, failed and skipped, wall time and rate (points/s)."""
         dt = time.perf_counter() - self.start
         skipped = f", {self.skipped} already done" if self.skipped else ""
         return (f"{self.label}: {self.done} points run ({self.failed} failed{skipped}) "

@@ -7,13 +7,13 @@ import time
 
 import numpy as np
 
+from gyrostab.models.britfair import read_britfair
+from gyrostab.models.hull import HULLS_DIR, SHIPPED_HULLS
+from gyrostab.models.hydrostatics import gz_curve
+
 
 def run(repeat: int = 5) -> dict:
     """{"gz_curve_ms": median wall time of one curve, ms} over ``repeat`` runs (fresh hull each)."""
-    from gyrostab.models.britfair import read_britfair
-    from gyrostab.models.hull import HULLS_DIR, SHIPPED_HULLS
-    from gyrostab.models.hydrostatics import gz_curve
-
     path = HULLS_DIR / SHIPPED_HULLS["newt-round-bilge"]
     angles = np.arange(0.0, 181.0, 1.0)
     times = []

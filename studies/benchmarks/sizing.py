@@ -6,6 +6,12 @@ from __future__ import annotations
 import statistics
 import time
 
+from gyrostab.models.scenario import load_scenario
+from gyrostab.sizing.dynamic import solve_dynamic
+from gyrostab.sizing.options import DynamicOptions, SizingOptions
+from gyrostab.sizing.pareto import pareto_front
+from gyrostab.sizing.static import solve_static
+
 
 def _median(fn, repeat: int) -> float:
     times = []
@@ -17,12 +23,8 @@ def _median(fn, repeat: int) -> float:
 
 
 def run(repeat: int = 3) -> dict:
-    from gyrostab.models.scenario import load_scenario
-    from gyrostab.sizing.dynamic import solve_dynamic
-    from gyrostab.sizing.options import DynamicOptions, SizingOptions
-    from gyrostab.sizing.pareto import pareto_front
-    from gyrostab.sizing.static import solve_static
-
+    """Keys ``sizing_static_s``, ``sizing_dynamic_s``, ``sizing_pareto_20_s``: median wall
+    times, s, over ``repeat`` runs."""
     static_sc = load_scenario("thesis-water-a")
     wave_sc = load_scenario("thesis-disturbed-periodic-wave")
     opts = SizingOptions()

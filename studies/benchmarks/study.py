@@ -10,12 +10,14 @@ from __future__ import annotations
 import tempfile
 import time
 
+from gyrostab.models.dynamics import cache_dir
+from gyrostab.models.scenario import load_scenario
+from gyrostab.studies.study import DEFAULT_SCENARIO, run_study
+
 
 def run(repeat: int = 1) -> dict:
-    from gyrostab.models.dynamics import cache_dir
-    from gyrostab.models.scenario import load_scenario
-    from gyrostab.studies.study import DEFAULT_SCENARIO, run_study
-
+    """Keys ``study_s`` (wall time of one default study, s; ``repeat`` is not used: the study
+    runs once), ``study_cold`` and ``study_failed_tasks``."""
     cold = not cache_dir().exists() or not any(cache_dir().iterdir())
     with tempfile.TemporaryDirectory() as out:
         t0 = time.perf_counter()

@@ -9,14 +9,16 @@ import os
 import statistics
 import time
 
+from gyrostab.models.scenario import load_scenario
+from gyrostab.studies.executors import LocalExecutor, PointStore, run_study
+from gyrostab.studies.sweep import make_definition
+
 POINTS = 400
 BASE = ("controller.gains=none", "controller.poles=[-20.0, -20.0, -20.0, -20.0]",
         "simulation.duration=20.0")
 
 
 def _definition(base: dict, shift: float):
-    from gyrostab.studies.sweep import make_definition
-
     # 20 gyro masses x 20 initial rolls; ``shift`` makes every repeat a fresh set of points.
     return make_definition(base, [f"gyro.mass=10:{40 + shift}:20",
                                   f"initial.roll_deg=2:{25 + shift}:20"], "simulate")
@@ -26,9 +28,6 @@ def run(repeat: int = 3) -> dict:
     """``sweep_pole_points_per_s``: median over ``repeat`` studies of 400 points (after a first
     study that starts the pool, ``sweep_first_study_s``); ``sweep_pole_point_ms``: median wall
     time of one point inside a worker, ms."""
-    from gyrostab.models.scenario import load_scenario
-    from gyrostab.studies.executors import LocalExecutor, PointStore, run_study
-
     base = load_scenario("thesis-water-a", BASE).to_dict()
     workers = os.cpu_count() or 1
     rates, point_ms = [], []
