@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import argparse
 
-from gyrostab.studies.common import (add_csv_arg, add_scenario_args, check_outputs, print_json,
-                                     print_table, scenario_from_args, write_csv)
+from gyrostab.studies.common import (add_csv_arg, add_scenario_args, check_outputs, note_written,
+                                     print_json, print_table, scenario_from_args, write_csv)
 
 DEFAULT_SCENARIO = "thesis-disturbed-periodic-wave"
 
@@ -29,6 +29,7 @@ def register(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("--plot", default=None, metavar="FILE",
                         help="write a PNG overlaying roll, precession, torque, gyro torque")
     add_csv_arg(parser, "a row of metrics per controller (every scalar metric)")
+    parser.add_argument("--quiet", action="store_true", help="no 'wrote FILE' lines")
     parser.set_defaults(func=run)
     return parser
 
@@ -63,8 +64,5 @@ def run(args: argparse.Namespace) -> int:
         print(f"scenario {result.scenario}, {result.duration_s:g} s, precession limit "
               f"{result.precession_limit_deg:g} deg")
         print_table(result.rows(), TABLE_COLUMNS)
-        if args.plot:
-            print(f"plot written to {args.plot}")
-        if args.csv:
-            print(f"table written to {args.csv}")
+    note_written(args, args.csv, args.plot)
     return 0

@@ -58,7 +58,7 @@ def test_every_row_printing_command_takes_csv(argv):
 
 
 @pytest.mark.parametrize("argv", [["pareto"], ["sweep", "--vary", "gyro.mass=10,20"],
-                                  ["bench"], ["simulate"], ["replicate"]])
+                                  ["bench"], ["simulate"], ["compare"], ["replicate"]])
 def test_commands_with_progress_or_notes_take_quiet(argv):
     assert build_parser().parse_args([*argv, "--quiet"]).quiet
 
@@ -101,7 +101,7 @@ def test_compare_csv(tmp_path, capsys):
     path = tmp_path / "cmp.csv"
     assert main(["compare", "--scenario", "thesis-water-a", "--controllers", "pole,locked",
                  "--duration", "0.5", "--csv", str(path)]) == 0
-    assert f"table written to {path}" in capsys.readouterr().out
+    assert f"wrote {path}" in capsys.readouterr().err
     header, rows = _csv(path)
     assert header[:len(TABLE_COLUMNS)] == list(TABLE_COLUMNS) and "controller_stats" not in header
     assert [r["controller"] for r in rows] == ["pole", "locked"]
