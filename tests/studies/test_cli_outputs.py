@@ -182,8 +182,8 @@ def test_bench_groups_default_leaves_the_study_out():
 
 def test_bench_only_says_what_it_runs_and_writes_csv(tmp_path, capsys):
     path = tmp_path / "bench.csv"
-    assert main(["bench", "--only", "hydro", "--repeat", "1", "--check", "--json",
-                 "--csv", str(path)]) == 0
+    # no --check: a loaded machine may miss the target (timings are never asserted)
+    assert main(["bench", "--only", "hydro", "--repeat", "1", "--json", "--csv", str(path)]) == 0
     captured = capsys.readouterr()
     assert "bench: running hydro" in captured.err and "study" in captured.err
     data = json.loads(captured.out)
@@ -197,8 +197,16 @@ def test_bench_check_exits_1_and_names_the_missed_target(monkeypatch, capsys):
     from gyrostab.studies.commands import bench
 
     monkeypatch.setitem(bench.TARGETS, "gz_curve_ms", (1e-9, "max"))
-    assert main(["bench", "--only", "hydro", "--repeat", "1", "--quiet"]) == 0
+    assert main(["bench", "--only", "hydro", "--repeat", "1", "--quiet"]) == 0  # no --check
     capsys.readouterr()
     assert main(["bench", "--only", "hydro", "--repeat", "1", "--check", "--quiet"]) == 1
     err = capsys.readouterr().err
     assert "missed targets: gz_curve_ms" in err and "<= 1e-09" in err
+
+
+def test_bench_check_exits_0_when_every_target_is_met(monkeypatch, capsys):
+    from gyrostab.studies.commands import bench
+
+    monkeypatch.setitem(bench.TARGETS, "gz_curve_ms", (1e9, "max"))
+    assert main(["bench", "--only", "hydro", "--repeat", "1", "--check"]) == 0
+    assert "bench: all 1 targets met" in capsys.readouterr().err
