@@ -1,17 +1,21 @@
-"""Running a study's points: on local cores (processes) or a Dask cluster, written as they finish.
+"""Running a study's points: on local cores (processes) or a Dask cluster, recorded as they end.
 
-- :class:`PointStore`: the append-only ``points.jsonl`` (one JSON line per finished point; a
-  torn last line from a killed run is dropped), or an in-memory list.
-- :func:`open_study_dir`: ``study.json`` written on the first run and compared on a resume
-  (a different definition is refused), and a lock so two runs never share a directory.
 - :class:`LocalExecutor`: ``ProcessPoolExecutor`` whose workers build the CasADi objects once
-  (initializer; with ``fork`` they inherit the parent's compiled model); points go in chunks
+  (initializer; with ``fork`` they inherit the parent's compiled model) and die with the
+  parent (``PR_SET_PDEATHSIG`` on Linux, a parent-pid watchdog elsewhere); points go in chunks
   sized to about 0.2 s of work; a lost worker (``BrokenProcessPool``) restarts the pool and
-  its points run again, alone, up to ``max_attempts`` times.
-- :class:`DaskExecutor`: the same on ``distributed`` (optional: imported only here), tasks with
-  ``retries``; workers lost mid-study are re-run by the scheduler.
+  its points run again, alone; only a point that kills its worker ``max_attempts`` times
+  running alone is recorded as failed.
+- :class:`DaskExecutor`: the same on ``distributed`` (optional: imported only here). A lost
+  scheduler or worker (:func:`is_infrastructure_error`) never makes a failed record: those
+  points stay pending and run again after a reconnect, up to ``max_losses`` rounds in a row
+  without progress (with backoff); then :class:`ClusterLostError` stops the study, the points
+  left pending for the plain rerun. A scheduler without workers is reported after
+  ``worker_timeout`` s.
 - :func:`run_study`: skips recorded points (failed ones too unless ``retry_failed``), runs the
   rest, shows progress and returns the result table.
+
+The record file and the study directory's lock are in :mod:`gyrostab.studies.records`.
 """
 from __future__ import annotations
 
@@ -21,6 +25,7 @@ import multiprocessing
 import os
 import signal
 import sys
+import threading
 import time
 from collections import deque
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -30,11 +35,15 @@ from pathlib import Path
 
 from gyrostab.models.errors import GyrostabError, ParameterError
 from gyrostab.studies.progress import Progress
+from gyrostab.studies.records import (  # noqa: F401 - re-exported: the study's store
+    HELD_LOCKS, POINTS_FILE, STUDY_FILE, PointStore, RecordFileWarning, open_study_dir)
 from gyrostab.studies.sweep import ResultTable, StudyDefinition, collect
 
-POINTS_FILE, STUDY_FILE = "points.jsonl", "study.json"
 CONNECT_TIMEOUT_S = 5.0  # how long to try to reach a Dask scheduler
+WORKER_TIMEOUT_S = 30.0  # how long a connected scheduler may have no worker
 RESULTS_CSV, RESULTS_JSON, PLOTS_DIR = "results.csv", "results.json", "plots"
+#: Exit status of a study stopped because its cluster was lost (points left pending).
+EXIT_CLUSTER_LOST = 4
 
 
 # ----------------------------------------------------------------------- tasks
@@ -79,136 +88,49 @@ def lost_record(task: Task, attempts: int, detail: str) -> dict:
             "metrics": {}, "elapsed_s": None}
 
 
-def _worker_init(what: str, base: dict, options: dict) -> None:
-    """Pool initializer: leave Ctrl-C to the parent, drop copies of the parent's study-directory
-    locks (inherited by ``fork``), build the CasADi objects once."""
+def _worker_init(what: str, base: dict, options: dict, parent: int | None = None) -> None:
+    """Pool initializer: die with the parent (pid ``parent``), leave Ctrl-C to the parent, drop
+    copies of the parent's study-directory locks (inherited by ``fork``), build the CasADi
+    objects once."""
+    if parent is not None:
+        die_with_parent(parent)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    for fd in list(_HELD_LOCKS):
+    for fd in list(HELD_LOCKS):
         try:
             os.close(fd)
         except OSError:
             pass
-    _HELD_LOCKS.clear()
+    HELD_LOCKS.clear()
     from gyrostab.studies.points import warm_up
 
     warm_up(what, base, options)
 
 
-# ----------------------------------------------------------------------- store
-class PointStore:
-    """Point records: appended to ``path`` (JSON lines, flushed per line) or kept in memory."""
-
-    def __init__(self, path: str | os.PathLike | None = None):
-        self.path = Path(path) if path is not None else None
-        self._records: list[dict] = []
-        self._fh = None
-        if self.path is not None:
-            self._records = self._read()
-            self._fh = open(self.path, "a", encoding="utf-8")
-
-    def _read(self) -> list[dict]:
-        if not self.path.exists():
-            return []
-        data = self.path.read_bytes()
-        good_end, records = 0, []
-        pos = 0
-        while pos < len(data):
-            nl = data.find(b"\n", pos)
-            if nl < 0:  # a torn last line (killed while writing): dropped
-                break
-            line = data[pos:nl].strip()
-            if line:
-                try:
-                    records.append(json.loads(line))
-                except json.JSONDecodeError:
-                    break
-            pos = good_end = nl + 1
-        if good_end < len(data):
-            with open(self.path, "r+b") as fh:
-                fh.truncate(good_end)
-        return records
-
-    def records(self) -> list[dict]:
-        return list(self._records)
-
-    def append(self, record: dict) -> None:
-        from gyrostab.studies.common import to_json
-
-        self._records.append(record)
-        if self._fh is not None:
-            self._fh.write(to_json(record, indent=None) + "\n")
-            self._fh.flush()
-
-    def close(self) -> None:
-        if self._fh is not None:
-            _HELD_LOCKS.discard(self._fh.fileno())
-            self._fh.close()
-            self._fh = None
+PR_SET_PDEATHSIG = 1  # prctl(2) option: the signal this process gets when its parent dies
+WATCHDOG_INTERVAL_S = 0.5
 
 
-def _differences(old: dict, new: dict) -> list[str]:
-    keys = []
-    for k in sorted(set(old) | set(new)):
-        if k == "base" and isinstance(old.get(k), dict) and isinstance(new.get(k), dict):
-            for s in sorted(set(old[k]) | set(new[k])):
-                if old[k].get(s) != new[k].get(s):
-                    keys.append(f"base.{s}")
-        elif old.get(k) != new.get(k):
-            keys.append(k)
-    return keys
-
-
-def open_study_dir(out, definition: StudyDefinition) -> PointStore:
-    """The store of study directory ``out``: created with ``study.json`` on the first run; on a
-    resume the stored definition must equal ``definition``. Locked while the study runs."""
-    from gyrostab.studies.common import _clean
-
-    out = Path(out)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ParameterError("--out", str(out), "a writable directory", reason=str(exc)) from None
-    new = json.loads(json.dumps(_clean(definition.to_dict())))
-    study = out / STUDY_FILE
-    if study.exists():
+def die_with_parent(parent: int) -> None:
+    """Make this (worker) process end when process ``parent`` ends, even by ``kill -9``:
+    ``prctl(PR_SET_PDEATHSIG, SIGKILL)`` on Linux (prctl(2)), and on every platform a daemon
+    thread that exits the process once its parent pid is no longer ``parent``."""
+    if sys.platform.startswith("linux"):
         try:
-            old = json.loads(study.read_text())
-        except (OSError, json.JSONDecodeError) as exc:
-            raise ParameterError("--out", str(out), "a study directory with a readable "
-                                 "study.json", reason=str(exc)) from None
-        if old != new:
-            raise ParameterError("--out", str(out), "a new directory, or the directory of this "
-                                 "same study to resume it",
-                                 reason="it holds a different study (differs in "
-                                        + ", ".join(_differences(old, new)) + ")")
-    elif (out / POINTS_FILE).exists():
-        raise ParameterError("--out", str(out), "a new directory, or a study directory",
-                             reason=f"{POINTS_FILE} exists without {STUDY_FILE}")
-    else:
-        tmp = study.with_suffix(".json.tmp")
-        tmp.write_text(json.dumps(new, indent=2) + "\n")
-        tmp.replace(study)
-    store = PointStore(out / POINTS_FILE)
-    _lock(store, out)
-    return store
+            import ctypes
 
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:  # the parent died before the line above
+        os._exit(1)
 
-#: File descriptors holding a study-directory lock in this process (closed in forked workers).
-_HELD_LOCKS: set = set()
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(WATCHDOG_INTERVAL_S)
+        os._exit(1)
 
-
-def _lock(store: PointStore, out: Path) -> None:
-    try:
-        import fcntl
-    except ImportError:  # not on POSIX: no lock
-        return
-    try:
-        fcntl.flock(store._fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
-        _HELD_LOCKS.add(store._fh.fileno())
-    except OSError:
-        store.close()
-        raise ParameterError("--out", str(out), "a directory no other sweep is writing",
-                             reason="another gyrostab sweep holds its lock") from None
+    threading.Thread(target=watch, name="gyrostab-parent-watchdog", daemon=True).start()
 
 
 class SerialExecutor:
@@ -272,7 +194,7 @@ class LocalExecutor:
 
             warm_up(what, base, options)  # compiled once here, inherited by every worker
         self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_worker_init,
-                                         initargs=(what, base, options))
+                                         initargs=(what, base, options, os.getpid()))
         self._job = job
         return self._pool
 
@@ -375,21 +297,63 @@ def _import_distributed():
     return distributed
 
 
+class ClusterLostError(GyrostabError):
+    """A study stopped because its Dask scheduler or workers stayed lost; ``pending`` points
+    were not run (none was recorded as failed): rerunning the same command runs them."""
+
+    def __init__(self, address: str, losses: int, pending: int, detail: str):
+        self.address, self.losses, self.pending = address, losses, pending
+        super().__init__(f"the Dask cluster at {address} was lost {losses} times in a row "
+                         f"(last: {detail}); {pending} points not run and still pending: "
+                         "run the same command again (with the same --out) to resume")
+
+
+def is_infrastructure_error(exc: BaseException) -> bool:
+    """True for an error of the machinery, not of a point: a lost scheduler connection
+    (cancelled futures, ``CommClosedError``), a worker killed on every try (``KilledWorker``),
+    a connect timeout or other ``OSError``, a broken process pool."""
+    import asyncio
+    import concurrent.futures
+
+    if isinstance(exc, (asyncio.CancelledError, concurrent.futures.CancelledError, OSError,
+                        BrokenProcessPool, TimeoutError, asyncio.TimeoutError)):
+        return True
+    try:
+        from distributed import KilledWorker
+        from distributed.comm.core import CommClosedError
+    except ImportError:
+        return False
+    return isinstance(exc, (KilledWorker, CommClosedError))
+
+
 class DaskExecutor:
     """Points on a Dask ``distributed`` cluster: ``address`` of a running scheduler
     (``tcp://host:8786``), or ``"local"`` for a :class:`LocalCluster` of ``workers``
     single-threaded processes. Connects at construction (``timeout`` s, default
-    :data:`CONNECT_TIMEOUT_S`), so an unreachable scheduler is reported before any point
-    runs. The workers of a remote cluster need gyrostab installed (checked before the first
-    point). A task whose worker is lost is re-run by the scheduler; ``retries`` more runs are
-    allowed for a task that raises."""
+    :data:`CONNECT_TIMEOUT_S`) and waits up to ``worker_timeout`` s (default
+    :data:`WORKER_TIMEOUT_S`) for a worker, so an unreachable or worker-less scheduler is
+    reported before any point runs. The workers of a remote cluster need gyrostab installed
+    (checked before the first point). A task whose worker is lost is re-run by the scheduler;
+    ``retries`` more runs are allowed for a task that raises. Points lost with the scheduler
+    or a worker stay pending: reconnect and rerun them, at most ``max_losses`` rounds in a row
+    without a finished point, waiting ``backoff_s`` * 2**k s between rounds."""
 
     def __init__(self, address: str, workers: int | None = None, timeout: float | None = None,
-                 retries: int = 2, chunk: int | None = None):
+                 retries: int = 2, chunk: int | None = None,
+                 worker_timeout: float | None = None, max_losses: int = 5,
+                 backoff_s: float = 1.0):
         distributed = _import_distributed()
         timeout = CONNECT_TIMEOUT_S if timeout is None else timeout
+        worker_timeout = WORKER_TIMEOUT_S if worker_timeout is None else worker_timeout
+        if not (isinstance(worker_timeout, (int, float)) and worker_timeout > 0):
+            raise ParameterError("--worker-timeout", worker_timeout, "a number of seconds > 0")
         self.address, self.retries, self.chunk = address, retries, chunk
+        self.timeout, self.worker_timeout = timeout, float(worker_timeout)
+        self.max_losses, self.backoff_s = max_losses, backoff_s
         self.cluster = None
+        self.client = None
+        self.reconnects = 0
+        self._checked = False
         import logging
 
         try:
@@ -397,9 +361,7 @@ class DaskExecutor:
                 self.cluster = distributed.LocalCluster(
                     n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                     processes=True, dashboard_address=None, silence_logs=logging.ERROR)
-                self.client = distributed.Client(self.cluster, timeout=timeout)
-            else:
-                self.client = distributed.Client(address, timeout=timeout)
+            self.client = self._connect()
         except Exception as exc:  # noqa: BLE001 - refused, timed out, or not a Dask scheduler
             if self.cluster is not None:
                 self.cluster.close()
@@ -409,10 +371,43 @@ class DaskExecutor:
                                  reason=f"no Dask scheduler answered within {timeout:g} s; "
                                         + (detail if len(detail) < 200 else detail[:200] + "...")
                                  ) from None
+        try:
+            self._wait_for_workers()
+        except Exception as exc:  # noqa: BLE001 - no worker joined in time
+            self.close()
+            if not is_infrastructure_error(exc):
+                raise
+            raise ParameterError("--scheduler", address, "a Dask scheduler with at least one "
+                                 "worker (start one: dask worker ADDRESS)",
+                                 reason=f"no worker joined within {self.worker_timeout:g} s "
+                                        "(--worker-timeout)") from None
+
+    def _connect(self):
+        distributed = _import_distributed()
+        return distributed.Client(self.cluster if self.cluster is not None else self.address,
+                                  timeout=self.timeout)
+
+    def _wait_for_workers(self) -> None:
+        self.client.wait_for_workers(1, timeout=self.worker_timeout)
+
+    def _reconnect(self) -> None:
+        """A client that talks to the scheduler: the one we have once it reconnected by itself
+        (it tries for ``timeout`` s), else a new one."""
+        deadline = time.monotonic() + self.timeout
+        while self.client.status == "connecting" and time.monotonic() < deadline:
+            time.sleep(0.1)
+        if self.client.status != "running":
+            try:
+                self.client.close(timeout=self.timeout)
+            except Exception:  # noqa: BLE001 - the old client is gone either way
+                pass
+            self.client = self._connect()
+            self.reconnects += 1
 
     def close(self) -> None:
         try:
-            self.client.close()
+            if self.client is not None:
+                self.client.close()
         finally:
             if self.cluster is not None:
                 self.cluster.close()
@@ -429,42 +424,89 @@ class DaskExecutor:
         except Exception:  # noqa: BLE001
             return 1
 
-    def run(self, what: str, base: dict, options: dict, tasks, on_record) -> None:
-        distributed = _import_distributed()
-        tasks = list(tasks)
-        if not tasks:
-            return
-        try:
-            self.client.run(_import_points)
-        except Exception as exc:  # noqa: BLE001 - a worker without gyrostab
-            raise ParameterError("--scheduler", self.address, "a cluster whose workers can "
-                                 "import gyrostab (install it on every worker)",
-                                 reason=error_text(exc)) from None
+    def _prepare(self, what: str, base: dict, options: dict) -> None:
+        """Check (once) that the workers import gyrostab; build the CasADi objects on each."""
+        if not self._checked:
+            try:
+                self.client.run(_import_points)
+            except Exception as exc:  # noqa: BLE001 - a worker without gyrostab
+                if is_infrastructure_error(exc):
+                    raise
+                raise ParameterError("--scheduler", self.address, "a cluster whose workers "
+                                     "can import gyrostab (install it on every worker)",
+                                     reason=error_text(exc)) from None
+            self._checked = True
         try:
             from gyrostab.studies.points import warm_up
 
             self.client.run(warm_up, what, base, options)  # CasADi objects once per worker
         except Exception:  # noqa: BLE001 - warming is best effort
             pass
+
+    def run(self, what: str, base: dict, options: dict, tasks, on_record) -> None:
+        """Run ``tasks``, calling ``on_record(record)`` here as each point ends; raises
+        :class:`ClusterLostError` (no record made) when the cluster stays lost."""
+        tasks = list(tasks)
+        if not tasks:
+            return
         n = self.chunk or (1 if what != "simulate" else
                            max(1, min(16, len(tasks) // (4 * self.n_workers()))))
-        chunks = [tasks[i:i + n] for i in range(0, len(tasks), n)]
+        todo = [tasks[i:i + n] for i in range(0, len(tasks), n)]
+        losses, first = 0, True
+        while todo:
+            lost_error = None
+            try:
+                if not first:
+                    self._reconnect()
+                    self._wait_for_workers()
+                first = False
+                self._prepare(what, base, options)
+                left, lost_error = self._run_chunks(todo, what, base, options, on_record)
+            except Exception as exc:  # noqa: BLE001 - sorted below
+                if not is_infrastructure_error(exc):
+                    raise
+                left, lost_error = todo, exc
+            progressed = sum(map(len, left)) < sum(map(len, todo))
+            todo = left
+            if not todo:
+                return
+            losses = 1 if progressed else losses + 1
+            if losses > self.max_losses:
+                raise ClusterLostError(self.address, losses, sum(map(len, todo)),
+                                       error_text(lost_error)[:200])
+            time.sleep(self.backoff_s * 2 ** (losses - 1))
+
+    def _run_chunks(self, chunks, what, base, options, on_record):
+        """Submit ``chunks`` and deliver their records; the chunks lost to the infrastructure
+        and the last such error."""
+        distributed = _import_distributed()
         futures = self.client.map(run_tasks, chunks, what=what, base=base, options=options,
                                   pure=False, retries=self.retries)
-        owner = dict(zip((f.key for f in futures), chunks))
+        owner = dict(zip((f.key for f in futures), chunks, strict=True))
+        left, last = dict(owner), None
         try:
             for fut in distributed.as_completed(futures):
                 try:
                     records = fut.result()
-                except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker after retries
+                except Exception as exc:  # noqa: BLE001 - lost machinery, or a task error
+                    if is_infrastructure_error(exc):
+                        last = exc
+                        continue
                     records = [{**lost_record(t, self.retries + 1, ""),
                                 "error": f"failed on the cluster: {error_text(exc)}"}
                                for t in owner[fut.key]]
+                del left[fut.key]
                 for rec in records:
                     on_record(rec)
-        except BaseException:
-            self.client.cancel(futures)
+        except BaseException as exc:
+            try:
+                self.client.cancel(futures)
+            except Exception:  # noqa: BLE001 - a lost client cancels nothing
+                pass
+            if isinstance(exc, Exception) and is_infrastructure_error(exc):
+                return list(left.values()), exc
             raise
+        return list(left.values()), last
 
 
 def _import_points() -> bool:
@@ -474,12 +516,16 @@ def _import_points() -> bool:
     return True
 
 
-def make_executor(scheduler: str | None = None, workers: int | None = None):
-    """:class:`LocalExecutor` by default, :class:`DaskExecutor` with a scheduler address."""
+def make_executor(scheduler: str | None = None, workers: int | None = None,
+                  worker_timeout: float | None = None):
+    """:class:`LocalExecutor` by default, :class:`DaskExecutor` with a scheduler address
+    (waiting up to ``worker_timeout`` s for a worker)."""
     if workers is not None and (not isinstance(workers, int) or workers < 1):
         raise ParameterError("--workers", workers, "an integer >= 1")
     if scheduler:
-        return DaskExecutor(scheduler, workers)
+        return DaskExecutor(scheduler, workers, worker_timeout=worker_timeout)
+    if worker_timeout is not None:
+        raise ParameterError("--worker-timeout", worker_timeout, "only with --scheduler")
     return LocalExecutor(workers)
 
 
@@ -493,10 +539,23 @@ def pending_tasks(definition: StudyDefinition, records, retry_failed: bool = Fal
             continue
         seen.add(p.id)
         rec = latest.get(p.id)
-        if rec is not None and (rec.get("status") == "ok" or not retry_failed):
+        if rec is not None and (rec.get("status") == "ok" or not retry_failed) \
+                and not lost_by_older_version(rec):
             continue
         tasks.append(Task(p.index, p.id, p.values, p.overrides))
     return tasks
+
+
+#: Errors of failed records that gyrostab before 0.1.1 wrote for points lost with the cluster.
+_LEGACY_LOST = ("scheduler-connection-lost", "KilledWorker", "CommClosedError")
+
+
+def lost_by_older_version(record: dict) -> bool:
+    """A failed record an older gyrostab wrote for a point lost with its Dask cluster (not a
+    point error): such a point is pending, as it is now."""
+    err = record.get("error") or ""
+    return (record.get("status") == "failed" and err.startswith("failed on the cluster:")
+            and any(m in err for m in _LEGACY_LOST))
 
 
 def run_study(definition: StudyDefinition, executor, store: PointStore | None = None,
