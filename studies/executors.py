@@ -352,7 +352,8 @@ class DaskExecutor:
         self.max_losses, self.backoff_s = max_losses, backoff_s
         self.cluster = None
         self.client = None
-        self.reconnects = 0
+        self.reconnects = 0  # new clients made after a lost scheduler
+        self.lost_rounds = 0  # rounds that lost points to the infrastructure
         self._checked = False
         import logging
 
@@ -470,6 +471,7 @@ class DaskExecutor:
             todo = left
             if not todo:
                 return
+            self.lost_rounds += 1
             losses = 1 if progressed else losses + 1
             if losses > self.max_losses:
                 raise ClusterLostError(self.address, losses, sum(map(len, todo)),

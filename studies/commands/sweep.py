@@ -43,6 +43,8 @@ def register(sub) -> None:
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on a Dask cluster: scheduler address (tcp://host:8786) or 'local' "
                         "to start one (needs the 'cluster' extra)")
+    p.add_argument("--worker-timeout", type=float, metavar="S",
+                   help="with --scheduler: seconds to wait for a first worker (default 30)")
     p.add_argument("--out", metavar="DIR",
                    help="study directory: points.jsonl (as points finish), study.json, "
                         "results.csv, results.json, plots/; rerun to resume")
@@ -114,25 +116,47 @@ def definition_from_args(args: argparse.Namespace):
                            args.seed, args.scenario or "")
 
 
+def _open_store(out, definition):
+    """The study directory's store; its warnings (damaged or unchecked record lines) printed."""
+    import warnings
+
+    from gyrostab.studies.executors import open_study_dir
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        store = open_study_dir(out, definition)
+    for w in caught:
+        print(f"gyrostab sweep: warning: {w.message}", file=sys.stderr)
+    return store
+
+
 def run(args: argparse.Namespace) -> int:
-    from gyrostab.studies.executors import make_executor, open_study_dir, run_study, write_results
+    """Exit 0 when every point succeeded, 3 when some failed (the table says which), 4 when
+    the cluster was lost (points left pending), 2 for bad input."""
+    from gyrostab.studies.executors import (EXIT_CLUSTER_LOST, ClusterLostError, make_executor,
+                                            run_study, write_results)
 
     definition = definition_from_args(args)
-    executor = make_executor(args.scheduler, args.workers)  # connects: fails before any point
+    # connects (and waits for a worker): fails before any point
+    executor = make_executor(args.scheduler, args.workers, args.worker_timeout)
     store = None
     try:
-        store = open_study_dir(args.out, definition) if args.out else None
+        store = _open_store(args.out, definition) if args.out else None
         try:
             table = run_study(definition, executor, store, retry_failed=args.retry_failed,
                               quiet=args.quiet)
-        except KeyboardInterrupt:
+        except (KeyboardInterrupt, ClusterLostError) as exc:
             if args.out and store is not None:
                 from gyrostab.studies.sweep import collect
 
                 write_results(args.out, collect(definition, store.records()))
-                print(f"gyrostab sweep: stopped; run the same command again to resume "
-                      f"{args.out}", file=sys.stderr)
-            raise
+            if isinstance(exc, KeyboardInterrupt):
+                if args.out and store is not None:
+                    print(f"gyrostab sweep: stopped; run the same command again to resume "
+                          f"{args.out}", file=sys.stderr)
+                raise
+            print(f"gyrostab sweep: stopped: {exc}", file=sys.stderr)
+            return EXIT_CLUSTER_LOST
     finally:
         if store is not None:
             store.close()
@@ -154,7 +178,7 @@ def run(args: argparse.Namespace) -> int:
         _print(table)
     if written and not args.quiet:
         print(f"wrote {len(written)} files to {args.out}", file=sys.stderr)
-    return 0
+    return 3 if table.failed else 0
 
 
 def _print(table) -> None:

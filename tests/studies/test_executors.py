@@ -15,6 +15,7 @@ import pytest
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.scenario import load_scenario
 from gyrostab.studies import executors as ex
+from gyrostab.studies import records as rec
 from gyrostab.studies.cli import main
 from gyrostab.studies.executors import (DaskExecutor, LocalExecutor, PointStore, SerialExecutor,
                                open_study_dir, run_study)
@@ -238,3 +239,206 @@ def test_cli_ctrl_c_then_resume(tmp_path):
         m = run_point("simulate", base, [f"gyro.mass={row['gyro.mass']!r}",
                                          f"initial.roll_deg={row['initial.roll_deg']!r}"])
         assert {k: row[k] for k in m} == m
+
+
+# ----------------------------------------------------------------------- the record file
+def count_runs(seen):
+    class Count(Progress):
+        def __init__(self, total, skipped=0, **kw):
+            seen.append((total, skipped))
+            super().__init__(total, skipped, **kw)
+
+    return Count
+
+
+def test_each_line_carries_the_checksum_of_its_record(tmp_path):
+    s = PointStore(tmp_path / "p.jsonl")
+    s.append({"id": "a", "status": "ok", "metrics": {"x": 1.5}})
+    s.close()
+    line = json.loads((tmp_path / "p.jsonl").read_text())
+    sha = line.pop("sha")
+    assert line == {"id": "a", "status": "ok", "metrics": {"x": 1.5}}
+    assert sha == rec.checksum(line) and len(sha) == 64
+
+
+def test_damaged_lines_anywhere_rerun_only_their_points(definition, reference, tmp_path):
+    store = open_study_dir(tmp_path, definition)
+    run_study(definition, SerialExecutor(), store, quiet=True)
+    store.close()
+    path = tmp_path / ex.POINTS_FILE
+    lines = path.read_text().splitlines(keepends=True)
+    assert len(lines) == 12
+    good = json.loads(lines[4])
+    lines[4] = lines[4].replace(f'"index": {good["index"]}', f'"index": {good["index"] + 1}')
+    lines[7] = lines[7][: len(lines[7]) // 2] + "\n"  # half a line, then the next ones
+    lines.insert(2, "{}\n")  # a record without id or status
+    path.write_text("".join(lines))
+    with pytest.warns(ex.RecordFileWarning,
+                      match=r"skipped 3 damaged line\(s\): line 3 \(no point id or status\); "
+                            r"line 6 \(checksum mismatch\); line 9 \(not JSON\)"):
+        store = open_study_dir(tmp_path, definition)
+    assert store.bad_lines == [3, 6, 9] and len(store.records()) == 10
+    seen = []
+    table = run_study(definition, SerialExecutor(), store, quiet=True,
+                      progress_cls=count_runs(seen))
+    store.close()
+    assert seen == [(12, 10)]  # only the two damaged points ran again
+    assert strip(table) == reference
+    assert path.read_text().startswith("".join(lines))  # nothing recorded was rewritten
+
+
+def test_old_lines_without_checksum_are_accepted_with_a_note(definition, tmp_path):
+    open_study_dir(tmp_path, definition).close()
+    p = definition.points()[0]
+    old = {"index": 0, "id": p.id, "values": p.values, "status": "ok", "error": None,
+           "metrics": {"max_abs_roll_deg": 1.0}, "elapsed_s": 0.1}
+    (tmp_path / ex.POINTS_FILE).write_text(json.dumps(old) + "\n")
+    with pytest.warns(ex.RecordFileWarning, match="1 record.*without a checksum.*accepted"):
+        store = open_study_dir(tmp_path, definition)
+    assert store.records() == [old] and store.unchecked_lines == [1]
+    assert len(ex.pending_tasks(definition, store.records())) == 11
+    store.close()
+
+
+def test_a_refused_second_sweep_writes_nothing(definition, tmp_path):
+    store = open_study_dir(tmp_path, definition)
+    path = tmp_path / ex.POINTS_FILE
+    with open(path, "a") as fh:  # the running sweep is half-way through a line
+        fh.write('{"index": 3, "id": "half')
+    before = {f.name: f.read_bytes() for f in tmp_path.iterdir()}
+    with pytest.raises(ParameterError, match="holds its lock"):
+        open_study_dir(tmp_path, definition)
+    with pytest.raises(ParameterError, match="holds its lock"):
+        PointStore(path)
+    assert {f.name: f.read_bytes() for f in tmp_path.iterdir()} == before
+    store.close()
+    assert len(PointStore(path).records()) == 0 and path.read_text() == ""  # torn line cut
+
+
+def test_points_lost_with_an_older_versions_cluster_are_pending(definition):
+    ps = definition.points()
+    recs = [{"id": ps[0].id, "status": "failed", "error": "failed on the cluster: "
+             "FutureCancelledError: run_tasks-1 cancelled for reason: scheduler-connection-lost"},
+            {"id": ps[1].id, "status": "failed", "error": "gyro.radius = 0.6 is invalid"}]
+    assert [t.id for t in ex.pending_tasks(definition, recs)][:1] == [ps[0].id]
+    assert ps[1].id not in {t.id for t in ex.pending_tasks(definition, recs)}
+
+
+# ----------------------------------------------------------------------- exit status
+def test_cli_exit_status_says_whether_every_point_succeeded(tmp_path, capsys):
+    args = ["sweep", "--set", "simulation.duration=0.5", "--set", "controller.gains=none",
+            "--workers", "1", "--quiet"]
+    assert main(args + ["--vary", "gyro.radius=0.1,0.6,0.2"]) == 3
+    assert "point 1 failed: gyro.radius" in capsys.readouterr().out
+    assert main(args + ["--vary", "gyro.radius=0.1,0.2", "--worker-timeout", "5"]) == 2
+    assert "--worker-timeout" in capsys.readouterr().err
+
+
+# ----------------------------------------------------------------------- kill -9
+def test_kill_9_of_a_sweep_leaves_no_worker_process(tmp_path):
+    psutil = pytest.importorskip("psutil")
+    out = tmp_path / "study"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "gyrostab", "sweep", "--set", "simulation.duration=20",
+         "--set", "controller.gains=none", "--vary", "gyro.mass=10:40:40", "--workers", "2",
+         "--out", str(out), "--quiet", "--no-plots"],
+        cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    points = out / ex.POINTS_FILE
+    deadline = time.time() + 60
+    while time.time() < deadline and proc.poll() is None:
+        if points.exists() and points.read_text().count("\n") >= 2:
+            break
+        time.sleep(0.05)
+    children = psutil.Process(proc.pid).children(recursive=True)
+    assert len(children) >= 2, "the sweep has no worker processes"
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=10)
+    gone, alive = psutil.wait_procs(children, timeout=10)
+    alive = [p for p in alive if p.is_running() and p.status() != psutil.STATUS_ZOMBIE]
+    assert alive == [], f"worker processes {[p.pid for p in alive]} outlived the sweep"
+
+
+# ----------------------------------------------------------------------- a Dask cluster lost
+def free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def dask_cli(*args) -> subprocess.Popen:
+    dask = os.path.join(os.path.dirname(sys.executable), "dask")
+    return subprocess.Popen([dask, *args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def scheduler(port: int) -> subprocess.Popen:
+    return dask_cli("scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard")
+
+
+def stop(*procs) -> None:
+    for p in procs:
+        if p is not None and p.poll() is None:
+            p.kill()
+            p.wait(timeout=10)
+
+
+def worker(address: str) -> subprocess.Popen:
+    return dask_cli("worker", address, "--nthreads", "1", "--no-dashboard")
+
+
+@pytest.mark.slow
+def test_scheduler_without_workers_is_reported_within_the_timeout():
+    pytest.importorskip("distributed")
+    port = free_port()
+    sched = scheduler(port)
+    try:
+        start = time.monotonic()
+        with pytest.raises(ParameterError, match="no worker joined within 2 s"):
+            DaskExecutor(f"tcp://127.0.0.1:{port}", timeout=20, worker_timeout=2)
+        assert time.monotonic() - start < 20
+    finally:
+        stop(sched)
+
+
+@pytest.mark.slow
+def test_killed_and_restarted_scheduler_marks_no_point_failed(definition, reference, tmp_path):
+    pytest.importorskip("distributed")
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    procs = {"scheduler": scheduler(port)}
+    procs["worker"] = worker(address)
+    restarted = []
+
+    class KillScheduler(Progress):
+        def update(self, ok=True, n=1):
+            super().update(ok, n)
+            if self.done == 1 and not restarted:  # mid-study: the scheduler dies, comes back
+                stop(procs["scheduler"])
+                procs["scheduler"] = scheduler(port)
+                # A worker ends when it loses its scheduler (distributed >= 2023): the
+                # cluster's supervisor starts a new one.
+                stop(procs["worker"])
+                procs["worker"] = worker(address)
+                restarted.append(True)
+
+    try:
+        store = open_study_dir(tmp_path / "s", definition)
+        with DaskExecutor(address, timeout=10, worker_timeout=30, chunk=1,
+                          backoff_s=0.5) as dask:
+            table = run_study(definition, dask, store, quiet=True, progress_cls=KillScheduler)
+            store.close()
+            assert restarted and dask.lost_rounds >= 1 and strip(table) == reference
+            records = PointStore(tmp_path / "s" / ex.POINTS_FILE).records()
+            assert len(records) == 12  # every point recorded once: none failed for the outage
+            assert all(r["error"] is None or "gyro.radius" in r["error"] for r in records)
+            # The scheduler gone for good: the study stops, its points pending, none failed.
+            stop(procs["scheduler"], procs["worker"])
+            dask.timeout, dask.worker_timeout, dask.max_losses, dask.backoff_s = 1, 1, 2, 0.1
+            store = open_study_dir(tmp_path / "t", definition)
+            with pytest.raises(ex.ClusterLostError, match="12 points not run and still pending"):
+                run_study(definition, dask, store, quiet=True)
+            assert store.records() == []
+            store.close()
+    finally:
+        stop(*procs.values())
