@@ -303,7 +303,8 @@ class ClusterLostError(GyrostabError):
 
     def __init__(self, address: str, losses: int, pending: int, detail: str):
         self.address, self.losses, self.pending = address, losses, pending
-        super().__init__(f"the Dask cluster at {address} was lost {losses} times in a row "
+        super().__init__(f"the Dask cluster at {address} lost its scheduler or workers "
+                         f"{losses} times in a row "
                          f"(last: {detail}); {pending} points not run and still pending: "
                          "run the same command again (with the same --out) to resume")
 

@@ -15,7 +15,7 @@ import pytest
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.scenario import load_scenario
 from gyrostab.studies import executors as ex
-from gyrostab.studies import records as rec
+from gyrostab.studies.records import checksum
 from gyrostab.studies.cli import main
 from gyrostab.studies.executors import (DaskExecutor, LocalExecutor, PointStore, SerialExecutor,
                                open_study_dir, run_study)
@@ -258,7 +258,7 @@ def test_each_line_carries_the_checksum_of_its_record(tmp_path):
     line = json.loads((tmp_path / "p.jsonl").read_text())
     sha = line.pop("sha")
     assert line == {"id": "a", "status": "ok", "metrics": {"x": 1.5}}
-    assert sha == rec.checksum(line) and len(sha) == 64
+    assert sha == checksum(line) and len(sha) == 64
 
 
 def test_damaged_lines_anywhere_rerun_only_their_points(definition, reference, tmp_path):
@@ -332,6 +332,28 @@ def test_cli_exit_status_says_whether_every_point_succeeded(tmp_path, capsys):
     assert "point 1 failed: gyro.radius" in capsys.readouterr().out
     assert main(args + ["--vary", "gyro.radius=0.1,0.2", "--worker-timeout", "5"]) == 2
     assert "--worker-timeout" in capsys.readouterr().err
+
+
+def test_cli_lost_cluster_exits_4_with_the_points_pending(tmp_path, capsys, monkeypatch):
+    class Lost(SerialExecutor):
+        def run(self, what, base, options, tasks, on_record):
+            tasks = list(tasks)
+            for rec in ex.run_tasks(tasks[:1], what, base, options):
+                on_record(rec)
+            raise ex.ClusterLostError("tcp://x:8786", 6, len(tasks) - 1, "OSError: refused")
+
+    monkeypatch.setattr(ex, "make_executor", lambda *a: Lost())
+    out = tmp_path / "s"
+    args = ["sweep", "--set", "simulation.duration=0.5", "--set", "controller.gains=none",
+            "--vary", "gyro.mass=10,20,30", "--out", str(out), "--quiet", "--no-plots"]
+    assert main(args) == ex.EXIT_CLUSTER_LOST == 4
+    err = capsys.readouterr().err
+    assert "2 points not run and still pending" in err and "Traceback" not in err
+    saved = json.loads((out / "results.json").read_text())
+    assert saved["points"] == 1 and saved["failed"] == 0
+    monkeypatch.setattr(ex, "make_executor", lambda *a: SerialExecutor())
+    assert main(args) == 0  # the plain rerun runs the pending points
+    assert json.loads((out / "results.json").read_text())["points"] == 3
 
 
 # ----------------------------------------------------------------------- kill -9
