@@ -10,8 +10,8 @@
   scheduler or worker (:func:`is_infrastructure_error`) never makes a failed record: those
   points stay pending and run again after a reconnect, up to ``max_losses`` rounds in a row
   without progress (with backoff); then :class:`ClusterLostError` stops the study, the points
-  left pending for the plain rerun. A scheduler without workers is reported after
-  ``worker_timeout`` s.
+  left pending for the plain rerun. A scheduler without workers (at the start, or for
+  ``worker_timeout`` s mid-study) is reported, not waited on in silence.
 - :func:`run_study`: skips recorded points (failed ones too unless ``retry_failed``), runs the
   rest, shows progress and returns the result table.
 
@@ -337,7 +337,9 @@ class DaskExecutor:
     (checked before the first point). A task whose worker is lost is re-run by the scheduler;
     ``retries`` more runs are allowed for a task that raises. Points lost with the scheduler
     or a worker stay pending: reconnect and rerun them, at most ``max_losses`` rounds in a row
-    without a finished point, waiting ``backoff_s`` * 2**k s between rounds."""
+    without a finished point, waiting ``backoff_s`` * 2**k s between rounds. A scheduler left
+    without workers for ``worker_timeout`` s mid-study counts as such a loss. (A worker ends
+    when it loses its scheduler: a restarted scheduler needs its workers restarted too.)"""
 
     def __init__(self, address: str, workers: int | None = None, timeout: float | None = None,
                  retries: int = 2, chunk: int | None = None,
@@ -487,6 +489,9 @@ class DaskExecutor:
                                   pure=False, retries=self.retries)
         owner = dict(zip((f.key for f in futures), chunks, strict=True))
         left, last = dict(owner), None
+        stop = threading.Event()
+        threading.Thread(target=self._watch_workers, args=(futures, stop), daemon=True,
+                         name="gyrostab-dask-workers").start()
         try:
             for fut in distributed.as_completed(futures):
                 try:
@@ -509,7 +514,27 @@ class DaskExecutor:
             if isinstance(exc, Exception) and is_infrastructure_error(exc):
                 return list(left.values()), exc
             raise
+        finally:
+            stop.set()
         return list(left.values()), last
+
+    def _watch_workers(self, futures, stop: threading.Event) -> None:
+        """Cancel ``futures`` (their points stay pending) once the scheduler has had no worker
+        for ``worker_timeout`` s, so a study never waits on an empty cluster in silence."""
+        since = None
+        while not stop.wait(1.0):
+            try:
+                n = len(self.client.nthreads())
+            except Exception:  # noqa: BLE001 - a lost scheduler: the client cancels by itself
+                continue
+            since = None if n else (since or time.monotonic())
+            if since is not None and time.monotonic() - since >= self.worker_timeout:
+                try:
+                    self.client.cancel(futures, reason="no-workers",
+                                       msg=f"no worker for {self.worker_timeout:g} s")
+                except Exception:  # noqa: BLE001
+                    pass
+                return
 
 
 def _import_points() -> bool:

@@ -464,3 +464,32 @@ def test_killed_and_restarted_scheduler_marks_no_point_failed(definition, refere
             store.close()
     finally:
         stop(*procs.values())
+
+
+@pytest.mark.slow
+def test_workers_gone_mid_study_stop_it_with_the_points_pending(definition, tmp_path):
+    pytest.importorskip("distributed")
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    procs = [scheduler(port)]
+    procs.append(worker(address))
+
+    class KillWorker(Progress):
+        def update(self, ok=True, n=1):
+            super().update(ok, n)
+            if self.done == 1:
+                stop(procs[1])  # the only worker goes, none comes back
+
+    try:
+        store = open_study_dir(tmp_path, definition)
+        with DaskExecutor(address, timeout=10, worker_timeout=2, chunk=1, max_losses=1,
+                          backoff_s=0.1) as dask:
+            start = time.monotonic()
+            with pytest.raises(ex.ClusterLostError, match="points not run and still pending"):
+                run_study(definition, dask, store, quiet=True, progress_cls=KillWorker)
+            assert time.monotonic() - start < 40  # reported, not waited on forever
+        assert 1 <= len(store.records()) < 12
+        assert all(r["error"] is None or "gyro.radius" in r["error"] for r in store.records())
+        store.close()
+    finally:
+        stop(*procs)
