@@ -357,7 +357,6 @@ class DaskExecutor:
         self.client = None
         self.reconnects = 0  # new clients made after a lost scheduler
         self.lost_rounds = 0  # rounds that lost points to the infrastructure
-        self._checked = False
         import logging
 
         try:
@@ -429,17 +428,15 @@ class DaskExecutor:
             return 1
 
     def _prepare(self, what: str, base: dict, options: dict) -> None:
-        """Check (once) that the workers import gyrostab; build the CasADi objects on each."""
-        if not self._checked:
-            try:
-                self.client.run(_import_points)
-            except Exception as exc:  # noqa: BLE001 - a worker without gyrostab
-                if is_infrastructure_error(exc):
-                    raise
-                raise ParameterError("--scheduler", self.address, "a cluster whose workers "
-                                     "can import gyrostab (install it on every worker)",
-                                     reason=error_text(exc)) from None
-            self._checked = True
+        """Check that the workers import gyrostab; build the CasADi objects on each."""
+        try:
+            self.client.run(_import_points)
+        except Exception as exc:  # noqa: BLE001 - a worker without gyrostab
+            if is_infrastructure_error(exc):
+                raise
+            raise ParameterError("--scheduler", self.address, "a cluster whose workers "
+                                 "can import gyrostab (install it on every worker)",
+                                 reason=error_text(exc)) from None
         try:
             from gyrostab.studies.points import warm_up
 
@@ -488,7 +485,7 @@ class DaskExecutor:
         futures = self.client.map(run_tasks, chunks, what=what, base=base, options=options,
                                   pure=False, retries=self.retries)
         owner = dict(zip((f.key for f in futures), chunks, strict=True))
-        left, last = dict(owner), None
+        left, last, delivering = dict(owner), None, False
         stop = threading.Event()
         threading.Thread(target=self._watch_workers, args=(futures, stop), daemon=True,
                          name="gyrostab-dask-workers").start()
@@ -504,14 +501,16 @@ class DaskExecutor:
                                 "error": f"failed on the cluster: {error_text(exc)}"}
                                for t in owner[fut.key]]
                 del left[fut.key]
+                delivering = True  # an error of on_record (e.g. a full disk) is no lost cluster
                 for rec in records:
                     on_record(rec)
+                delivering = False
         except BaseException as exc:
             try:
                 self.client.cancel(futures)
             except Exception:  # noqa: BLE001 - a lost client cancels nothing
                 pass
-            if isinstance(exc, Exception) and is_infrastructure_error(exc):
+            if not delivering and isinstance(exc, Exception) and is_infrastructure_error(exc):
                 return list(left.values()), exc
             raise
         finally:
@@ -574,7 +573,7 @@ def pending_tasks(definition: StudyDefinition, records, retry_failed: bool = Fal
     return tasks
 
 
-#: Errors of failed records that gyrostab before 0.1.1 wrote for points lost with the cluster.
+#: Errors of the failed records an older gyrostab wrote for points lost with the cluster.
 _LEGACY_LOST = ("scheduler-connection-lost", "KilledWorker", "CommClosedError")
 
 
