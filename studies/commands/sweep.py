@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import CONTROLLER_KINDS
@@ -121,8 +122,6 @@ def definition_from_args(args: argparse.Namespace):
 
 def _open_store(out, definition):
     """The study directory's store; its warnings (damaged or unchecked record lines) printed."""
-    import warnings  # lazy: start-up
-
     from gyrostab.studies.executors import open_study_dir  # lazy: start-up
 
     with warnings.catch_warnings(record=True) as caught:
