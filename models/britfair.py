@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from gyrostab.models.errors import InputFileError, ParameterError
-from gyrostab.models.hull import Hull
+from gyrostab.models.sections import Hull
 
 KNUCKLE = -999.0
 

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gyrostab.models.hydrostatics import gz_key, vessel_gz_curve
 from gyrostab.models.params import Scenario
 
 G = 9.81
@@ -132,13 +133,9 @@ def wave_draught(scenario: Scenario) -> float:
     """The draught the wave moment uses, m: ``vessel.draught``, or, when the restoring moment
     is the hull's GZ curve, the hull's own upright draught at the scenario's displacement
     (so that restoring and excitation see the same floating position)."""
-    from gyrostab.models.dynamics import gz_key
-
     key = gz_key(scenario)
     if key is None:
         return scenario.vessel.draught
-    from gyrostab.models.hydrostatics import vessel_gz_curve
-
     return float(vessel_gz_curve(*key).draught_m)
 
 

@@ -25,6 +25,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from gyrostab.models.hydrostatics import gz_key, vessel_gz_restoring
 from gyrostab.models.params import Scenario
 
 G = 9.81  # m/s^2, thesis Tables 5.1.1-5.3.1
@@ -357,21 +358,11 @@ class GyroRollModel:
 
 
 @functools.lru_cache(maxsize=32)
-def _cached_model(mode: str, restoring: str, gz_key) -> GyroRollModel:
+def _cached_model(mode: str, restoring: str, key) -> GyroRollModel:
     gz = None
     if restoring == "gz" and mode == "water":
-        from gyrostab.models.hydrostatics import vessel_gz_restoring
-
-        gz = vessel_gz_restoring(*gz_key)
+        gz = vessel_gz_restoring(*key)
     return GyroRollModel(mode, restoring if mode == "water" else "gm0", gz)
-
-
-def gz_key(scenario: Scenario):
-    """The hashable description of the GZ curve a scenario's model uses (None for GM0)."""
-    v = scenario.vessel
-    if scenario.mode != "water" or v.restoring != "gz":
-        return None
-    return (v.hull, v.length, v.width, v.height, scenario.displacement_kg, v.kg, v.lcg_m)
 
 
 def model_for(scenario: Scenario) -> GyroRollModel:

@@ -22,7 +22,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from gyrostab.models.errors import ParameterError
-from gyrostab.models.hull import GZTable, Hull, load_hull
+from gyrostab.models.gz_restoring import gz_restoring
+from gyrostab.models.hull import GZTable, Hull, load_hull, load_hull_or_table
+from gyrostab.models.params import Scenario
 
 RHO_SEA = 1025.0  # kg/m^3, thesis Table 4.2.1
 
@@ -480,8 +482,6 @@ def vessel_gz_curve(hull_spec: str, length: float | None, beam: float | None, de
 
     ``hull_spec`` as :func:`models.hull.load_hull` (or a 2-column GZ-table CSV); m, kg.
     """
-    from gyrostab.models.hull import load_hull_or_table
-
     hull = load_hull_or_table(hull_spec, length, beam, depth)
     return gz_curve(hull, displacement_kg, kg_m, lcg_m, np.arange(0.0, 181.0, 1.0), True)
 
@@ -491,11 +491,18 @@ def vessel_gz_restoring(hull_spec: str, length: float | None, beam: float | None
                         depth: float | None, displacement_kg: float, kg_m: float,
                         lcg_m: float | None = None):
     """:class:`models.gz_restoring.GZRestoring` of :func:`vessel_gz_curve` (cached)."""
-    from gyrostab.models.gz_restoring import gz_restoring
-
     c = vessel_gz_curve(hull_spec, length, beam, depth, displacement_kg, kg_m, lcg_m)
     return gz_restoring(c.angles_rad, c.gz_m)
 
 
+def gz_key(scenario: Scenario):
+    """The hashable description of the GZ curve a scenario's model uses (None for GM0): the
+    arguments of :func:`vessel_gz_curve` and :func:`vessel_gz_restoring`."""
+    v = scenario.vessel
+    if scenario.mode != "water" or v.restoring != "gz":
+        return None
+    return (v.hull, v.length, v.width, v.height, scenario.displacement_kg, v.kg, v.lcg_m)
+
+
 __all__ = ["UprightHydrostatics", "GZCurve", "upright_hydrostatics", "gz_curve", "cross_curves",
-           "curve_summary", "vessel_gz_curve", "vessel_gz_restoring", "RHO_SEA", "load_hull"]
+           "curve_summary", "vessel_gz_curve", "vessel_gz_restoring", "gz_key", "RHO_SEA", "load_hull"]

@@ -6,10 +6,10 @@ with the supplied work integrated alongside so that the energy identity of physi
 section 2 can be checked. A run ends at its duration, or when ``|theta|`` reaches the
 precession limit or ``|rho|`` the roll limit, whichever comes first.
 
-Controllers are duck-typed (no import of ``mpc``): ``setup(plant)``, ``reset()``,
-``__call__(t, x) -> torque`` and, for pure state feedback ``u = sat(-K x)``, a
-``state_feedback`` attribute ``(K, torque_limit)`` that lets the whole run go to CasADi in one
-call.
+Controllers implement :class:`models.controller.Controller` (no import of ``mpc``):
+``setup(plant)``, ``reset()``, ``__call__(t, x) -> torque`` and, for pure state feedback
+``u = sat(-K x)``, a ``state_feedback`` attribute ``(K, torque_limit)`` that lets the whole run
+go to CasADi in one call.
 """
 from __future__ import annotations
 

@@ -12,8 +12,8 @@ import numpy as np
 
 from gyrostab.models.dynamics import NX, model_for, parameter_vector
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.controller import Controller
 from gyrostab.models.params import Scenario
-from gyrostab.mpc.base import Controller
 from gyrostab.mpc.linear import lqr
 from gyrostab.mpc.nmpc_options import resolve_torque_limit
 

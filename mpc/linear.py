@@ -9,7 +9,7 @@ import numpy as np
 import control
 
 from gyrostab.models.errors import ParameterError
-from gyrostab.mpc.base import Controller, saturate
+from gyrostab.models.controller import Controller, saturate
 
 
 class StateFeedback(Controller):

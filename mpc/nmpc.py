@@ -19,13 +19,15 @@ import time
 
 import numpy as np
 
-from gyrostab.models.dynamics import GyroRollModel, jit_enabled, model_for, parameter_vector
+from gyrostab.models.controller import Controller
 from gyrostab.models.disturbances import Disturbance, disturbance_for
+from gyrostab.models.dynamics import GyroRollModel, jit_enabled, model_for, parameter_vector
 from gyrostab.models.params import Scenario
-from gyrostab.mpc.base import Controller
-from gyrostab.mpc.heel import SteadyHeel
-from gyrostab.mpc.nmpc_options import NOMINAL_RATE, NMPCOptions, with_options
 from gyrostab.mpc import ocp
+from gyrostab.mpc.heel import SteadyHeel
+from gyrostab.mpc.nlp import IpoptSolver
+from gyrostab.mpc.nmpc_options import NOMINAL_RATE, NMPCOptions, with_options
+from gyrostab.mpc.observer import DisturbanceObserver
 from gyrostab.mpc.rti import CostData, RTISolver
 
 SOLVER_KINDS = {"osqp-rti": ("rti", "osqp"), "qrqp-rti": ("rti", "qrqp"), "ipopt": ("nlp", None)}
@@ -78,7 +80,7 @@ def dominant_frequencies(disturbance: Disturbance) -> tuple:
 
 
 class NMPC(Controller):
-    """The nonlinear MPC of issue 3 behind the :class:`mpc.base.Controller` interface.
+    """The nonlinear MPC of issue 3 behind the :class:`models.controller.Controller` interface.
 
     Build with :meth:`from_scenario`; :meth:`setup` (called by the simulator) builds the
     solver once per plant; ``__call__(t, x)`` is one control period. ``log`` holds every
@@ -141,8 +143,6 @@ class NMPC(Controller):
             self.solver = RTISolver(N, qp, self.cost, engine=engine, hessian=o.hessian,
                                     inner_rates=self.intervals - 1)
         else:
-            from gyrostab.mpc.nlp import IpoptSolver
-
             self.solver = IpoptSolver(N, step, self.cost, inner=_inner_rates(*key))
         self._offsets = stage_offsets(hk)
         self._plan_length = float(np.sum(hk[1:]))
@@ -150,8 +150,6 @@ class NMPC(Controller):
         self._heel = SteadyHeel(self.model, self.p)
         self.observer = None
         if o.disturbance == "estimated":
-            from gyrostab.mpc.observer import DisturbanceObserver
-
             self.observer = DisturbanceObserver(
                 self.model, self.p, self.dt, dominant_frequencies(self.disturbance),
                 estimate_frequency=(o.observer_frequency == "estimated"))

@@ -264,7 +264,7 @@ class RTISolver:
         return True
 
     def _solve_osqp(self, Pflat, Jflat, q, lo, up) -> SolveOutcome:
-        import osqp
+        import osqp  # lazy: a heavy import that only the 'osqp-rti' solver needs
 
         qs = self.qs
         Px, Ax = qs.P_values(Pflat), qs.A_values(Jflat)

@@ -33,15 +33,18 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from dataclasses import replace as dc_replace
 
 import casadi as ca
 import numpy as np
 
+from gyrostab.models.controller import Controller
 from gyrostab.models.disturbances import disturbance_for
-from gyrostab.models.dynamics import G, NX, model_for
+from gyrostab.models.dynamics import G, NX, model_for, parameter_vector
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import Scenario
-from gyrostab.mpc.base import Controller
+from gyrostab.models.scenario import replace
+from gyrostab.models.simulator import Simulator
 from gyrostab.sizing.flywheel import (annulus_mass, bearing_friction_torque, design_parameter_vector,
                              flywheel_design, flywheel_quantities, rim_speed_limit)
 from gyrostab.sizing.options import DynamicOptions, SizingOptions
@@ -114,8 +117,6 @@ def _disturbance_samples(scenario: Scenario, dyn: DynamicOptions, T: float) -> n
     """Disturbance at the RK4 stage times of every interval: (N, 2, 2 substeps + 1), N m."""
     dist = disturbance_for(scenario)
     if not dyn.include_wind:
-        from dataclasses import replace as dc_replace
-
         dist = dc_replace(dist, wind_steady=0.0, wind_amp=0.0)
     N, S = dyn.intervals, dyn.substeps
     h = T / N
@@ -364,8 +365,6 @@ def periodic_lqr_gains(result: DynamicSizingResult, scenario: Scenario,
     dyn = DynamicOptions(**result.dynamic_options)
     fw = result.flywheel
     model = model_for(scenario)
-    from gyrostab.models.dynamics import parameter_vector
-
     p = np.array(design_parameter_vector(parameter_vector(scenario), fw["mass_kg"], fw["radius_m"],
                                          fw["thickness_m"], fw["spin_rad_s"],
                                          fw.get("shape_factor", 0.5))).ravel()
@@ -414,9 +413,6 @@ def verify_in_simulator(result: DynamicSizingResult, scenario: Scenario, periods
     roll amplitude and precession stayed within the targets (``within_targets``, 2 % margin
     on the roll amplitude for the sampling between nodes).
     """
-    from gyrostab.models.scenario import replace
-    from gyrostab.models.simulator import Simulator
-
     if result.status != "optimal":
         raise ParameterError("result.status", result.status, "'optimal'")
     fw = result.flywheel

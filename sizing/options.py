@@ -12,6 +12,7 @@ import dataclasses
 import math
 from dataclasses import dataclass, fields
 
+from gyrostab.models.criteria import CRITERIA_SETS
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import unit_field
 from gyrostab.sizing.flywheel import WHEELS, wheel_shape_factor
@@ -181,8 +182,6 @@ class SizingOptions:
             if not isinstance(getattr(self, key), bool):
                 raise ParameterError(f"sizing.{key}", getattr(self, key), "true or false")
         if self.required_gz_added_m is None:
-            from gyrostab.models.criteria import CRITERIA_SETS
-
             if self.criteria not in CRITERIA_SETS:
                 raise ParameterError("sizing.criteria", self.criteria,
                                      "one of " + ", ".join(CRITERIA_SETS))

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.jsonout import to_json
 from gyrostab.models.params import Scenario
 from gyrostab.sizing.options import SizingOptions
 from gyrostab.sizing.static import (M_S, StaticProblem, StaticSizingResult, _solve_checked,
@@ -62,8 +64,6 @@ class ParetoFront:
                 w.writerow(["" if row[c] is None else row[c] for c in CSV_COLUMNS])
 
     def write_json(self, path) -> None:
-        from gyrostab.studies.common import to_json
-
         with open(path, "w") as fh:
             fh.write(to_json(self.to_dict()) + "\n")
 
@@ -71,8 +71,6 @@ class ParetoFront:
 def pareto_front(scenario: Scenario, options: SizingOptions | None = None,
                  points: int = 20) -> ParetoFront:
     """The mass-power front with ``points`` points (module docstring)."""
-    from gyrostab.models.errors import ParameterError
-
     if not isinstance(points, int) or isinstance(points, bool) or not 2 <= points <= 500:
         raise ParameterError("--points", points, "an integer in [2, 500]")
     options = options or SizingOptions()

@@ -11,6 +11,7 @@ import numpy as np
 
 
 def _figure(rows: int = 1, height: float = 4.5):
+    # lazy: matplotlib is heavy and only the plotting commands need it
     import matplotlib
 
     matplotlib.use("Agg")

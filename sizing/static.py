@@ -45,9 +45,14 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from gyrostab.models.criteria import (criteria_set, criterion_values, evaluate_criteria,
+                                      lever_infeasibility_reason, required_added_lever)
 from gyrostab.models.dynamics import parameter_vector
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.hull import GZTable, load_hull_or_table
+from gyrostab.models.hydrostatics import cross_curves, gz_curve, upright_hydrostatics
 from gyrostab.models.params import Scenario
+from gyrostab.models.scenario import load_scenario
 from gyrostab.sizing.flywheel import (annulus_mass, flywheel_design, flywheel_quantities, rim_speed_limit,
                              wheel_stress)
 from gyrostab.sizing.options import SizingOptions
@@ -138,8 +143,6 @@ def required_model(required_m: float) -> CriteriaModel:
 def curves_model(masses, curves, set_name: str, source: str) -> CriteriaModel:
     """Rows from GZ curves ``curves[i] = (angles_rad, gz_m, gm0_m)`` at flywheel masses
     ``masses[i]`` (kg)."""
-    from gyrostab.models.criteria import criteria_set, criterion_values, lever_infeasibility_reason
-
     crits = criteria_set(set_name)
     masses = np.asarray(masses, float)
     vals = [criterion_values(a, g, gm0, set_name) for a, g, gm0 in curves]
@@ -177,9 +180,7 @@ def hull_model(hull, set_name: str, mass_lo: float, mass_hi: float, displacement
                lcg_m=None) -> CriteriaModel:
     """Rows for a hull; ``displacement(m)`` (kg) and ``kg(m)`` (m) give the loading with a
     flywheel of mass m. Cross curves once over the displacement range (module docstring)."""
-    from scipy.interpolate import CubicSpline
-
-    from gyrostab.models.hydrostatics import cross_curves, upright_hydrostatics
+    from scipy.interpolate import CubicSpline  # lazy: scipy only for the hull-geometry model
 
     phi = np.radians(ANGLES_DEG)
     masses = _cheb_nodes(mass_lo, mass_hi, _GRID)
@@ -275,8 +276,6 @@ def build_context(scenario: Scenario, options: SizingOptions) -> SizingContext:
     if opt.required_gz_added_m is not None:
         model = required_model(opt.required_gz_added_m)
     else:
-        from gyrostab.models.hull import GZTable, load_hull_or_table
-
         if scenario.mode != "water":
             raise ParameterError("mode", scenario.mode, "'water' for the GZ criteria, or give "
                                  "sizing.required_gz_added_m (--required-gz-added)")
@@ -538,8 +537,6 @@ def objective_weights(options: SizingOptions) -> tuple[float, float, float, floa
 def exact_criteria(ctx: SizingContext, mass: float, gz_added: float):
     """The criteria on the exact curve for a flywheel of ``mass`` kg with lever ``gz_added`` m:
     ``(report, report_without_gyro, required_lever, angles_deg, gz_m)``."""
-    from gyrostab.models.criteria import evaluate_criteria, required_added_lever
-
     opt = ctx.options
     if ctx.criteria.source == "required":
         need = opt.required_gz_added_m
@@ -547,9 +544,6 @@ def exact_criteria(ctx: SizingContext, mass: float, gz_added: float):
                "margin": gz_added - need, "pass": bool(gz_added >= need - 1e-9 * max(1, need))}
         row0 = dict(row, value=0.0, margin=-need, **{"pass": need <= 0})
         return [row], [row0], need, None, None
-    from gyrostab.models.hull import GZTable
-    from gyrostab.models.hydrostatics import gz_curve
-
     if isinstance(ctx.hull, GZTable):
         a, gz, gm0 = ctx.hull.angles_rad, ctx.hull.gz_m, ctx.hull.gm0_m
     else:
@@ -670,8 +664,6 @@ def _solve_checked(prob: StaticProblem, weights, objective: str, power_cap_W=Non
         q = prob.quantities(raw.x)
         _, _, need, _, _ = exact_criteria(ctx, m, q["gz_added_m"])
         if need is None:  # an unmovable criterion fails at this mass on the exact curve
-            from gyrostab.models.criteria import lever_infeasibility_reason
-
             return _result(prob, raw, "infeasible", "exact curve: "
                            + str(lever_infeasibility_reason(*_curve(ctx, m), ctx.options.criteria)),
                            objective), None
@@ -684,8 +676,6 @@ def _solve_checked(prob: StaticProblem, weights, objective: str, power_cap_W=Non
 
 
 def _curve(ctx: SizingContext, mass: float):
-    from gyrostab.models.hydrostatics import gz_curve
-
     c = gz_curve(ctx.hull, ctx.displacement(mass), ctx.kg(mass), ctx.lcg_m, ANGLES_DEG)
     return c.angles_rad, c.gz_m, c.gm0_m
 
@@ -705,8 +695,6 @@ def max_momentum_design(mass_kg: float, scenario: Scenario | None = None,
     allow (stress, fit, thickness, spin, spin-up, ``power_max_W``); the criteria are not imposed.
     ``result.flywheel["angular_momentum_Nms"]`` is the momentum. Default scenario: the thesis's
     water case A."""
-    from gyrostab.models.scenario import load_scenario
-
     scenario = scenario or load_scenario("thesis-water-a")
     if not (isinstance(mass_kg, (int, float)) and math.isfinite(mass_kg) and mass_kg > 0):
         raise ParameterError("mass_kg", mass_kg, "a finite number > 0")

@@ -2,12 +2,13 @@
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from typing import Any, Iterable, Sequence
 
 import numpy as np
+
+from gyrostab.models.jsonout import _clean, to_json  # noqa: F401  (re-exported for the commands)
 
 
 def add_scenario_args(parser: argparse.ArgumentParser, default: str | None = None) -> None:
@@ -25,31 +26,6 @@ def scenario_from_args(args: argparse.Namespace):
     from gyrostab.models.scenario import load_scenario
 
     return load_scenario(args.scenario, args.overrides)
-
-
-def _clean(obj: Any) -> Any:
-    """Make an object JSON-safe: numpy to Python, NaN and inf to None, dataclasses by to_dict."""
-    if hasattr(obj, "to_dict"):
-        return _clean(obj.to_dict())
-    if isinstance(obj, dict):
-        return {str(k): _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _clean(obj.tolist())
-    if isinstance(obj, (np.bool_,)):
-        return bool(obj)
-    if isinstance(obj, (np.integer,)):
-        return int(obj)
-    if isinstance(obj, (float, np.floating)):
-        value = float(obj)
-        return value if math.isfinite(value) else None
-    return obj
-
-
-def to_json(obj: Any, indent: int | None = 2) -> str:
-    """JSON text of ``obj`` (see :func:`_clean` for the conversions)."""
-    return json.dumps(_clean(obj), indent=indent)
 
 
 def print_json(obj: Any) -> None:
