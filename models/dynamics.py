@@ -7,8 +7,9 @@ Disturbance ``d = [M_wave, F_w dW]``: the wave roll moment (N m) and the wind fo
 arm (N m), the wind moment being ``F_w dW cos(rho)`` (thesis eq. 5.14).
 
 Everything else (the linearisation, the energy and power, the gyro's counter torque, the
-plant integrator of the simulator, the NMPC's prediction model, the sizing constraints) is
-derived from the expressions built here; nothing outside this module writes the dynamics.
+plant and closed-loop integrators of the simulator in :mod:`models.integrators`, the NMPC's
+prediction model, the sizing constraints) is derived from the expressions built here; nothing
+outside this module writes the dynamics.
 """
 from __future__ import annotations
 
@@ -263,98 +264,6 @@ class GyroRollModel:
         d = np.zeros(ND) if d is None else np.asarray(d, float)
         A, B, _ = self.jacobians(x, u, d, np.asarray(p, float))
         return np.array(A), np.array(B)
-
-    # -- discrete plant ------------------------------------------------------------------
-    @functools.lru_cache(maxsize=16)
-    def step_function(self, dt: float, substeps: int) -> ca.Function:
-        """Plant over one control period: ``(x, u, D, p) -> (x_next, q)``.
-
-        Classic RK4 with ``substeps`` steps of ``h = dt / substeps``, the torque ``u`` held
-        (zero-order hold, as the thesis's restarted ode45). ``D`` (2 x (2 substeps + 1)) holds
-        the disturbance at the RK4 stage times ``t + i h / 2``. ``q = [work, impulse]``: the
-        integrals over the period of the supplied power (J) and of the gyro's counter torque
-        (N m s), by the same scheme, so the energy identity and the stroke impulse identity
-        ``integral(tau) = -H (sin theta_2 - sin theta_1)`` (physics.md section 6) close to
-        integrator accuracy.
-        """
-        x = ca.SX.sym("x", NX)
-        u = ca.SX.sym("u")
-        D = ca.SX.sym("D", ND, 2 * substeps + 1)
-        p = ca.SX.sym("p", NP)
-        h = dt / substeps
-        f = self.f
-        quad = ca.Function("quadratures", [x, u, self.d, p],
-                           [ca.vertcat(self.power(x, u, self.d, p), self.counter_torque(x, p))])
-        xk, q = x, 0
-        for j in range(substeps):
-            d0, d1, d2 = D[:, 2 * j], D[:, 2 * j + 1], D[:, 2 * j + 2]
-            k1 = f(xk, u, d0, p)
-            x2 = xk + h / 2 * k1
-            k2 = f(x2, u, d1, p)
-            x3 = xk + h / 2 * k2
-            k3 = f(x3, u, d1, p)
-            x4 = xk + h * k3
-            k4 = f(x4, u, d2, p)
-            q += h / 6 * (quad(xk, u, d0, p) + 2 * quad(x2, u, d1, p)
-                          + 2 * quad(x3, u, d1, p) + quad(x4, u, d2, p))
-            xk = xk + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        return ca.Function("plant_step", [x, u, D, p], [xk, q],
-                           ["x", "u", "D", "p"], ["x_next", "q"])
-
-    @functools.lru_cache(maxsize=16)
-    def plant_step(self, dt: float, substeps: int) -> ca.Function:
-        """:meth:`step_function` compiled to C, for numeric use (the simulator's loop)."""
-        return compiled(self.step_function(dt, substeps))
-
-    @functools.lru_cache(maxsize=16)
-    def feedback_simulator(self, dt: float, substeps: int, steps: int) -> ca.Function:
-        """Whole closed loop under ``u = sat(-K x)`` as one CasADi call (``mapaccum``).
-
-        ``(x0, D, p, K, umax) -> (X, U, Q)``: ``D`` is (2 (2 substeps + 1)) x steps, one
-        column per period; ``K`` is 1 x 4; ``umax`` <= 0 means unlimited. ``X`` holds the
-        states after each period, ``U`` the held torques, ``Q`` (2 x steps) the work and the
-        counter-torque impulse of each period.
-        """
-        return self._closed_loop_step(dt, substeps).mapaccum("closed_loop", steps)
-
-    @functools.lru_cache(maxsize=16)
-    def _closed_loop_step(self, dt: float, substeps: int) -> ca.Function:
-        """One period of ``u = sat(-K x)``: ``(x, Dcol, p, K, umax) -> (x_next, u, q)``."""
-        step = self.step_function(dt, substeps)
-        x = ca.SX.sym("x", NX)
-        Dcol = ca.SX.sym("D", ND * (2 * substeps + 1))
-        p = ca.SX.sym("p", NP)
-        K = ca.SX.sym("K", 1, NX)
-        umax = ca.SX.sym("umax")
-        raw = -ca.mtimes(K, x)
-        u = ca.if_else(umax > 0, ca.fmin(ca.fmax(raw, -umax), umax), raw)
-        x_next, q = step(x, u, ca.reshape(Dcol, ND, 2 * substeps + 1), p)
-        return compiled(ca.Function("closed_loop_step", [x, Dcol, p, K, umax], [x_next, u, q]))
-
-    @functools.lru_cache(maxsize=16)
-    def feedback_batch_simulator(self, dt: float, substeps: int, steps: int, runs: int,
-                                 threads: int = 1) -> ca.Function:
-        """``runs`` closed loops at once: ``(X0 (4 x runs), D, p, K, umax) -> X``.
-
-        Each period advances a chunk of runs together (the step mapped over the columns of
-        a 4 x chunk state), so the shared disturbance column is read once per period; the
-        ``threads`` chunks (``runs`` divisible by ``threads``) run on as many CPU threads.
-        ``X`` is 4 x (steps runs), chunk-major then period-major: chunk c, period k, run j of
-        the chunk at column ``c steps m + k m + j`` with ``m = runs / threads``.
-        """
-        if threads > 1:
-            if runs % threads:
-                raise ValueError(f"runs = {runs} is not divisible by threads = {threads}")
-            chunk = self.feedback_batch_simulator(dt, substeps, steps, runs // threads)
-            return chunk.map(threads, "thread", threads)
-        cl = self._closed_loop_step(dt, substeps).map(runs)
-        X = ca.MX.sym("X", NX, runs)
-        Dcol = ca.MX.sym("D", ND * (2 * substeps + 1))
-        p = ca.MX.sym("p", NP)
-        K = ca.MX.sym("K", 1, NX)
-        umax = ca.MX.sym("umax")
-        one = ca.Function("batch_step", [X, Dcol, p, K, umax], [cl(X, Dcol, p, K, umax)[0]])
-        return one.mapaccum("batch", steps)
 
 
 @functools.lru_cache(maxsize=32)

@@ -22,6 +22,7 @@ import numpy as np
 
 from gyrostab.models.disturbances import Disturbance, disturbance_for
 from gyrostab.models.dynamics import GyroRollModel, model_for, parameter_vector
+from gyrostab.models.integrators import feedback_batch_simulator, feedback_simulator, plant_step
 from gyrostab.models.params import Scenario
 
 RECOVERY_BAND_DEG = 1.0  # |roll| below this counts as recovered (issue 2)
@@ -217,7 +218,7 @@ class Simulator:
 
     def _run_feedback(self, feedback, x0, D, steps):
         K, umax = feedback
-        sim = self.model.feedback_simulator(self.dt, self.substeps, steps)
+        sim = feedback_simulator(self.model, self.dt, self.substeps, steps)
         # Column k is D[:, k, :] flattened column-major, as CasADi's reshape reads it.
         Dflat = D.transpose(2, 0, 1).reshape(-1, steps)
         X, U, W = sim(x0, Dflat, self.p, np.asarray(K, float).reshape(1, 4), umax or 0.0)
@@ -225,7 +226,7 @@ class Simulator:
         return X, np.array(U).ravel(), np.array(W).T
 
     def _run_loop(self, controller, x0, D, steps):
-        step = self.model.plant_step(self.dt, self.substeps)
+        step = plant_step(self.model, self.dt, self.substeps)
         X = np.empty((steps + 1, 4))
         U = np.empty(steps)
         W = np.empty((steps, 2))
@@ -284,8 +285,8 @@ class Simulator:
         threads = max(1, min(os.cpu_count() or 1, n // BATCH_CHUNK_MIN))
         m = -(-n // threads)  # runs per thread; the last chunk padded with copies
         padded = np.vstack([x0s, np.repeat(x0s[-1:], threads * m - n, axis=0)])
-        batch = self.model.feedback_batch_simulator(self.dt, self.substeps, steps,
-                                                    threads * m, threads)
+        batch = feedback_batch_simulator(self.model, self.dt, self.substeps, steps,
+                                         threads * m, threads)
         X = batch(padded.T, Dflat, self.p, np.asarray(K, float).reshape(1, 4),
                   torque_limit or 0.0)
         # chunk-major, period-major -> (4, run, period)

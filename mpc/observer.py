@@ -8,7 +8,7 @@ with ``b, c_i, s_i`` random walks (a Kalman filter on a harmonic disturbance mod
 known frequencies: Bodson & Douglas 1997, "Adaptive algorithms for the rejection of
 sinusoidal disturbances with unknown frequency", Automatica 33(12); the classic
 disturbance-observer idea of Ohnishi 1987). The measurement is the one-step prediction
-residual of the model's own plant step (:meth:`GyroRollModel.step_function`): with
+residual of the model's own plant step (:func:`models.integrators.plant_step_function`): with
 ``x_{k+1}`` measured, ``r = x_{k+1} - F(x_k, u_k, M_hat)`` is ``G dM`` to first order, ``G =
 dF/dM``, and the roll-rate row gives the moment error ``r_3 / G_3`` (N m).
 
@@ -24,6 +24,7 @@ import casadi as ca
 import numpy as np
 
 from gyrostab.models.dynamics import ND, NP, NX, GyroRollModel, compiled
+from gyrostab.models.integrators import plant_step_function
 
 #: Default noise levels: moment random walks in N m / sqrt(s), measurement noise in N m.
 BIAS_WALK, HARMONIC_WALK, MOMENT_NOISE = 50.0, 150.0, 5.0
@@ -52,7 +53,7 @@ class DisturbanceObserver:
         q[0] = bias_walk ** 2 * dt
         self._Qn, self._Rn = np.diag(q), moment_noise ** 2
         ns = 2 * OBSERVER_SUBSTEPS + 1
-        step = model.step_function(dt, OBSERVER_SUBSTEPS)
+        step = plant_step_function(model, dt, OBSERVER_SUBSTEPS)
         x = ca.SX.sym("x", NX)
         u = ca.SX.sym("u")
         m = ca.SX.sym("m", ns)

@@ -127,7 +127,7 @@ def _disturbance_samples(scenario: Scenario, dyn: DynamicOptions, T: float) -> n
 def interval_function(model, h: float, substeps: int) -> ca.Function:
     """One shooting interval: ``(x, u, D, p) -> x_next`` by classic RK4 on ``model.f`` with
     ``substeps`` steps of ``h / substeps``, ``D`` (2 x (2 substeps + 1)) the disturbance at the
-    stage times (the layout of :meth:`models.dynamics.GyroRollModel.step_function`), and the
+    stage times (the layout of :func:`models.integrators.plant_step_function`), and the
     states after each inner step ``(x_1 .. x_{S-1})`` as a second output (4 x (S - 1))."""
     x = ca.SX.sym("x", NX)
     u = ca.SX.sym("u")
