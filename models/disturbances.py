@@ -12,10 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gyrostab.models.constants import GRAVITY_M_S2 as G
+from gyrostab.models.constants import SEA_WATER_DENSITY_KG_M3
 from gyrostab.models.hydrostatics import gz_key, vessel_gz_curve
 from gyrostab.models.params import Scenario
-
-G = 9.81
 
 
 def wave_number(omega):
@@ -23,7 +23,8 @@ def wave_number(omega):
     return np.asarray(omega, float) ** 2 / G
 
 
-def thesis_wave_moment(k, amplitude, length, width, draught, water_density=1025.0):
+def thesis_wave_moment(k, amplitude, length, width, draught,
+                       water_density=SEA_WATER_DENSITY_KG_M3):
     """Thesis eq. 5.16-5.17 (imp3_func.m ``F_Max_WM``): bottom-pressure Froude-Krylov moment.
 
     ``F0 = rho_w g zeta_a L exp(-k T) (-b cos(k b/2)/k + 2 sin(k b/2)/k^2)``, N m, with
@@ -35,7 +36,8 @@ def thesis_wave_moment(k, amplitude, length, width, draught, water_density=1025.
             * (-b * np.cos(k * b / 2) / k + 2 * np.sin(k * b / 2) / k ** 2))
 
 
-def froude_krylov_moment(k, amplitude, length, width, draught, kg, water_density=1025.0):
+def froude_krylov_moment(k, amplitude, length, width, draught, kg,
+                         water_density=SEA_WATER_DENSITY_KG_M3):
     """Full Froude-Krylov roll moment amplitude of a box about G, N m (physics.md section 3).
 
     ``M_O = 2 rho g zeta_a L [exp(-kT)(sin(k b2) - k b2 cos(k b2))/k^2
@@ -146,8 +148,8 @@ def wave_moment_per_amplitude(scenario: Scenario, omega):
     k = wave_number(omega)
     T = wave_draught(scenario)
     if w.model == "thesis":
-        return thesis_wave_moment(k, 1.0, v.length, v.width, T, w.water_density)
-    return froude_krylov_moment(k, 1.0, v.length, v.width, T, v.kg, w.water_density)
+        return thesis_wave_moment(k, 1.0, v.length, v.width, T, v.water_density)
+    return froude_krylov_moment(k, 1.0, v.length, v.width, T, v.kg, v.water_density)
 
 
 def disturbance_for(scenario: Scenario) -> Disturbance:

@@ -26,10 +26,11 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from gyrostab.models.constants import GRAVITY_M_S2
 from gyrostab.models.hydrostatics import gz_key, vessel_gz_restoring
 from gyrostab.models.params import Scenario
 
-G = 9.81  # m/s^2, thesis Tables 5.1.1-5.3.1
+G = GRAVITY_M_S2  # m/s^2 (models.constants)
 
 #: Physical parameters, symbolic in the model (so sizing can differentiate), in this order.
 PARAM_NAMES = (

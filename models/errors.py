@@ -18,6 +18,11 @@ class ParameterError(GyrostabError, ValueError):
         super().__init__(text)
 
 
+class DeprecatedKeyWarning(DeprecationWarning):
+    """A renamed scenario or options key was used; the message names the new key. The command
+    line shows these (Python hides a plain DeprecationWarning outside ``__main__``)."""
+
+
 class InputFileError(GyrostabError, ValueError):
     """A file (TOML, Britfair, CSV) cannot be read: names the file, the line and what was expected."""
 

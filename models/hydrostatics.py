@@ -21,12 +21,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gyrostab.models.constants import SEA_WATER_DENSITY_KG_M3
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.gz_restoring import gz_restoring
 from gyrostab.models.hull import GZTable, Hull, load_hull, load_hull_or_table
 from gyrostab.models.params import Scenario
 
-RHO_SEA = 1025.0  # kg/m^3, thesis Table 4.2.1
+RHO_SEA = SEA_WATER_DENSITY_KG_M3  # kg/m^3, the default water (models.constants)
 
 
 # ------------------------------------------------------------------ preparation
@@ -477,21 +478,24 @@ def cross_curves(hull: Hull, displacements_kg, angles_rad, lcg_m: float | None =
 # ------------------------------------------------------------- scenario helper
 @functools.lru_cache(maxsize=64)
 def vessel_gz_curve(hull_spec: str, length: float | None, beam: float | None, depth: float | None,
-                    displacement_kg: float, kg_m: float, lcg_m: float | None = None) -> GZCurve:
+                    displacement_kg: float, kg_m: float, lcg_m: float | None = None,
+                    water_density: float = RHO_SEA) -> GZCurve:
     """The GZ curve (0..180 deg, 1 deg, free trim) for ``vessel.restoring = "gz"`` (cached).
 
-    ``hull_spec`` as :func:`models.hull.load_hull` (or a 2-column GZ-table CSV); m, kg.
+    ``hull_spec`` as :func:`models.hull.load_hull` (or a 2-column GZ-table CSV); m, kg, kg/m^3.
     """
     hull = load_hull_or_table(hull_spec, length, beam, depth)
-    return gz_curve(hull, displacement_kg, kg_m, lcg_m, np.arange(0.0, 181.0, 1.0), True)
+    return gz_curve(hull, displacement_kg, kg_m, lcg_m, np.arange(0.0, 181.0, 1.0), True,
+                    water_density)
 
 
 @functools.lru_cache(maxsize=64)
 def vessel_gz_restoring(hull_spec: str, length: float | None, beam: float | None,
                         depth: float | None, displacement_kg: float, kg_m: float,
-                        lcg_m: float | None = None):
+                        lcg_m: float | None = None, water_density: float = RHO_SEA):
     """:class:`models.gz_restoring.GZRestoring` of :func:`vessel_gz_curve` (cached)."""
-    c = vessel_gz_curve(hull_spec, length, beam, depth, displacement_kg, kg_m, lcg_m)
+    c = vessel_gz_curve(hull_spec, length, beam, depth, displacement_kg, kg_m, lcg_m,
+                        water_density)
     return gz_restoring(c.angles_rad, c.gz_m)
 
 
@@ -501,8 +505,10 @@ def gz_key(scenario: Scenario):
     v = scenario.vessel
     if scenario.mode != "water" or v.restoring != "gz":
         return None
-    return (v.hull, v.length, v.width, v.height, scenario.displacement_kg, v.kg, v.lcg_m)
+    return (v.hull, v.length, v.width, v.height, scenario.displacement_kg, v.kg, v.lcg_m,
+            v.water_density)
 
 
 __all__ = ["UprightHydrostatics", "GZCurve", "upright_hydrostatics", "gz_curve", "cross_curves",
-           "curve_summary", "vessel_gz_curve", "vessel_gz_restoring", "gz_key", "RHO_SEA", "load_hull"]
+           "curve_summary", "vessel_gz_curve", "vessel_gz_restoring", "gz_key", "RHO_SEA",
+           "load_hull"]

@@ -7,10 +7,12 @@ in ``_deg``. Defaults are the thesis's water-mode code (Zhang 2014, Appendix D, 
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field, fields
 from typing import Optional
 
-from gyrostab.models.errors import ParameterError
+from gyrostab.models.constants import AIR_DENSITY_KG_M3, SEA_WATER_DENSITY_KG_M3
+from gyrostab.models.errors import DeprecatedKeyWarning, ParameterError
 
 
 def unit_field(default, unit: str, doc: str, **kw):
@@ -19,6 +21,10 @@ def unit_field(default, unit: str, doc: str, **kw):
 
 
 _f = unit_field
+
+
+def _deprecated(old: str, new: str) -> None:
+    warnings.warn(f"{old} is deprecated, use {new}", DeprecatedKeyWarning, stacklevel=3)
 
 
 def _positive(section: str, obj, *names: str) -> None:
@@ -79,12 +85,16 @@ class Vessel:
     hull: str = _f("box", "-", "hull for restoring = 'gz': 'box' (length x width x height), "
                                "a shipped hull name, or a path to a .bri or offsets .csv file")
     lcg: float = _f(-1.0, "m", "LCG from the aft end for the GZ curve; negative: mid-length")
+    water_density: float = _f(SEA_WATER_DENSITY_KG_M3, "kg/m^3", "density of the water the hull "
+                              "floats in: its draught and GZ curve and the wave moment (sea "
+                              "1025, fresh 1000)")
 
     def __post_init__(self):
         s = "vessel"
         _positive(s, self, "body_mass", "width", "height", "length", "draught")
         _non_negative(s, self, "point_mass", "point_mass_height")
         _finite(s, self, "kg", "gm0", "body_cg_height", "lcg")
+        _positive(s, self, "water_density")
         if not isinstance(self.point_mass_in_inertia, bool):
             raise ParameterError(f"{s}.point_mass_in_inertia", self.point_mass_in_inertia,
                                  "true or false")
@@ -116,16 +126,22 @@ class Gyro:
     cg_height: float = _f(0.3, "m", "dG, gyro CG above the pivot")
     shape_factor: float = _f(0.5, "-", "k of IG33 = k mG rG^2: 0.5 solid disk (thesis), up to "
                                        "1 for a rim-weighted wheel")
-    precession_limit_deg: float = _f(90.0, "deg", "precession angle where the gyro counts as lost "
-                                                  "(thesis: 90)")
+    loss_angle_deg: float = _f(90.0, "deg", "precession angle where the gyro counts as lost and "
+                                            "the run ends (thesis: 90)")
 
     def __post_init__(self):
         s = "gyro"
         _positive(s, self, "mass", "radius", "thickness")
         _non_negative(s, self, "spin")
         _finite(s, self, "cg_height")
-        _in_range(s, self, "precession_limit_deg", 0.0, 180.0, lo_open=True)
+        _in_range(s, self, "loss_angle_deg", 0.0, 180.0, lo_open=True)
         _in_range(s, self, "shape_factor", 0.5, 1.0)
+
+    @property
+    def precession_limit_deg(self) -> float:
+        """Deprecated name of :attr:`loss_angle_deg`, deg."""
+        _deprecated("gyro.precession_limit_deg", "gyro.loss_angle_deg")
+        return self.loss_angle_deg
 
     @property
     def angular_momentum(self) -> float:
@@ -144,14 +160,13 @@ class Wave:
     model: str = _f("thesis", "-", "'thesis' (eq. 5.16-5.17, bottom pressure) or "
                                    "'froude-krylov' (full box form about G)")
     components: int = _f(200, "-", "number of harmonic components of an irregular sea")
-    water_density: float = _f(1025.0, "kg/m^3", "sea water density")
 
     def __post_init__(self):
         s = "wave"
         _choice(s, self, "kind", ("none", "constant", "regular", "irregular"))
         _choice(s, self, "model", ("thesis", "froude-krylov"))
         _non_negative(s, self, "height")
-        _positive(s, self, "period", "water_density")
+        _positive(s, self, "period")
         if not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0:
             raise ParameterError(f"{s}.seed", self.seed, "an integer >= 0")
         if not isinstance(self.components, int) or not (1 <= self.components <= 5000):
@@ -167,7 +182,7 @@ class Wind:
     area: float = _f(3.25, "m^2", "A, lateral windage area")
     arm: float = _f(0.8, "m", "dW, heeling arm of the wind force")
     period: float = _f(5.0, "s", "Tw, period of a periodic wind")
-    air_density: float = _f(1.225, "kg/m^3", "air density")
+    air_density: float = _f(AIR_DENSITY_KG_M3, "kg/m^3", "air density (ISA sea level 1.225)")
 
     def __post_init__(self):
         s = "wind"
@@ -228,7 +243,8 @@ class ControllerSpec:
     integrator: str = _f("rk4", "-", "NMPC integrator: 'rk4', 'rk2', 'euler' or 'collocation'")
     solver: str = _f("osqp-rti", "-", "NMPC solver: 'osqp-rti', 'qrqp-rti' or 'ipopt'")
     disturbance: str = _f("preview", "-", "NMPC disturbance knowledge: 'preview' or 'estimated'")
-    precession_limit_deg: float = _f(70.0, "deg", "NMPC bound on |theta| (soft)")
+    precession_bound_deg: float = _f(70.0, "deg", "NMPC bound on |theta| (soft; below "
+                                                  "gyro.loss_angle_deg)")
     precession_rate_limit: float = _f(10.0, "rad/s", "NMPC bound on |theta_dot| (soft)")
     weights: tuple = _f((1.0, 0.1, 100.0, 10.0), "-", "NMPC stage weights on "
                         "[theta, theta_dot, rho, rho_dot] (scaled units)")
@@ -255,7 +271,7 @@ class ControllerSpec:
         _non_negative(s, self, "torque_limit", "horizon", "prediction_step",
                       "lqr_input_weight", "torque_weight", "soft_l1_weight", "soft_l2_weight")
         _positive(s, self, "precession_rate_limit")
-        _in_range(s, self, "precession_limit_deg", 0.0, 90.0, lo_open=True)
+        _in_range(s, self, "precession_bound_deg", 0.0, 90.0, lo_open=True)
         _choice(s, self, "integrator", ("rk4", "rk2", "euler", "collocation"))
         _choice(s, self, "solver", ("osqp-rti", "qrqp-rti", "ipopt"))
         _choice(s, self, "disturbance", ("preview", "estimated"))
@@ -270,6 +286,12 @@ class ControllerSpec:
             object.__setattr__(self, name, tuple(float(v) for v in value))
         if self.lqr_input_weight <= 0:
             raise ParameterError(f"{s}.lqr_input_weight", self.lqr_input_weight, "a number > 0")
+
+    @property
+    def precession_limit_deg(self) -> float:
+        """Deprecated name of :attr:`precession_bound_deg`, deg."""
+        _deprecated("controller.precession_limit_deg", "controller.precession_bound_deg")
+        return self.precession_bound_deg
 
 
 @dataclass(frozen=True)

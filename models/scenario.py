@@ -6,6 +6,7 @@ import functools
 import math
 import re
 import typing
+import warnings
 from importlib import resources
 from pathlib import Path
 
@@ -14,11 +15,54 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 
-from gyrostab.models.errors import InputFileError, ParameterError
+from gyrostab.models.errors import DeprecatedKeyWarning, InputFileError, ParameterError
 from gyrostab.models.params import SECTIONS, Scenario
 
 PRESET_PACKAGE = "gyrostab.models.presets"
 TOP_KEYS = ("name", "description", "mode")
+
+#: Renamed keys, old -> new ``section.key``: the old ones still load (TOML and ``--set``) with a
+#: :class:`models.errors.DeprecatedKeyWarning` that names the new key.
+RENAMED_KEYS = {
+    "wave.water_density": "vessel.water_density",
+    "gyro.precession_limit_deg": "gyro.loss_angle_deg",
+    "controller.precession_limit_deg": "controller.precession_bound_deg",
+}
+_RENAME_NOTES = {
+    "wave.water_density": "one water density for the wave moment and the hull's draught and GZ",
+    "gyro.precession_limit_deg": "the angle where the gyro counts as lost",
+    "controller.precession_limit_deg": "the NMPC's soft bound on the precession",
+}
+
+
+def renamed_key(path: str, origin: str = "scenario") -> str:
+    """The current name of ``section.key`` (warning once per use when it is a renamed one)."""
+    new = RENAMED_KEYS.get(path)
+    if new is None:
+        return path
+    warnings.warn(f"{origin}: {path} is deprecated, use {new} ({_RENAME_NOTES[path]})",
+                  DeprecatedKeyWarning, stacklevel=3)
+    return new
+
+
+def _upgrade(data: dict, origin: str) -> dict:
+    """A copy of a scenario dict with renamed keys moved to their new names."""
+    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
+    for old, new in RENAMED_KEYS.items():
+        section, key = old.split(".")
+        values = out.get(section)
+        if not isinstance(values, dict) or key not in values:
+            continue
+        new_section, new_key = renamed_key(old, origin).split(".")
+        target = out.setdefault(new_section, {})
+        if not isinstance(target, dict):
+            continue  # reported as not a table by scenario_from_dict
+        value = values.pop(key)
+        if new_key in target and target[new_key] != value:
+            raise ParameterError(old, value, f"only {new} (= {target[new_key]!r}), its new name",
+                                 reason=f"both the old and the new key given in {origin}")
+        target[new_key] = value
+    return out
 
 
 def preset_names() -> list[str]:
@@ -85,7 +129,9 @@ def _coerce(key: str, value, hint):
 
 
 def scenario_from_dict(data: dict, origin: str = "scenario") -> Scenario:
-    """Build and validate a :class:`Scenario` from a nested dict (as read from TOML)."""
+    """Build and validate a :class:`Scenario` from a nested dict (as read from TOML); renamed
+    keys (:data:`RENAMED_KEYS`) are read under their new names, with a deprecation warning."""
+    data = _upgrade(data, origin)
     unknown = [k for k in data if k not in TOP_KEYS and k not in SECTIONS]
     if unknown:
         raise ParameterError(unknown[0], data[unknown[0]],
@@ -115,7 +161,7 @@ def _parse_override(text: str) -> tuple[str, str, object]:
     if "=" not in text:
         raise ParameterError("--set", text, "SECTION.KEY=VALUE, e.g. gyro.mass=10")
     path, raw = text.split("=", 1)
-    path, raw = path.strip(), raw.strip()
+    path, raw = renamed_key(path.strip(), "--set"), raw.strip()
     parts = path.split(".")
     if len(parts) == 1 and parts[0] in TOP_KEYS:
         section, key = "", parts[0]
@@ -141,8 +187,9 @@ def _parse_override(text: str) -> tuple[str, str, object]:
 
 
 def apply_overrides(data: dict, overrides: typing.Iterable[str]) -> dict:
-    """A copy of the scenario dict with each ``section.key=value`` override applied."""
-    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
+    """A copy of the scenario dict (renamed keys moved to their new names) with each
+    ``section.key=value`` override applied."""
+    out = _upgrade(data, "scenario")
     for text in overrides:
         section, key, value = _parse_override(text)
         if section:

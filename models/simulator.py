@@ -3,8 +3,8 @@
 The thesis restarts ``ode45`` at every control period (Appendix D, ``imp3.m``); here the plant
 is integrated by the model's fixed-step RK4 inside each period (``simulation.substeps`` steps),
 with the supplied work integrated alongside so that the energy identity of physics.md
-section 2 can be checked. A run ends at its duration, or when ``|theta|`` reaches the
-precession limit or ``|rho|`` the roll limit, whichever comes first.
+section 2 can be checked. A run ends at its duration, or when ``|theta|`` reaches the gyro's
+loss angle (``gyro.loss_angle_deg``) or ``|rho|`` the roll limit, whichever comes first.
 
 Controllers implement :class:`models.controller.Controller` (no import of ``mpc``):
 ``setup(plant)``, ``reset()``, ``__call__(t, x) -> torque`` and, for pure state feedback
@@ -66,7 +66,7 @@ class SimulationResult:
     duration: float
     stop_reason: str
     endurance_s: float | None
-    precession_limit_deg: float
+    loss_angle_deg: float
     roll_limit_deg: float
     controller_stats: dict = field(default_factory=dict)
     metrics: dict = field(default_factory=dict)
@@ -180,7 +180,7 @@ class Simulator:
         self.disturbance = disturbance if disturbance is not None else disturbance_for(scenario)
         sim = scenario.simulation
         self.dt, self.substeps = sim.dt, sim.substeps
-        self.theta_limit = math.radians(scenario.gyro.precession_limit_deg)
+        self.theta_limit = math.radians(scenario.gyro.loss_angle_deg)
         self.rho_limit = math.radians(sim.roll_limit_deg)
         self._dist_cache: dict = {}
 
@@ -266,7 +266,7 @@ class Simulator:
             t=t, x=X, u=U, gyro_torque=tau, energy=energy, work=work, impulse=impulse,
             disturbance=dist,
             dt=self.dt, duration=float(steps * self.dt), stop_reason=stop, endurance_s=endurance,
-            precession_limit_deg=sc.gyro.precession_limit_deg,
+            loss_angle_deg=sc.gyro.loss_angle_deg,
             roll_limit_deg=sc.simulation.roll_limit_deg, controller_stats=stats, metrics=metrics)
 
     # ------------------------------------------------------------------------------------

@@ -235,7 +235,7 @@ class NMPC(Controller):
         self._u_prev, self._t_prev = u, t
         o = self.options
         self.max_precession_violation = max(self.max_precession_violation,
-                                            abs(x[0]) - o.precession_limit_rad)
+                                            abs(x[0]) - o.precession_bound_rad)
         self.max_rate_violation = max(self.max_rate_violation,
                                       abs(x[1]) - o.precession_rate_limit_rad_s)
         self.log["fallback"].append(fallback)

@@ -59,7 +59,7 @@ class NMPCOptions:
     disturbance: str
     hessian: str
     observer_frequency: str
-    precession_limit_rad: float
+    precession_bound_rad: float
     precession_rate_limit_rad_s: float
     torque_limit_Nm: float
     weights: tuple                 # on scaled [theta, theta_dot, rho, rho_dot]
@@ -104,7 +104,7 @@ class NMPCOptions:
         if stages < 1 or stages > 400:
             raise ParameterError("controller.horizon", horizon,
                                  f"1 to 400 prediction steps of {step:g} s")
-        theta_lim = math.radians(spec.precession_limit_deg)
+        theta_lim = math.radians(spec.precession_bound_deg)
         umax = resolve_torque_limit(spec, angular_momentum)
         if not umax > 0:
             raise ParameterError("controller.torque_limit", spec.torque_limit,
@@ -115,7 +115,7 @@ class NMPCOptions:
                    integrator=spec.integrator, solver=spec.solver,
                    disturbance=spec.disturbance, hessian=spec.hessian,
                    observer_frequency=spec.observer_frequency,
-                   precession_limit_rad=theta_lim,
+                   precession_bound_rad=theta_lim,
                    precession_rate_limit_rad_s=spec.precession_rate_limit,
                    torque_limit_Nm=umax, weights=tuple(spec.weights),
                    torque_weight=spec.torque_weight, soft_l1_weight=spec.soft_l1_weight,
@@ -130,5 +130,5 @@ class NMPCOptions:
     def bound_scaled(self) -> np.ndarray:
         """Scaled |theta| and |theta_dot| limits."""
         xs = self.x_scale
-        return np.array([self.precession_limit_rad / xs[0],
+        return np.array([self.precession_bound_rad / xs[0],
                          self.precession_rate_limit_rad_s / xs[1]])

@@ -13,7 +13,7 @@ condition ``x_N = x_0``. Constraints on the orbit, at the shooting nodes:
 - roll amplitude ``|rho_k - rho_c| <= roll_target`` (``rho_c`` a free centre: a steady wind heels
   the craft by an angle no gyro changes, since ``integral H cos(theta) theta_dot dt = 0`` over a
   periodic precession);
-- ``|theta| <= precession_limit`` (default 70 deg) and ``|theta_dot| <= theta_dot_max`` (the
+- ``|theta| <= precession_bound_deg`` (default 70 deg) and ``|theta_dot| <= theta_dot_max`` (the
   static problem's ``precession_rate_max_rad_s``, thesis 10 rad/s) at the nodes and at the RK4
   step ends inside each interval (without the rate bound the optimum flips the gimbal within one
   interval and overshoots the angle bound between nodes); ``|u_k| <= motor_torque_limit``;
@@ -40,7 +40,8 @@ import numpy as np
 
 from gyrostab.models.controller import Controller
 from gyrostab.models.disturbances import disturbance_for
-from gyrostab.models.dynamics import G, NX, model_for, parameter_vector
+from gyrostab.models.constants import GRAVITY_M_S2 as G
+from gyrostab.models.dynamics import NX, model_for, parameter_vector
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import Scenario
 from gyrostab.models.scenario import replace
@@ -187,7 +188,7 @@ class _Transcription:
             ubg.extend([hi] * n)
             kinds.extend([kind] * n)
 
-        theta_lim = math.radians(dyn.precession_limit_deg)
+        theta_lim = math.radians(dyn.precession_bound_deg)
         rate_lim = options.precession_rate_max_rad_s
         bearing, motor = 0, 0
         eps = dyn.motor_power_smoothing_W
@@ -362,7 +363,7 @@ def periodic_lqr_gains(result: DynamicSizingResult, scenario: Scenario,
     shooting map by CasADi; Riccati recursion iterated backwards over periods until it repeats).
     Default weights: states by [precession limit, 5 rad/s, roll target, 0.5 rad/s], torque by
     the motor limit."""
-    dyn = DynamicOptions(**result.dynamic_options)
+    dyn = DynamicOptions.from_dict(result.dynamic_options)
     fw = result.flywheel
     model = model_for(scenario)
     p = np.array(design_parameter_vector(parameter_vector(scenario), fw["mass_kg"], fw["radius_m"],
@@ -381,7 +382,7 @@ def periodic_lqr_gains(result: DynamicSizingResult, scenario: Scenario,
         F.append(np.array(a))
         Gm.append(np.array(b))
     if weights is None:
-        sx = np.array([math.radians(dyn.precession_limit_deg), 5.0,
+        sx = np.array([math.radians(dyn.precession_bound_deg), 5.0,
                        math.radians(dyn.roll_target_deg), 0.5])
         Q = np.diag(1.0 / sx ** 2)
         R = np.array([[1.0 / dyn.motor_torque_limit_Nm ** 2]])
@@ -416,7 +417,7 @@ def verify_in_simulator(result: DynamicSizingResult, scenario: Scenario, periods
     if result.status != "optimal":
         raise ParameterError("result.status", result.status, "'optimal'")
     fw = result.flywheel
-    dyn = result.dynamic_options
+    dyn = DynamicOptions.from_dict(result.dynamic_options).to_dict()
     h = result.period_s / result.intervals
     sub = max(1, int(math.ceil(h / scenario.simulation.dt - 1e-9)))
     changes = {"gyro": {"mass": fw["mass_kg"], "radius": fw["radius_m"],
@@ -438,4 +439,4 @@ def verify_in_simulator(result: DynamicSizingResult, scenario: Scenario, periods
             "stop_reason": res.stop_reason, "duration_s": res.duration,
             "within_targets": bool(res.stop_reason == "duration"
                                    and amp <= dyn["roll_target_deg"] * 1.02
-                                   and prec <= dyn["precession_limit_deg"] * 1.02)}
+                                   and prec <= dyn["precession_bound_deg"] * 1.02)}

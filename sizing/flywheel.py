@@ -28,7 +28,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from gyrostab.models.dynamics import G, PARAM_NAMES, inertias
+from gyrostab.models.constants import AIR_GAS_CONSTANT_J_KGK, GRAVITY_M_S2, ROOM_TEMPERATURE_K
+from gyrostab.models.dynamics import PARAM_NAMES, inertias
 from gyrostab.sizing.materials import Material
 
 _IDX = {name: i for i, name in enumerate(PARAM_NAMES)}
@@ -170,7 +171,8 @@ def rim_speed_limit(material: Material, safety_factor: float, wheel: str = "disk
 
 
 # -------------------------------------------------------------------------------- windage
-def gas_density(pressure_Pa, temperature_K=293.15, gas_constant=287.05):
+def gas_density(pressure_Pa, temperature_K=ROOM_TEMPERATURE_K,
+                gas_constant=AIR_GAS_CONSTANT_J_KGK):
     """Ideal gas density ``rho = p / (R T)``, kg/m^3 (a partial vacuum lowers it in proportion
     to pressure, physics.md section 6)."""
     return pressure_Pa / (gas_constant * temperature_K)
@@ -205,7 +207,7 @@ def windage_power(gas_density_kg_m3, spin, radius, gap_m, viscosity_Pa_s):
 
 
 # ------------------------------------------------------------------------------- bearings
-def bearing_load(mass, gyro_moment_Nm=0.0, span_m=0.15, g=G):
+def bearing_load(mass, gyro_moment_Nm=0.0, span_m=0.15, g=GRAVITY_M_S2):
     """Total load on the two spin bearings, N: the flywheel's weight ``m g`` (axial, spin axis
     vertical) plus the gyroscopic reaction moment carried as a couple, ``M / span`` on each
     bearing (notes/gyro.md section 3: "model it as mu (|K_g phi_dot cos alpha| / span) d/2 omega")."""

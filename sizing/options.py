@@ -10,10 +10,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 from dataclasses import dataclass, fields
 
+from gyrostab.models.constants import (AIR_GAS_CONSTANT_J_KGK, AIR_VISCOSITY_20C_PA_S,
+                                       ROOM_TEMPERATURE_K, STANDARD_PRESSURE_PA)
 from gyrostab.models.criteria import CRITERIA_SETS
-from gyrostab.models.errors import ParameterError
+from gyrostab.models.errors import DeprecatedKeyWarning, ParameterError
 from gyrostab.models.params import unit_field
 from gyrostab.sizing.flywheel import WHEELS, wheel_shape_factor
 from gyrostab.sizing.materials import MATERIALS, Material, material
@@ -108,12 +111,12 @@ class SizingOptions:
     motor_power_W: float = _f(500.0, "W", "spin motor power (spin-up time = energy / power)")
     spin_up_time_max_s: float = _f(1800.0, "s", "longest acceptable spin-up time")
     # -- windage (Daily and Nece 1960) ----------------------------------------------------
-    enclosure_pressure_Pa: float = _f(101325.0, "Pa", "gas pressure in the flywheel enclosure "
+    enclosure_pressure_Pa: float = _f(STANDARD_PRESSURE_PA, "Pa", "gas pressure in the flywheel enclosure "
                                                       "(Seakeeper services its vacuum at 20 torr "
                                                       "= 2666 Pa)")
-    gas_temperature_K: float = _f(293.15, "K", "enclosure gas temperature")
-    gas_constant_J_kgK: float = _f(287.05, "J/(kg K)", "specific gas constant (air)")
-    gas_viscosity_Pa_s: float = _f(1.81e-5, "Pa s", "dynamic viscosity of the gas (air, 20 C)")
+    gas_temperature_K: float = _f(ROOM_TEMPERATURE_K, "K", "enclosure gas temperature")
+    gas_constant_J_kgK: float = _f(AIR_GAS_CONSTANT_J_KGK, "J/(kg K)", "specific gas constant (air)")
+    gas_viscosity_Pa_s: float = _f(AIR_VISCOSITY_20C_PA_S, "Pa s", "dynamic viscosity of the gas (air, 20 C)")
     gap_m: float = _f(0.01, "m", "axial gap s between each disk face and the enclosure")
     # -- bearings ------------------------------------------------------------------------
     bearing_mu: float = _f(0.0015, "-", "bearing friction coefficient (SKF deep groove 0.0015)")
@@ -261,7 +264,7 @@ class DynamicOptions:
     """Targets and transcription of the dynamic co-design (issue 5, beyond the thesis)."""
 
     roll_target_deg: float = _f(3.0, "deg", "|roll| bound over the periodic orbit")
-    precession_limit_deg: float = _f(70.0, "deg", "|precession| bound over the orbit")
+    precession_bound_deg: float = _f(70.0, "deg", "|precession| bound over the orbit")
     motor_torque_limit_Nm: float = _f(300.0, "N m", "|gimbal motor torque| bound")
     intervals: int = _f(40, "-", "shooting intervals over one wave period (piecewise-constant "
                                  "torque on each)")
@@ -275,7 +278,7 @@ class DynamicOptions:
 
     def __post_init__(self):
         _num("roll_target_deg", self.roll_target_deg, 0, 90, lo_open=True, hi_open=True)
-        _num("precession_limit_deg", self.precession_limit_deg, 0, 90, lo_open=True, hi_open=True)
+        _num("precession_bound_deg", self.precession_bound_deg, 0, 90, lo_open=True, hi_open=True)
         _num("motor_torque_limit_Nm", self.motor_torque_limit_Nm, 0, None, lo_open=True)
         _num("motor_power_smoothing_W", self.motor_power_smoothing_W, 0, None, lo_open=True)
         _num("torque_regularisation", self.torque_regularisation, 0, None)
@@ -285,6 +288,24 @@ class DynamicOptions:
                 raise ParameterError(f"sizing.{key}", v, f"an integer in [{lo}, {hi}]")
         if not isinstance(self.include_wind, bool):
             raise ParameterError("sizing.include_wind", self.include_wind, "true or false")
+
+    @property
+    def precession_limit_deg(self) -> float:
+        """Deprecated name of :attr:`precession_bound_deg`, deg."""
+        warnings.warn("DynamicOptions.precession_limit_deg is deprecated, use "
+                      "precession_bound_deg", DeprecatedKeyWarning, stacklevel=2)
+        return self.precession_bound_deg
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "DynamicOptions":
+        """Options from a dict such as :meth:`to_dict`'s; the old ``precession_limit_deg`` is
+        read as ``precession_bound_deg`` with a deprecation warning."""
+        data = dict(data)
+        if "precession_limit_deg" in data:
+            warnings.warn("precession_limit_deg of the co-design is deprecated, use "
+                          "precession_bound_deg", DeprecatedKeyWarning, stacklevel=2)
+            data.setdefault("precession_bound_deg", data.pop("precession_limit_deg"))
+        return cls(**data)
 
     def replace(self, **changes) -> "DynamicOptions":
         return dataclasses.replace(self, **changes)

@@ -50,7 +50,7 @@ from gyrostab.models.criteria import (criteria_set, criterion_values, evaluate_c
 from gyrostab.models.dynamics import parameter_vector
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.hull import GZTable, load_hull_or_table
-from gyrostab.models.hydrostatics import cross_curves, gz_curve, upright_hydrostatics
+from gyrostab.models.hydrostatics import RHO_SEA, cross_curves, gz_curve, upright_hydrostatics
 from gyrostab.models.params import Scenario
 from gyrostab.models.scenario import load_scenario
 from gyrostab.sizing.flywheel import (annulus_mass, flywheel_design, flywheel_quantities, rim_speed_limit,
@@ -177,17 +177,19 @@ def curves_model(masses, curves, set_name: str, source: str) -> CriteriaModel:
 
 
 def hull_model(hull, set_name: str, mass_lo: float, mass_hi: float, displacement, kg,
-               lcg_m=None) -> CriteriaModel:
+               lcg_m=None, water_density: float = RHO_SEA) -> CriteriaModel:
     """Rows for a hull; ``displacement(m)`` (kg) and ``kg(m)`` (m) give the loading with a
-    flywheel of mass m. Cross curves once over the displacement range (module docstring)."""
+    flywheel of mass m, in water of ``water_density`` (kg/m^3). Cross curves once over the
+    displacement range (module docstring)."""
     from scipy.interpolate import CubicSpline  # lazy: scipy only for the hull-geometry model
 
     phi = np.radians(ANGLES_DEG)
     masses = _cheb_nodes(mass_lo, mass_hi, _GRID)
     disp = _cheb_nodes(displacement(mass_lo), displacement(mass_hi), _DISPLACEMENTS)
-    kn = cross_curves(hull, disp, phi, lcg_m)
+    kn = cross_curves(hull, disp, phi, lcg_m, water_density)
     z_ref = kg(mass_lo)
-    km = np.array([upright_hydrostatics(hull, d, z_ref, lcg_m).gm0_m + z_ref for d in disp])
+    km = np.array([upright_hydrostatics(hull, d, z_ref, lcg_m, water_density).gm0_m + z_ref
+                   for d in disp])
     if len(disp) > 1:
         kn_s, km_s = CubicSpline(disp, kn, axis=0), CubicSpline(disp, km)
     else:
@@ -293,7 +295,8 @@ def build_context(scenario: Scenario, options: SizingOptions) -> SizingContext:
             lo, hi = bounds["mass"][0], bounds["mass"][1]
             if not opt.count_gyro_mass:
                 lo = hi = scenario.gyro.mass
-            model = hull_model(hull, opt.criteria, lo, hi, ctx.displacement, ctx.kg, lcg)
+            model = hull_model(hull, opt.criteria, lo, hi, ctx.displacement, ctx.kg, lcg,
+                               v.water_density)
             if not opt.count_gyro_mass:
                 model = CriteriaModel(model.source, model.set_name, model.rows, -math.inf,
                                       math.inf, model.reason, info=model.info)
@@ -547,7 +550,8 @@ def exact_criteria(ctx: SizingContext, mass: float, gz_added: float):
     if isinstance(ctx.hull, GZTable):
         a, gz, gm0 = ctx.hull.angles_rad, ctx.hull.gz_m, ctx.hull.gm0_m
     else:
-        c = gz_curve(ctx.hull, ctx.displacement(mass), ctx.kg(mass), ctx.lcg_m, ANGLES_DEG)
+        c = gz_curve(ctx.hull, ctx.displacement(mass), ctx.kg(mass), ctx.lcg_m, ANGLES_DEG,
+                     water_density=ctx.scenario.vessel.water_density)
         a, gz, gm0 = c.angles_rad, c.gz_m, c.gm0_m
     rep = evaluate_criteria(a, gz, gm0, opt.criteria, gz_added)
     rep0 = evaluate_criteria(a, gz, gm0, opt.criteria, 0.0)
@@ -676,7 +680,8 @@ def _solve_checked(prob: StaticProblem, weights, objective: str, power_cap_W=Non
 
 
 def _curve(ctx: SizingContext, mass: float):
-    c = gz_curve(ctx.hull, ctx.displacement(mass), ctx.kg(mass), ctx.lcg_m, ANGLES_DEG)
+    c = gz_curve(ctx.hull, ctx.displacement(mass), ctx.kg(mass), ctx.lcg_m, ANGLES_DEG,
+                 water_density=ctx.scenario.vessel.water_density)
     return c.angles_rad, c.gz_m, c.gm0_m
 
 

@@ -4,9 +4,10 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+import warnings
 
 from gyrostab import __version__
-from gyrostab.models.errors import GyrostabError
+from gyrostab.models.errors import DeprecatedKeyWarning, GyrostabError
 
 #: Sub-command modules, in the order `gyrostab --help` lists them. Each has
 #: ``register(subparsers)`` that adds its parser and sets ``func(args) -> int``.
@@ -33,6 +34,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    warnings.simplefilter("default", DeprecatedKeyWarning)  # renamed keys: tell the user
     try:
         return int(args.func(args) or 0)
     except GyrostabError as exc:

@@ -88,13 +88,13 @@ class ComparisonResult:
 
     scenario: str
     duration_s: float
-    precession_limit_deg: float
+    precession_bound_deg: float
     controllers: dict
     runs: dict = field(default_factory=dict, repr=False, compare=False)
 
     def to_dict(self) -> dict:
         return {"scenario": self.scenario, "duration_s": self.duration_s,
-                "precession_limit_deg": self.precession_limit_deg,
+                "precession_bound_deg": self.precession_bound_deg,
                 "controllers": self.controllers}
 
     def rows(self) -> list[dict]:
@@ -133,7 +133,7 @@ def compare(scenario: Scenario, controllers=None, duration: float | None = None)
         raise ParameterError("--duration", duration, "a number of seconds > 0")
     sim = Simulator(scenario)
     duration = float(duration or scenario.simulation.duration)
-    limit = math.radians(scenario.controller.precession_limit_deg)
+    limit = math.radians(scenario.controller.precession_bound_deg)
     runs, metrics = {}, {}
     for n in dict.fromkeys(names + ("locked",)):
         run = sim.run(build_controller(scenario, n), duration, name=n)
@@ -147,5 +147,5 @@ def compare(scenario: Scenario, controllers=None, duration: float | None = None)
         metrics.pop("locked")
         runs = {n: r for n, r in runs.items() if n in names} | {"locked": runs["locked"]}
     return ComparisonResult(scenario=scenario.name, duration_s=duration,
-                            precession_limit_deg=scenario.controller.precession_limit_deg,
+                            precession_bound_deg=scenario.controller.precession_bound_deg,
                             controllers={n: metrics[n] for n in names}, runs=runs)

@@ -19,7 +19,7 @@ from gyrostab.models.simulator import SimulationResult, Simulator
 
 #: Columns of :func:`stability_table`, in order.
 COLUMNS = ("preset", "hessian", "solver", "duration_s", "stop_reason", "solver_failures",
-           "fallbacks", "max_abs_precession_deg", "precession_limit_deg",
+           "fallbacks", "max_abs_precession_deg", "precession_bound_deg",
            "max_abs_precession_rate_rad_s", "step_ms_median")
 DEFAULT_DURATION_S = 15.0
 HESSIANS = ("projected", "gauss-newton")
@@ -38,7 +38,7 @@ def stability_row(preset: str, hessian: str, result: SimulationResult) -> dict:
         "solver_failures": int(st.get("solver_failures", 0)),
         "fallbacks": int(st.get("fallback_plan_steps", 0)) + int(st.get("fallback_lqr_steps", 0)),
         "max_abs_precession_deg": math.degrees(float(abs(x[:, 0]).max())),
-        "precession_limit_deg": None,
+        "precession_bound_deg": None,
         "max_abs_precession_rate_rad_s": float(abs(x[:, 1]).max()),
         "step_ms_median": st.get("step_ms_median"),
     }
@@ -54,7 +54,7 @@ def run_preset(preset: str, hessian: str = "projected", duration: float = DEFAUL
     controller = NMPC.from_scenario(sc, solver=solver, hessian=hessian)
     result = Simulator(sc).run(controller, duration)
     row = stability_row(preset, hessian, result)
-    row["precession_limit_deg"] = sc.controller.precession_limit_deg
+    row["precession_bound_deg"] = sc.controller.precession_bound_deg
     return row, result
 
 
@@ -74,7 +74,7 @@ def format_table(rows: list[dict]) -> str:
     for r in rows:
         lines.append("{:32s} {:13s} {:17s} {:5d} {:5d} {:10.1f} {:6.1f} {:9.2f}".format(
             r["preset"], r["hessian"], r["stop_reason"], r["solver_failures"], r["fallbacks"],
-            r["max_abs_precession_deg"], r["precession_limit_deg"] or float("nan"),
+            r["max_abs_precession_deg"], r["precession_bound_deg"] or float("nan"),
             r["max_abs_precession_rate_rad_s"]))
     return "\n".join(lines)
 

@@ -8,7 +8,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
-def plot_run(results, path: str, precession_limit_deg: float | None = None,
+def plot_run(results, path: str, loss_angle_deg: float | None = None,
              title: str | None = None) -> None:
     """Gyro angle, vehicle angle, motor torque and gyro counter torque against time, one
     line per run; the precession limit is drawn when given. Writes a PNG to ``path``."""
@@ -19,9 +19,9 @@ def plot_run(results, path: str, precession_limit_deg: float | None = None,
         axes[1].plot(r.t, np.degrees(r.x[:, 2]), label=label)
         axes[2].step(r.t[:-1], r.u, where="post", label=label)
         axes[3].plot(r.t, r.gyro_torque, label=label)
-    if precession_limit_deg:
+    if loss_angle_deg:
         for sign in (1, -1):
-            axes[0].axhline(sign * precession_limit_deg, color="k", ls="--", lw=0.8)
+            axes[0].axhline(sign * loss_angle_deg, color="k", ls="--", lw=0.8)
     labels = ["gyro (precession) angle [deg]", "vehicle (roll) angle [deg]",
               "gimbal motor torque [N m]", "gyro counter torque [N m]"]
     for ax, lab in zip(axes, labels):

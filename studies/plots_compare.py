@@ -22,7 +22,7 @@ def plot_comparison(result, path: str) -> str:
         axes[1].plot(t, np.degrees(run.x[:, 0]), lw=1)
         axes[2].plot(t[:-1], run.u, lw=1)
         axes[3].plot(t, run.gyro_torque, lw=1)
-    lim = result.precession_limit_deg
+    lim = result.precession_bound_deg
     for y, style in ((lim, "--"), (-lim, "--"), (90.0, ":"), (-90.0, ":")):
         axes[1].axhline(y, color="k", ls=style, lw=0.8)
     axes[0].set_ylabel("roll (deg)")

@@ -43,8 +43,8 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print_json(result.to_dict())
     else:
-        print(f"scenario {result.scenario}, {result.duration_s:g} s, precession limit "
-              f"{result.precession_limit_deg:g} deg")
+        print(f"scenario {result.scenario}, {result.duration_s:g} s, precession bound "
+              f"{result.precession_bound_deg:g} deg")
         print_table(result.rows(), TABLE_COLUMNS)
         if args.plot:
             print(f"plot written to {args.plot}")

@@ -103,7 +103,7 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         from gyrostab.studies.plots import plot_run
 
-        plot_run([result], args.plot, precession_limit_deg=scenario.gyro.precession_limit_deg)
+        plot_run([result], args.plot, loss_angle_deg=scenario.gyro.loss_angle_deg)
     if args.json:
         print_json(result.to_dict(series=args.series))
         return 0

@@ -106,7 +106,7 @@ def dynamic_options_from_args(args: argparse.Namespace):
 
     kw = {}
     for flag, key in (("roll_target", "roll_target_deg"),
-                      ("precession_limit", "precession_limit_deg"),
+                      ("precession_limit", "precession_bound_deg"),
                       ("torque_limit", "motor_torque_limit_Nm"), ("intervals", "intervals")):
         value = getattr(args, flag)
         if value is not None:

@@ -14,13 +14,13 @@ import math
 
 import numpy as np
 
+from gyrostab.models.constants import GRAVITY_M_S2 as G
 from gyrostab.models.criteria import binding_criterion, criterion_values, required_lever_from_values
 from gyrostab.models.hull import load_hull
 from gyrostab.models.hydrostatics import gz_curve
 from gyrostab.studies.replication.row import ReplicationRow
 
 SET = "msa-small-workboat"
-G = 9.81
 
 #: Table 4.3.1, old GZ (NEWT, 450 kg, B 1.0 m, KG 0.4 m) and the published lever.
 THESIS_OLD = {"area_0_30": 0.0073, "area_0_40": 0.0143, "area_30_40": 0.006,

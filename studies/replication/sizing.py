@@ -10,6 +10,7 @@ return the masses; the torque follows as ``H theta_dot = 606 N m``.
 """
 from __future__ import annotations
 
+from gyrostab.models.constants import GRAVITY_M_S2
 from gyrostab.studies.replication.chapter4 import THESIS_LEVER_M, THESIS_LEVER_NM
 from gyrostab.studies.replication.row import ReplicationRow
 
@@ -47,5 +48,5 @@ def rows() -> list[ReplicationRow]:
             case, "gyro torque H theta_dot", "N m", THESIS_LEVER_NM,
             None if torque is None else round(torque, 1),
             torque is not None and abs(torque - THESIS_LEVER_NM) <= 0.01 * THESIS_LEVER_NM,
-            f"{THESIS_LEVER_M} m x 450 kg x 9.81 m/s^2; within 1 %"))
+            f"{THESIS_LEVER_M} m x 450 kg x {GRAVITY_M_S2:g} m/s^2; within 1 %"))
     return out

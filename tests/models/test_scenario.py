@@ -28,7 +28,7 @@ def test_toml_round_trip(name, tmp_path):
 def test_show_has_every_key_with_unit():
     text = scenario_to_toml(load_scenario("thesis-water-a"))
     for key in ("body_mass = 290.0  # [kg]", "spin = 1047.0  # [rad/s]",
-                "precession_limit_deg = 90.0  # [deg]", "duration = 10.0  # [s]",
+                "loss_angle_deg = 90.0  # [deg]", "duration = 10.0  # [s]",
                 "# poles = "):
         assert key in text
 
@@ -77,3 +77,20 @@ def test_unknown_preset_and_missing_file():
 def test_unknown_section_key_in_file():
     with pytest.raises(ParameterError, match="gyro.colour"):
         scenario_from_dict({"gyro": {"colour": "red"}})
+
+
+@pytest.mark.parametrize("old,new,value", [
+    ("gyro.precession_limit_deg", "gyro.loss_angle_deg", 80.0),
+    ("controller.precession_limit_deg", "controller.precession_bound_deg", 60.0),
+])
+def test_renamed_precession_keys_still_load_with_a_warning(old, new, value):
+    from gyrostab.models.errors import DeprecatedKeyWarning
+
+    with pytest.warns(DeprecatedKeyWarning, match=new):
+        s = load_scenario("thesis-water-a", [f"{old}={value}"])
+    section, key = new.split(".")
+    assert getattr(getattr(s, section), key) == value
+    with pytest.warns(DeprecatedKeyWarning, match=new):
+        assert getattr(getattr(s, section), "precession_limit_deg") == value
+    text = scenario_to_toml(s)
+    assert f"{key} = {value}" in text and "precession_limit_deg" not in text

@@ -45,7 +45,7 @@ def test_mirror_symmetry(preset, name):
                                   "thesis-disturbed-constant"])
 def test_energy_identity_over_10_s(preset, name):
     """E(t) - E(0) = integral of u theta_dot + M_d rho_dot dt (thesis 5.4, physics.md 2)."""
-    s = preset(name, "simulation.duration=10", "gyro.precession_limit_deg=180",
+    s = preset(name, "simulation.duration=10", "gyro.loss_angle_deg=180",
                "simulation.roll_limit_deg=180")
     r = Simulator(s).run(make_controller(s))
     assert r.metrics["energy_balance_rel_error"] < 1e-5
@@ -150,7 +150,7 @@ def test_land_mode_falls_as_the_inverted_pendulum(preset):
 def test_energy_identity_with_gz_restoring(preset, name):
     """The identity still holds with the hull's GZ curve as the restoring moment (issue 4)."""
     s = preset(name, "vessel.restoring='gz'", "vessel.hull='newt-round-bilge'",
-               "simulation.duration=10", "gyro.precession_limit_deg=180")
+               "simulation.duration=10", "gyro.loss_angle_deg=180")
     r = Simulator(s).run(make_controller(s))
     assert r.metrics["energy_balance_rel_error"] < 1e-5
 

@@ -13,7 +13,7 @@ from gyrostab.mpc.factory import make_controller
 from gyrostab.mpc.nmpc import NMPC, closed_loop_cost
 from gyrostab.mpc.rti import SolveOutcome
 
-WIDE = dict(precession_limit_deg=89.0, precession_rate_limit=100.0, torque_limit=1e5)
+WIDE = dict(precession_bound_deg=89.0, precession_rate_limit=100.0, torque_limit=1e5)
 
 
 @pytest.fixture
@@ -42,17 +42,17 @@ def test_first_move_equals_lqr_without_active_constraints(no_jit, solver, tol):
     assert u == pytest.approx(u_lqr, rel=tol)
 
 
-def test_first_move_differs_when_precession_limit_active(no_jit):
+def test_first_move_differs_when_precession_bound_active(no_jit):
     sc = load_scenario("thesis-water-a")
     x0 = np.array([0.0, 0.0, math.radians(5.0), 0.0])
     # weights are on scaled states (theta / its limit), so the same limit is kept in the
     # unconstrained reference and only the soft bound is made far looser by a large slack
     opts = dict(solver="qrqp-rti", horizon=2.0, precession_rate_limit=100.0, torque_limit=1e5)
-    u_free, c = first_move(sc, x0, precession_limit_deg=80.0, **opts)
+    u_free, c = first_move(sc, x0, precession_bound_deg=80.0, **opts)
     peak = np.max(np.abs(c.solver.it.Z[:, 0] * c.xs[0]))       # the unconstrained plan's
     assert u_free == pytest.approx(-float(c.lqr_gain @ x0), rel=2e-2)
     limit = math.degrees(peak) / 3
-    u, c = first_move(sc, x0, precession_limit_deg=limit, **opts)
+    u, c = first_move(sc, x0, precession_bound_deg=limit, **opts)
     u_lqr = -float(c.lqr_gain @ x0)
     assert abs(u - u_lqr) > 0.1 * abs(u_lqr)
     theta_plan = c.solver.it.Z[:, 0] * c.xs[0]
@@ -60,8 +60,8 @@ def test_first_move_differs_when_precession_limit_active(no_jit):
 
 
 @pytest.mark.parametrize("key,value", [
-    ("horizon", -1.0), ("weights", (1.0, -0.1, 100.0, 10.0)), ("precession_limit_deg", 0.0),
-    ("precession_limit_deg", 95.0), ("precession_rate_limit", -2.0), ("torque_limit", -5.0),
+    ("horizon", -1.0), ("weights", (1.0, -0.1, 100.0, 10.0)), ("precession_bound_deg", 0.0),
+    ("precession_bound_deg", 95.0), ("precession_rate_limit", -2.0), ("torque_limit", -5.0),
     ("torque_weight", -1.0), ("soft_l1_weight", -1.0), ("solver", "sqp"),
     ("integrator", "rk9"), ("disturbance", "oracle"), ("hessian", "bfgs"),
 ])
@@ -199,7 +199,7 @@ def test_irregular_seas_reduce_roll_against_the_locked_gyro(nmpc_runs, mode, tz)
     st = c.stats()
     assert r.stop_reason == "duration" and st["solver_failures"] == 0
     assert r.metrics["rms_roll_deg"] < 0.5 * locked.metrics["rms_roll_deg"]
-    assert r.metrics["max_abs_precession_deg"] <= sc.controller.precession_limit_deg + 1.0
+    assert r.metrics["max_abs_precession_deg"] <= sc.controller.precession_bound_deg + 1.0
 
 
 @pytest.mark.slow

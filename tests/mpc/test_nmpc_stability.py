@@ -24,11 +24,11 @@ DISTURBED = [n for n in preset_names() if "disturbed" in n or "wave" in n]
 def _check(nmpc_runs, preset, **opts):
     sc, r, c = nmpc_runs.get(preset, DURATION_S, **opts)
     row = stability_row(preset, opts.get("hessian", "projected"), r)
-    row["precession_limit_deg"] = sc.controller.precession_limit_deg
+    row["precession_bound_deg"] = sc.controller.precession_bound_deg
     assert set(COLUMNS) == set(row)
     assert row["stop_reason"] == "duration", format_table([row])
     assert row["solver_failures"] == 0 and row["fallbacks"] == 0, format_table([row])
-    assert row["max_abs_precession_deg"] <= row["precession_limit_deg"] + 1.0, format_table([row])
+    assert row["max_abs_precession_deg"] <= row["precession_bound_deg"] + 1.0, format_table([row])
     return row
 
 

@@ -27,7 +27,7 @@ def test_codesign_orbit_meets_its_targets(design):
     dyn = DynamicOptions()
     assert np.allclose(d.x[0], d.x[-1])                         # periodic
     assert d.roll_amplitude_deg <= dyn.roll_target_deg * (1 + 1e-6)
-    assert d.max_abs_precession_deg <= dyn.precession_limit_deg * (1 + 1e-6)
+    assert d.max_abs_precession_deg <= dyn.precession_bound_deg * (1 + 1e-6)
     assert d.max_motor_torque_Nm <= dyn.motor_torque_limit_Nm * (1 + 1e-6)
     assert "roll_amplitude" in d.active_constraints
     # a steady wind heels the craft by about M_wind / (m g GM0); no gyro removes it
