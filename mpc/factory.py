@@ -1,44 +1,125 @@
-"""Build the controller a scenario (or the command line) names, through the one interface."""
+"""The one controller registry: every name a command accepts, what it builds, in one line each.
+
+A name stands for a controller kind (``controller.kind`` of the scenario) and, for the NMPC
+variants, ``[controller]`` keys replaced (the solver, the disturbance knowledge). Every command
+that takes controller names (simulate, compare, pareto, sweep, the study) checks them here and
+lists them with :func:`controllers_help`.
+"""
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
+from gyrostab.models.controller import Controller
 from gyrostab.models.dynamics import model_for, parameter_vector
 from gyrostab.models.errors import ParameterError
-from gyrostab.models.params import CONTROLLER_KINDS, Scenario
+from gyrostab.models.params import Scenario
+from gyrostab.mpc import baselines
 from gyrostab.mpc.linear import NoControl, StateFeedback, lqr, pole_placement
+from gyrostab.mpc.nmpc import NMPC
 
 #: The thesis's design: all four closed-loop poles at -20 1/s (imp3.m, P = [-20 -20 -20 -20]).
 THESIS_POLES = (-20.0, -20.0, -20.0, -20.0)
 
 
-def make_controller(scenario: Scenario, kind: str | None = None):
-    """The controller of ``kind`` (default ``scenario.controller.kind``) for ``scenario``.
+@dataclass(frozen=True)
+class ControllerEntry:
+    """One registry name: the ``controller.kind`` it builds, the ``[controller]`` keys it
+    replaces, and a one-line description for ``--help``."""
+
+    kind: str
+    changes: tuple
+    description: str
+
+    def overrides(self) -> list[str]:
+        """The entry as scenario ``--set`` overrides (``controller.kind`` and its keys)."""
+        return [f'controller.kind="{self.kind}"'] + [f'controller.{k}="{v}"'
+                                                     for k, v in self.changes]
+
+
+#: Every controller name, in the order ``--help`` lists them.
+CONTROLLERS = {
+    "pole": ControllerEntry("pole", (), "pole placement on the linearisation (default the "
+                                        "thesis's poles at -20 1/s), or controller.gains"),
+    "lqr": ControllerEntry("lqr", (), "LQR with controller.lqr_weights and lqr_input_weight"),
+    "lqr-sat": ControllerEntry("lqr-sat", (), "LQR saturated at the NMPC's torque limit"),
+    "locked": ControllerEntry("locked", (), "gimbal held at zero: the passive reference"),
+    "none": ControllerEntry("none", (), "no motor torque: a free gimbal"),
+    "nmpc": ControllerEntry("nmpc", (), "NMPC with the scenario's solver and disturbance "
+                                        "knowledge"),
+    "nmpc-osqp": ControllerEntry("nmpc", (("solver", "osqp-rti"),),
+                                 "NMPC, real-time iteration, QP by OSQP"),
+    "nmpc-qrqp": ControllerEntry("nmpc", (("solver", "qrqp-rti"),),
+                                 "NMPC, real-time iteration, QP by qrqp"),
+    "nmpc-ipopt": ControllerEntry("nmpc", (("solver", "ipopt"),),
+                                  "NMPC solved to convergence by IPOPT (the reference)"),
+    "nmpc-preview": ControllerEntry("nmpc", (("disturbance", "preview"),),
+                                    "NMPC with the wave and wind known over the horizon"),
+    "nmpc-estimated": ControllerEntry("nmpc", (("disturbance", "estimated"),),
+                                      "NMPC with the disturbance estimated by the observer"),
+}
+
+
+def controller_names() -> tuple[str, ...]:
+    """The registry's names, in order."""
+    return tuple(CONTROLLERS)
+
+
+def controllers_help() -> str:
+    """The names and their descriptions, for an argparse ``help`` text."""
+    return "; ".join(f"{n}: {e.description}" for n, e in CONTROLLERS.items())
+
+
+def controller_entry(name: str, key: str = "controller.kind") -> ControllerEntry:
+    """The registry entry of ``name``; a ParameterError naming ``key`` and the names if none."""
+    if name not in CONTROLLERS:
+        raise ParameterError(key, name, "one of " + ", ".join(CONTROLLERS))
+    return CONTROLLERS[name]
+
+
+def parse_controllers(text: str | None, key: str = "--controllers") -> tuple[str, ...]:
+    """``"pole,lqr,nmpc"`` -> the names, each checked against the registry (empty if none)."""
+    names = tuple(n.strip() for n in (text or "").split(",") if n.strip())
+    for n in names:
+        controller_entry(n, key)
+    return names
+
+
+def build_controller(scenario: Scenario, name: str | None = None,
+                     key: str = "controller.kind") -> Controller:
+    """The controller of registry ``name`` (default ``scenario.controller.kind``) for
+    ``scenario``, named ``name``.
 
     ``pole``: the scenario's explicit ``controller.gains`` if given, else pole placement at
     ``controller.poles`` (default the thesis's four poles at -20) on the model's linearisation.
     ``lqr``: LQR with ``controller.lqr_weights`` / ``lqr_input_weight`` (gains given
-    explicitly are ignored). ``none``: no motor torque. ``lqr-sat``, ``locked`` and ``nmpc``
-    are built in :mod:`mpc.baselines` and :mod:`mpc.nmpc`.
+    explicitly are ignored). ``none``: no motor torque. ``lqr-sat`` and ``locked`` are built
+    in :mod:`mpc.baselines`, the NMPC names in :mod:`mpc.nmpc`.
     """
+    name = name or scenario.controller.kind
+    entry = controller_entry(name, key)
+    if entry.kind == "nmpc":
+        return NMPC.from_scenario(scenario, name=name, **dict(entry.changes))
     spec = scenario.controller
-    kind = kind or spec.kind
-    if kind not in CONTROLLER_KINDS:
-        raise ParameterError("controller.kind", kind, "one of " + ", ".join(CONTROLLER_KINDS))
-    model = model_for(scenario)
-    p = parameter_vector(scenario)
-    if kind == "pole":
+    if entry.kind == "pole":
         if spec.gains is not None and spec.poles is None:
-            return StateFeedback(np.array(spec.gains), spec.torque_limit, name="pole")
-        return pole_placement(model, p, spec.poles or THESIS_POLES, spec.torque_limit)
-    if kind == "lqr":
-        return lqr(model, p, spec.lqr_weights, spec.lqr_input_weight, spec.torque_limit)
-    if kind == "none":
-        return NoControl()
-    if kind in ("lqr-sat", "locked"):
-        from gyrostab.mpc import baselines
+            controller = StateFeedback(np.array(spec.gains), spec.torque_limit, name="pole")
+        else:
+            controller = pole_placement(model_for(scenario), parameter_vector(scenario),
+                                        spec.poles or THESIS_POLES, spec.torque_limit)
+    elif entry.kind == "lqr":
+        controller = lqr(model_for(scenario), parameter_vector(scenario), spec.lqr_weights,
+                         spec.lqr_input_weight, spec.torque_limit)
+    elif entry.kind == "none":
+        controller = NoControl()
+    else:
+        controller = baselines.make(entry.kind, scenario)
+    controller.name = name
+    return controller
 
-        return baselines.make(kind, scenario)
-    from gyrostab.mpc.nmpc import NMPC
 
-    return NMPC.from_scenario(scenario)
+def make_controller(scenario: Scenario, kind: str | None = None) -> Controller:
+    """:func:`build_controller` under its older name: the controller of ``kind`` (any
+    registry name; default ``scenario.controller.kind``) for ``scenario``."""
+    return build_controller(scenario, kind)

@@ -31,10 +31,22 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+_SHOW_WARNING = warnings.showwarning
+
+
+def _show_note(message, category, filename, lineno, file=None, line=None):
+    """A renamed key as a one-line note on stderr; other warnings as Python shows them."""
+    if issubclass(category, DeprecatedKeyWarning):
+        print(f"gyrostab: note: {message}", file=sys.stderr)
+    else:
+        _SHOW_WARNING(message, category, filename, lineno, file, line)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     warnings.simplefilter("default", DeprecatedKeyWarning)  # renamed keys: tell the user
+    warnings.showwarning = _show_note
     try:
         return int(args.func(args) or 0)
     except GyrostabError as exc:

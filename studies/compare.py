@@ -15,21 +15,9 @@ import numpy as np
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import Scenario
 from gyrostab.models.simulator import SimulationResult, Simulator
+from gyrostab.mpc.factory import CONTROLLERS, build_controller, controller_entry  # noqa: F401
+from gyrostab.mpc.factory import parse_controllers as parse_controller_names
 
-#: Controller names of the comparison: (controller kind, [controller] keys replaced).
-CONTROLLERS = {
-    "pole": ("pole", {}),
-    "lqr": ("lqr", {}),
-    "lqr-sat": ("lqr-sat", {}),
-    "locked": ("locked", {}),
-    "none": ("none", {}),
-    "nmpc": ("nmpc", {}),                                   # the scenario's solver (osqp-rti)
-    "nmpc-osqp": ("nmpc", {"solver": "osqp-rti"}),
-    "nmpc-qrqp": ("nmpc", {"solver": "qrqp-rti"}),
-    "nmpc-ipopt": ("nmpc", {"solver": "ipopt"}),
-    "nmpc-preview": ("nmpc", {"disturbance": "preview"}),
-    "nmpc-estimated": ("nmpc", {"disturbance": "estimated"}),
-}
 DEFAULT_CONTROLLERS = ("pole", "lqr", "nmpc", "nmpc-estimated", "nmpc-ipopt", "locked")
 #: Columns of the comparison table, in order.
 TABLE_COLUMNS = ("controller", "stop_reason", "endurance_s", "max_abs_precession_deg",
@@ -47,31 +35,14 @@ def default_controllers(scenario: Scenario) -> tuple:
 
 
 def parse_controllers(text: str | None, scenario: Scenario) -> tuple:
-    """``"pole,lqr,nmpc"`` -> names, each checked against :data:`CONTROLLERS`."""
+    """``"pole,lqr,nmpc"`` -> names, each checked against the registry
+    (:data:`mpc.factory.CONTROLLERS`)."""
     if not text:
         return default_controllers(scenario)
-    names = tuple(n.strip() for n in text.split(",") if n.strip())
-    for n in names:
-        if n not in CONTROLLERS:
-            raise ParameterError("--controllers", n, "comma-separated names from "
-                                 + ", ".join(CONTROLLERS))
+    names = parse_controller_names(text, "--controllers")
     if not names:
         raise ParameterError("--controllers", text, "at least one controller name")
     return names
-
-
-def build_controller(scenario: Scenario, name: str):
-    """The controller a comparison name stands for, built for ``scenario``."""
-    from gyrostab.mpc.factory import make_controller
-
-    kind, keys = CONTROLLERS[name]
-    if kind == "nmpc":
-        from gyrostab.mpc.nmpc import NMPC
-
-        return NMPC.from_scenario(scenario, name=name, **keys)
-    controller = make_controller(scenario, kind)
-    controller.name = name
-    return controller
 
 
 def time_over_limit(t: np.ndarray, theta: np.ndarray, limit_rad: float) -> float:
@@ -127,8 +98,7 @@ def compare(scenario: Scenario, controllers=None, duration: float | None = None)
     ``roll_reduction_pct = 100 (1 - rms_roll / rms_roll_locked)``."""
     names = tuple(controllers) if controllers else default_controllers(scenario)
     for n in names:
-        if n not in CONTROLLERS:
-            raise ParameterError("controllers", n, "names from " + ", ".join(CONTROLLERS))
+        controller_entry(n, "controllers")
     if duration is not None and not (math.isfinite(duration) and duration > 0):
         raise ParameterError("--duration", duration, "a number of seconds > 0")
     sim = Simulator(scenario)

@@ -9,7 +9,8 @@ DEFAULT_SCENARIO = "thesis-disturbed-periodic-wave"
 
 
 def register(subparsers) -> argparse.ArgumentParser:
-    from gyrostab.studies.compare import CONTROLLERS, DEFAULT_CONTROLLERS
+    from gyrostab.mpc.factory import controllers_help
+    from gyrostab.studies.compare import DEFAULT_CONTROLLERS
 
     parser = subparsers.add_parser(
         "compare", help="compare controllers (pole, LQR, NMPC, locked gyro) on one scenario",
@@ -18,8 +19,8 @@ def register(subparsers) -> argparse.ArgumentParser:
                     "the time over its limit, motor energy, solver times and failures).")
     add_scenario_args(parser, default=DEFAULT_SCENARIO)
     parser.add_argument("--controllers", default=None, metavar="A,B,...",
-                        help="comma-separated, from " + ", ".join(CONTROLLERS)
-                             + " (default " + ",".join(DEFAULT_CONTROLLERS) + ")")
+                        help="comma-separated names (default " + ",".join(DEFAULT_CONTROLLERS)
+                             + "): " + controllers_help())
     parser.add_argument("--duration", type=float, default=None, metavar="S",
                         help="simulated time, s (default the scenario's)")
     parser.add_argument("--json", action="store_true",

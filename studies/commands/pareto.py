@@ -5,7 +5,8 @@ import argparse
 import sys
 
 from gyrostab.models.errors import ParameterError
-from gyrostab.models.params import CONTROLLER_KINDS
+from gyrostab.mpc.factory import controllers_help
+from gyrostab.mpc.factory import parse_controllers as parse_controller_names
 from gyrostab.studies.common import add_scenario_args, print_json, print_table, scenario_from_args
 
 
@@ -16,7 +17,8 @@ def register(sub) -> None:
                                    "controller holds the craft in the design scenario.")
     add_scenario_args(p, default="design-wave-hold")
     p.add_argument("--controllers", default="pole,nmpc", metavar="LIST",
-                   help="comma-separated controller kinds (default pole,nmpc)")
+                   help="comma-separated controller names (default pole,nmpc): "
+                        + controllers_help())
     p.add_argument("--mass-range", default="2:40", metavar="LO:HI", help="kg (default 2:40)")
     p.add_argument("--points", type=int, default=8, metavar="N", help="masses (default 8)")
     p.add_argument("--duration", type=float, metavar="S", help="run length, s (endurance cap)")
@@ -30,10 +32,7 @@ def register(sub) -> None:
 
 
 def parse_controllers(text: str) -> tuple[str, ...]:
-    kinds = tuple(k.strip() for k in text.split(",") if k.strip())
-    for k in kinds:
-        if k not in CONTROLLER_KINDS:
-            raise ParameterError("--controllers", k, "kinds among " + ", ".join(CONTROLLER_KINDS))
+    kinds = parse_controller_names(text, "--controllers")
     if not kinds:
         raise ParameterError("--controllers", text, "at least one controller kind")
     return kinds

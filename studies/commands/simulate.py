@@ -9,7 +9,7 @@ import sys
 import numpy as np
 
 from gyrostab.models.errors import ParameterError
-from gyrostab.models.params import CONTROLLER_KINDS
+from gyrostab.mpc.factory import controller_entry, controller_names, controllers_help
 from gyrostab.studies.common import add_scenario_args, print_json, print_table, scenario_from_args
 
 METRIC_UNITS = {
@@ -35,8 +35,9 @@ def register(sub) -> None:
                        description="Simulate one scenario in closed loop and report the "
                                    "metrics (endurance, roll, torques, energy balance).")
     add_scenario_args(p, default="thesis-water-a")
-    p.add_argument("--controller", choices=CONTROLLER_KINDS, help="controller kind "
-                   "(default: the scenario's controller.kind)")
+    p.add_argument("--controller", choices=controller_names(), metavar="NAME",
+                   help="controller (default: the scenario's controller.kind): "
+                        + controllers_help())
     p.add_argument("--gains", metavar="K1,K2,K3,K4", help="explicit gains of u = -K x")
     p.add_argument("--poles", metavar="P1,P2,P3,P4",
                    help="poles to place (1/s); write --poles=-20,-20,-20,-20 (with =)")
@@ -52,7 +53,7 @@ def scenario_for(args: argparse.Namespace):
     """The scenario with the command-line controller options folded in as overrides."""
     extra = []
     if args.controller:
-        extra.append(f'controller.kind="{args.controller}"')
+        extra += controller_entry(args.controller, "--controller").overrides()
     if args.gains:
         extra.append(f"controller.gains={_floats(args.gains, '--gains')}")
         extra.append("controller.poles=none")
@@ -97,7 +98,7 @@ def run(args: argparse.Namespace) -> int:
     for flag, path in (("--plot", args.plot), ("--csv", args.csv)):
         check_writable(flag, path)  # before the run, and without creating the file
     controller = make_controller(scenario)
-    result = Simulator(scenario).run(controller, name=scenario.controller.kind)
+    result = Simulator(scenario).run(controller, name=args.controller or scenario.controller.kind)
     if args.csv:
         write_csv(result, args.csv)
     if args.plot:

@@ -5,7 +5,8 @@ import argparse
 import sys
 
 from gyrostab.models.errors import ParameterError
-from gyrostab.models.params import CONTROLLER_KINDS
+from gyrostab.mpc.factory import controllers_help
+from gyrostab.mpc.factory import parse_controllers as parse_controller_names
 from gyrostab.studies.common import add_scenario_args, print_json, print_table, scenario_from_args
 
 MAX_PRINTED_METRICS = 8
@@ -27,9 +28,9 @@ def register(sub) -> None:
                         "may be repeated (the full grid over all of them)")
     p.add_argument("--what", choices=("simulate", "size", "compare", "gz"), default="simulate",
                    help="what each point runs (default simulate)")
-    p.add_argument("--controller", "--controllers", dest="controller", metavar="KIND[,KIND...]",
-                   help=f"simulate: the controller kind ({', '.join(CONTROLLER_KINDS)}); "
-                        "compare: the controllers, as gyrostab compare names them")
+    p.add_argument("--controller", "--controllers", dest="controller", metavar="NAME[,NAME...]",
+                   help="simulate: one controller; compare: a list; names: "
+                        + controllers_help())
     p.add_argument("--duration", type=float, metavar="S", help="simulated time of each point, s")
     p.add_argument("--criteria", metavar="SET", help="gz: the stability criteria set")
     p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
@@ -57,16 +58,7 @@ def register(sub) -> None:
 def _controllers(text: str | None, what: str) -> list[str]:
     if not text:
         return []
-    kinds = [k.strip() for k in text.split(",") if k.strip()]
-    if what == "compare":
-        from gyrostab.studies.compare import CONTROLLERS
-
-        allowed = tuple(CONTROLLERS)
-    else:
-        allowed = CONTROLLER_KINDS
-    for k in kinds:
-        if k not in allowed:
-            raise ParameterError("--controller", k, "one of " + ", ".join(allowed))
+    kinds = list(parse_controller_names(text, "--controller"))
     if what != "compare" and len(kinds) > 1:
         raise ParameterError("--controller", text, "one controller kind (a list only with "
                              "--what compare)")
