@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 import re
 import typing
@@ -16,6 +15,7 @@ except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 
 from gyrostab.models.errors import DeprecatedKeyWarning, InputFileError, ParameterError
+from gyrostab.models.overrides import coerce, field_types, read_value, split_item
 from gyrostab.models.params import SECTIONS, Scenario
 
 PRESET_PACKAGE = "gyrostab.models.presets"
@@ -90,42 +90,10 @@ def _parse_toml(text: str, origin: str) -> dict:
         raise InputFileError(origin, line, f"valid TOML ({exc})") from None
 
 
-@functools.lru_cache(maxsize=None)
-def _field_types(section_cls) -> dict[str, typing.Any]:
-    hints = typing.get_type_hints(section_cls)
-    return {f.name: hints[f.name] for f in dataclasses.fields(section_cls)}
-
-
-def _coerce(key: str, value, hint):
-    """Check ``value`` against the field's type ``hint``; convert ints to floats where due."""
-    origin = typing.get_origin(hint)
-    args = typing.get_args(hint)
-    if origin is typing.Union:  # Optional[X]
-        if value is None:
-            return None
-        hint = next(a for a in args if a is not type(None))
-        return _coerce(key, value, hint)
-    if hint is bool:
-        if not isinstance(value, bool):
-            raise ParameterError(key, value, "true or false")
-        return value
-    if hint is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise ParameterError(key, value, "an integer")
-        return value
-    if hint is float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ParameterError(key, value, "a number")
-        return float(value)
-    if hint is str:
-        if not isinstance(value, str):
-            raise ParameterError(key, value, "a string")
-        return value
-    if hint is tuple or origin is tuple:
-        if not isinstance(value, (list, tuple)):
-            raise ParameterError(key, value, "a list of numbers, e.g. [1, 2, 3, 4]")
-        return tuple(value)
-    return value
+#: The type hints of a section's fields, and the coercion of a value to one (models.overrides);
+#: kept under these names for the callers that still import them from here.
+_field_types = field_types
+_coerce = coerce
 
 
 def scenario_from_dict(data: dict, origin: str = "scenario") -> Scenario:
@@ -140,50 +108,54 @@ def scenario_from_dict(data: dict, origin: str = "scenario") -> Scenario:
     kwargs = {}
     for key in TOP_KEYS:
         if key in data:
-            kwargs[key] = _coerce(key, data[key], str)
+            kwargs[key] = coerce(key, data[key], str)
     for section, cls in SECTIONS.items():
         values = data.get(section, {})
         if not isinstance(values, dict):
             raise ParameterError(section, values, f"a [{section}] table")
-        types = _field_types(cls)
+        types = field_types(cls)
         for key in values:
             if key not in types:
                 raise ParameterError(f"{section}.{key}", values[key],
                                      f"keys of [{section}]: " + ", ".join(types),
                                      reason=f"unknown key in {origin}")
-        clean = {k: _coerce(f"{section}.{k}", v, types[k]) for k, v in values.items()}
+        clean = {k: coerce(f"{section}.{k}", v, types[k]) for k, v in values.items()}
         kwargs[section] = cls(**clean)
     return Scenario(**kwargs)
 
 
-def _parse_override(text: str) -> tuple[str, str, object]:
-    """Split ``section.key=value``; the value is read as TOML, or else as a bare string."""
-    if "=" not in text:
-        raise ParameterError("--set", text, "SECTION.KEY=VALUE, e.g. gyro.mass=10")
-    path, raw = text.split("=", 1)
-    path, raw = renamed_key(path.strip(), "--set"), raw.strip()
+def key_type(path: str):
+    """The type hint of a scenario key (``section.key`` or a top-level key), or None."""
+    parts = path.split(".")
+    if len(parts) == 1 and parts[0] in TOP_KEYS:
+        return str
+    if len(parts) == 2 and parts[0] in SECTIONS:
+        return field_types(SECTIONS[parts[0]]).get(parts[1])
+    return None
+
+
+def parse_override(text: str) -> tuple[str, str, object]:
+    """``section.key=value`` -> ``(section, key, value)`` (section "" for a top-level key), the
+    key checked and renamed keys read under their new names; the value read by
+    :func:`models.overrides.read_value` (not yet coerced: the scenario checks it)."""
+    path, raw = split_item(text, "--set", "SECTION.KEY=VALUE, e.g. gyro.mass=10")
+    path = renamed_key(path, "--set")
     parts = path.split(".")
     if len(parts) == 1 and parts[0] in TOP_KEYS:
         section, key = "", parts[0]
     elif len(parts) == 2 and parts[0] in SECTIONS:
         section, key = parts
-        if key not in _field_types(SECTIONS[section]):
+        if key not in field_types(SECTIONS[section]):
             raise ParameterError(f"--set {path}", raw, f"keys of [{section}]: "
-                                 + ", ".join(_field_types(SECTIONS[section])),
+                                 + ", ".join(field_types(SECTIONS[section])),
                                  reason="unknown key")
     else:
         raise ParameterError(f"--set {path}", raw, "mode, name, description or SECTION.KEY with "
                              "SECTION one of " + ", ".join(SECTIONS), reason="unknown key")
-    if raw.lower() in ("none", "null"):
-        hint = _field_types(SECTIONS[section])[key] if section else str
-        if typing.get_origin(hint) is typing.Union:  # an optional key: unset it
-            return section, key, None
-        return section, key, raw  # a string value such as wave.kind = none
-    try:
-        value = tomllib.loads(f"v = {raw}")["v"]
-    except tomllib.TOMLDecodeError:
-        value = raw
-    return section, key, value
+    return section, key, read_value(raw, key_type(path))
+
+
+_parse_override = parse_override
 
 
 def apply_overrides(data: dict, overrides: typing.Iterable[str]) -> dict:
@@ -191,7 +163,7 @@ def apply_overrides(data: dict, overrides: typing.Iterable[str]) -> dict:
     ``section.key=value`` override applied."""
     out = _upgrade(data, "scenario")
     for text in overrides:
-        section, key, value = _parse_override(text)
+        section, key, value = parse_override(text)
         if section:
             out.setdefault(section, {})[key] = value
         else:

@@ -17,6 +17,7 @@ from gyrostab.models.constants import (AIR_GAS_CONSTANT_J_KGK, AIR_VISCOSITY_20C
                                        ROOM_TEMPERATURE_K, STANDARD_PRESSURE_PA)
 from gyrostab.models.criteria import CRITERIA_SETS
 from gyrostab.models.errors import DeprecatedKeyWarning, ParameterError
+from gyrostab.models.overrides import coerce, parse_field_item, read_value, split_item
 from gyrostab.models.params import unit_field
 from gyrostab.sizing.flywheel import WHEELS, wheel_shape_factor
 from gyrostab.sizing.materials import MATERIALS, Material, material
@@ -56,15 +57,9 @@ def parse_fixed(items) -> tuple[tuple[str, float], ...]:
     out: dict[str, float] = {}
     for item in items or ():
         if isinstance(item, str):
-            key, sep, raw = item.partition("=")
-            key = key.strip()
-            if not sep:
-                raise ParameterError("--fix", item, "NAME=VALUE with NAME one of gyro.mass, "
-                                     "gyro.radius, gyro.spin, gyro.spin_rpm")
-            try:
-                value = float(raw)
-            except ValueError:
-                raise ParameterError(f"--fix {key}", raw, "a number") from None
+            key, raw = split_item(item, "--fix", "NAME=VALUE with NAME one of gyro.mass, "
+                                  "gyro.radius, gyro.spin, gyro.spin_rpm")
+            value = coerce(f"--fix {key}", read_value(raw, float), float)
         else:
             key, value = item
         key = str(key)
@@ -234,28 +229,12 @@ class SizingOptions:
 
 
 def options_from_items(items, base: SizingOptions | None = None) -> SizingOptions:
-    """``base`` with ``KEY=VALUE`` strings applied (``--option``); values parsed as numbers,
-    true/false, none or strings. Unknown keys name the allowed ones."""
+    """``base`` with ``KEY=VALUE`` strings applied (``--option``), each value read and coerced
+    by the field's type (:func:`models.overrides.parse_field_item`). Unknown keys name the
+    allowed ones."""
     base = base or SizingOptions()
-    names = {f.name: f for f in fields(SizingOptions)}
-    changes = {}
-    for item in items or ():
-        key, sep, raw = str(item).partition("=")
-        key = key.strip().replace("-", "_")
-        if not sep or key not in names or key == "fixed":
-            raise ParameterError("--option", item, "KEY=VALUE with KEY one of "
-                                 + ", ".join(n for n in names if n != "fixed"))
-        raw = raw.strip()
-        if raw.lower() in ("none", "null"):
-            value = None
-        elif raw.lower() in ("true", "false"):
-            value = raw.lower() == "true"
-        else:
-            try:
-                value = float(raw)
-            except ValueError:
-                value = raw
-        changes[key] = value
+    changes = dict(parse_field_item(item, SizingOptions, "--option", "sizing.", ("fixed",))
+                   for item in items or ())
     return dataclasses.replace(base, **changes)
 
 

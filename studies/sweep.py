@@ -20,12 +20,9 @@ import numpy as np
 
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import SECTIONS
-from gyrostab.models.scenario import TOP_KEYS, apply_overrides, scenario_from_dict
-
-try:
-    import tomllib
-except ModuleNotFoundError:  # Python 3.10
-    import tomli as tomllib
+from gyrostab.models.overrides import read_value, split_item
+from gyrostab.models.scenario import (TOP_KEYS, apply_overrides, key_type, renamed_key,
+                                      scenario_from_dict)
 
 WHAT = ("simulate", "size", "compare", "gz")
 #: Columns every result row has, before the varied keys and the metrics.
@@ -36,13 +33,7 @@ ROW_TAIL = ("status", "error", "elapsed_s")
 # ----------------------------------------------------------------------- varied keys
 def _field_hint(key: str):
     """The declared type of a scenario key (``section.key`` or a top-level key); None if none."""
-    parts = key.split(".")
-    if len(parts) == 1 and parts[0] in TOP_KEYS:
-        return str
-    if len(parts) == 2 and parts[0] in SECTIONS:
-        hints = typing.get_type_hints(SECTIONS[parts[0]])
-        return hints.get(parts[1])
-    return None
+    return key_type(key)
 
 
 def _known_key(key: str) -> None:
@@ -62,15 +53,8 @@ def _known_key(key: str) -> None:
 
 
 def _parse_value(raw: str, hint=None):
-    """A value as TOML reads it (number, bool, string, array); a bare word stays a string;
-    ``none`` is None (an unset optional key) except for a string key (``wave.kind=none``)."""
-    raw = raw.strip()
-    if raw.lower() in ("none", "null") and hint is not str:
-        return None
-    try:
-        return tomllib.loads(f"v = {raw}")["v"]
-    except tomllib.TOMLDecodeError:
-        return raw
+    """A value as every ``KEY=VALUE`` is read (:func:`models.overrides.read_value`)."""
+    return read_value(raw, hint)
 
 
 def _split_top(text: str, sep: str) -> list[str]:
@@ -139,7 +123,9 @@ def parse_vary(text: str) -> Axis:
     if "=" not in text:
         raise ParameterError("--vary", text, "KEY=START:STOP:COUNT or KEY=V1,V2,... "
                              "e.g. gyro.mass=10:40:4")
-    key, spec = (s.strip() for s in text.split("=", 1))
+    key, spec = split_item(text, "--vary", "KEY=START:STOP:COUNT or KEY=V1,V2,... "
+                           "e.g. gyro.mass=10:40:4")
+    key = renamed_key(key, "--vary")
     _known_key(key)
     hint = _field_hint(key)
     integer = hint is int
