@@ -13,6 +13,8 @@ from typing import Optional
 
 from gyrostab.models.constants import AIR_DENSITY_KG_M3, SEA_WATER_DENSITY_KG_M3
 from gyrostab.models.errors import DeprecatedKeyWarning, ParameterError
+from gyrostab.models.validation import (check_bool, check_choice, check_integer, check_number,
+                                        finite_fields, non_negative_fields, positive_fields)
 
 
 def unit_field(default, unit: str, doc: str, **kw):
@@ -27,40 +29,17 @@ def _deprecated(old: str, new: str) -> None:
     warnings.warn(f"{old} is deprecated, use {new}", DeprecatedKeyWarning, stacklevel=3)
 
 
-def _positive(section: str, obj, *names: str) -> None:
-    for name in names:
-        value = getattr(obj, name)
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise ParameterError(f"{section}.{name}", value, "a finite number > 0")
-
-
-def _non_negative(section: str, obj, *names: str) -> None:
-    for name in names:
-        value = getattr(obj, name)
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
-            raise ParameterError(f"{section}.{name}", value, "a finite number >= 0")
-
-
-def _finite(section: str, obj, *names: str) -> None:
-    for name in names:
-        value = getattr(obj, name)
-        if not (isinstance(value, (int, float)) and math.isfinite(value)):
-            raise ParameterError(f"{section}.{name}", value, "a finite number")
+_positive = positive_fields
+_non_negative = non_negative_fields
+_finite = finite_fields
 
 
 def _choice(section: str, obj, name: str, allowed: tuple[str, ...]) -> None:
-    value = getattr(obj, name)
-    if value not in allowed:
-        raise ParameterError(f"{section}.{name}", value, "one of " + ", ".join(map(repr, allowed)))
+    check_choice(f"{section}.{name}", getattr(obj, name), allowed)
 
 
 def _in_range(section: str, obj, name: str, lo: float, hi: float, lo_open=False) -> None:
-    value = getattr(obj, name)
-    ok = isinstance(value, (int, float)) and math.isfinite(value)
-    ok = ok and (value > lo if lo_open else value >= lo) and value <= hi
-    if not ok:
-        bracket = "(" if lo_open else "["
-        raise ParameterError(f"{section}.{name}", value, f"a number in {bracket}{lo}, {hi}]")
+    check_number(f"{section}.{name}", getattr(obj, name), lo, hi, lo_open=lo_open)
 
 
 @dataclass(frozen=True)
@@ -95,9 +74,7 @@ class Vessel:
         _non_negative(s, self, "point_mass", "point_mass_height")
         _finite(s, self, "kg", "gm0", "body_cg_height", "lcg")
         _positive(s, self, "water_density")
-        if not isinstance(self.point_mass_in_inertia, bool):
-            raise ParameterError(f"{s}.point_mass_in_inertia", self.point_mass_in_inertia,
-                                 "true or false")
+        check_bool(f"{s}.point_mass_in_inertia", self.point_mass_in_inertia)
         _choice(s, self, "restoring", ("gm0", "gz"))
         if not (0.0 < self.kg < self.height):
             raise ParameterError(f"{s}.kg", self.kg, f"a height inside the hull, (0, {self.height}) m")
@@ -169,8 +146,7 @@ class Wave:
         _positive(s, self, "period")
         if not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0:
             raise ParameterError(f"{s}.seed", self.seed, "an integer >= 0")
-        if not isinstance(self.components, int) or not (1 <= self.components <= 5000):
-            raise ParameterError(f"{s}.components", self.components, "an integer in [1, 5000]")
+        check_integer(f"{s}.components", self.components, 1, 5000)
 
 
 @dataclass(frozen=True)
@@ -311,9 +287,7 @@ class Simulation:
         if self.duration / self.dt > 2e6:
             raise ParameterError(f"{s}.duration", self.duration,
                                  f"at most 2e6 control periods ({2e6 * self.dt:g} s at dt = {self.dt})")
-        if not isinstance(self.substeps, int) or isinstance(self.substeps, bool) \
-                or not (1 <= self.substeps <= 1000):
-            raise ParameterError(f"{s}.substeps", self.substeps, "an integer in [1, 1000]")
+        check_integer(f"{s}.substeps", self.substeps, 1, 1000)
         _in_range(s, self, "roll_limit_deg", 0.0, 180.0, lo_open=True)
 
     @property

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.validation import check_number
 
 
 @dataclass(frozen=True, eq=False)
@@ -133,10 +134,9 @@ class GZTable:
 
 # ----------------------------------------------------------------------- helpers
 def _positive(key, value) -> float:
-    v = float(value)
-    if not (v > 0 and math.isfinite(v)):
-        raise ParameterError(key, value, "a positive number of metres")
-    return v
+    """``value`` as a float, m; a ParameterError unless a finite number > 0."""
+    check_number(key, value, 0.0, lo_open=True)
+    return float(value)
 
 
 def _shoelace(ring: np.ndarray) -> tuple[float, float, float]:

@@ -14,6 +14,7 @@ from gyrostab.models.dynamics import NX, model_for, parameter_vector
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.controller import Controller
 from gyrostab.models.params import Scenario
+from gyrostab.models.validation import check_number
 from gyrostab.mpc.linear import lqr
 from gyrostab.mpc.nmpc_options import resolve_torque_limit
 
@@ -53,8 +54,7 @@ class LockedGyro(Controller):
     name = "locked"
 
     def __init__(self, omega_dt: float = LOCK_OMEGA_DT):
-        if not (isinstance(omega_dt, (int, float)) and 0 < omega_dt <= 1.5):
-            raise ParameterError("locked.omega_dt", omega_dt, "a number in (0, 1.5]")
+        check_number("locked.omega_dt", omega_dt, 0.0, 1.5, lo_open=True)
         self.omega_dt = float(omega_dt)
         self._fn = None
         self.max_abs_theta = 0.0

@@ -15,10 +15,10 @@ Sources (notes/gyro.md section 3):
 """
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.validation import check_number, positive_fields
 
 
 @dataclass(frozen=True)
@@ -32,13 +32,9 @@ class Material:
     source: str
 
     def __post_init__(self):
-        for key in ("density_kg_m3", "allowable_stress_Pa"):
-            v = getattr(self, key)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise ParameterError(f"material.{key}", v, "a finite number > 0")
-        v = self.poisson_ratio
-        if not (isinstance(v, (int, float)) and math.isfinite(v) and -1.0 < v < 0.5):
-            raise ParameterError("material.poisson_ratio", v, "a number in (-1, 0.5)")
+        positive_fields("material", self, "density_kg_m3", "allowable_stress_Pa")
+        check_number("material.poisson_ratio", self.poisson_ratio, -1.0, 0.5, lo_open=True,
+                     hi_open=True)
 
     @property
     def allowable_stress_MPa(self) -> float:

@@ -19,6 +19,7 @@ from gyrostab.models.criteria import CRITERIA_SETS
 from gyrostab.models.errors import DeprecatedKeyWarning, ParameterError
 from gyrostab.models.overrides import coerce, parse_field_item, read_value, split_item
 from gyrostab.models.params import unit_field
+from gyrostab.models.validation import check_bool, check_integer, check_number
 from gyrostab.sizing.flywheel import WHEELS, wheel_shape_factor
 from gyrostab.sizing.materials import MATERIALS, Material, material
 
@@ -33,20 +34,7 @@ _f = unit_field  # the same unit-carrying field as the scenario's (models.params
 
 
 def _num(key, value, lo=None, hi=None, lo_open=False, hi_open=False, optional=False):
-    if value is None and optional:
-        return
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-    if ok and lo is not None:
-        ok = value > lo if lo_open else value >= lo
-    if ok and hi is not None:
-        ok = value < hi if hi_open else value <= hi
-    if not ok:
-        lo_s = "-inf" if lo is None else f"{lo:g}"
-        hi_s = "inf" if hi is None else f"{hi:g}"
-        br = ("(" if lo_open or lo is None else "[") + f"{lo_s}, {hi_s}" + \
-             (")" if hi_open or hi is None else "]")
-        raise ParameterError(f"sizing.{key}", value, f"a finite number in {br}"
-                             + (" or none" if optional else ""))
+    check_number(f"sizing.{key}", value, lo, hi, lo_open, hi_open, optional)
 
 
 def parse_fixed(items) -> tuple[tuple[str, float], ...]:
@@ -67,10 +55,8 @@ def parse_fixed(items) -> tuple[tuple[str, float], ...]:
             key, value = "spin", float(value) * math.pi / 30.0
         if key not in _FIX_ALIASES:
             raise ParameterError("--fix", key, "gyro.mass, gyro.radius, gyro.spin or gyro.spin_rpm")
-        v = float(value)
-        if not (math.isfinite(v) and v > 0):
-            raise ParameterError(f"--fix {key}", value, "a finite number > 0")
-        out[_FIX_ALIASES[key]] = v
+        check_number(f"--fix {key}", value, 0.0, lo_open=True)
+        out[_FIX_ALIASES[key]] = float(value)
     return tuple(sorted(out.items()))
 
 
@@ -177,8 +163,7 @@ class SizingOptions:
         if self.objective not in OBJECTIVES:
             raise ParameterError("sizing.objective", self.objective, "one of " + ", ".join(OBJECTIVES))
         for key in ("count_gyro_mass", "bearing_gyro_load"):
-            if not isinstance(getattr(self, key), bool):
-                raise ParameterError(f"sizing.{key}", getattr(self, key), "true or false")
+            check_bool(f"sizing.{key}", getattr(self, key))
         if self.required_gz_added_m is None:
             if self.criteria not in CRITERIA_SETS:
                 raise ParameterError("sizing.criteria", self.criteria,
@@ -262,11 +247,8 @@ class DynamicOptions:
         _num("motor_power_smoothing_W", self.motor_power_smoothing_W, 0, None, lo_open=True)
         _num("torque_regularisation", self.torque_regularisation, 0, None)
         for key, lo, hi in (("intervals", 4, 2000), ("substeps", 1, 50)):
-            v = getattr(self, key)
-            if not isinstance(v, int) or isinstance(v, bool) or not lo <= v <= hi:
-                raise ParameterError(f"sizing.{key}", v, f"an integer in [{lo}, {hi}]")
-        if not isinstance(self.include_wind, bool):
-            raise ParameterError("sizing.include_wind", self.include_wind, "true or false")
+            check_integer(f"sizing.{key}", getattr(self, key), lo, hi)
+        check_bool("sizing.include_wind", self.include_wind)
 
     @property
     def precession_limit_deg(self) -> float:

@@ -16,9 +16,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gyrostab.models.errors import ParameterError
 from gyrostab.models.jsonout import to_json
 from gyrostab.models.params import Scenario
+from gyrostab.models.validation import check_integer
 from gyrostab.sizing.options import SizingOptions
 from gyrostab.sizing.static import (M_S, StaticProblem, StaticSizingResult, _solve_checked,
                            build_context)
@@ -71,8 +71,7 @@ class ParetoFront:
 def pareto_front(scenario: Scenario, options: SizingOptions | None = None,
                  points: int = 20) -> ParetoFront:
     """The mass-power front with ``points`` points (module docstring)."""
-    if not isinstance(points, int) or isinstance(points, bool) or not 2 <= points <= 500:
-        raise ParameterError("--points", points, "an integer in [2, 500]")
+    check_integer("--points", points, 2, 500)
     options = options or SizingOptions()
     t0 = time.perf_counter()
     prob = StaticProblem(build_context(scenario, options))

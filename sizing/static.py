@@ -53,6 +53,7 @@ from gyrostab.models.hull import GZTable, load_hull_or_table
 from gyrostab.models.hydrostatics import RHO_SEA, cross_curves, gz_curve, upright_hydrostatics
 from gyrostab.models.params import Scenario
 from gyrostab.models.scenario import load_scenario
+from gyrostab.models.validation import check_number
 from gyrostab.sizing.flywheel import (annulus_mass, flywheel_design, flywheel_quantities, rim_speed_limit,
                              wheel_stress)
 from gyrostab.sizing.options import SizingOptions
@@ -701,8 +702,7 @@ def max_momentum_design(mass_kg: float, scenario: Scenario | None = None,
     ``result.flywheel["angular_momentum_Nms"]`` is the momentum. Default scenario: the thesis's
     water case A."""
     scenario = scenario or load_scenario("thesis-water-a")
-    if not (isinstance(mass_kg, (int, float)) and math.isfinite(mass_kg) and mass_kg > 0):
-        raise ParameterError("mass_kg", mass_kg, "a finite number > 0")
+    check_number("mass_kg", mass_kg, 0.0, lo_open=True)
     options = options or SizingOptions()
     fixed = dict(options.fixed)
     fixed["mass"] = float(mass_kg)
