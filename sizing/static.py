@@ -45,12 +45,13 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from gyrostab.models.constants import SEA_WATER_DENSITY_KG_M3
 from gyrostab.models.criteria import (criteria_set, criterion_values, evaluate_criteria,
                                       lever_infeasibility_reason, required_added_lever)
 from gyrostab.models.dynamics import parameter_vector
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.hull import GZTable, load_hull_or_table
-from gyrostab.models.hydrostatics import RHO_SEA, cross_curves, gz_curve, upright_hydrostatics
+from gyrostab.models.hydrostatics import cross_curves, gz_curve, upright_hydrostatics
 from gyrostab.models.params import Scenario
 from gyrostab.models.scenario import load_scenario
 from gyrostab.models.validation import check_number
@@ -178,7 +179,7 @@ def curves_model(masses, curves, set_name: str, source: str) -> CriteriaModel:
 
 
 def hull_model(hull, set_name: str, mass_lo: float, mass_hi: float, displacement, kg,
-               lcg_m=None, water_density: float = RHO_SEA) -> CriteriaModel:
+               lcg_m=None, water_density: float = SEA_WATER_DENSITY_KG_M3) -> CriteriaModel:
     """Rows for a hull; ``displacement(m)`` (kg) and ``kg(m)`` (m) give the loading with a
     flywheel of mass m, in water of ``water_density`` (kg/m^3). Cross curves once over the
     displacement range (module docstring)."""
