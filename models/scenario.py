@@ -2,10 +2,10 @@
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 import re
 import typing
+import warnings
 from importlib import resources
 from pathlib import Path
 
@@ -14,11 +14,55 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 
-from gyrostab.models.errors import InputFileError, ParameterError
+from gyrostab.models.errors import DeprecatedKeyWarning, InputFileError, ParameterError
+from gyrostab.models.overrides import coerce, field_types, read_value, split_item
 from gyrostab.models.params import SECTIONS, Scenario
 
 PRESET_PACKAGE = "gyrostab.models.presets"
 TOP_KEYS = ("name", "description", "mode")
+
+#: Renamed keys, old -> new ``section.key``: the old ones still load (TOML and ``--set``) with a
+#: :class:`models.errors.DeprecatedKeyWarning` that names the new key.
+RENAMED_KEYS = {
+    "wave.water_density": "vessel.water_density",
+    "gyro.precession_limit_deg": "gyro.loss_angle_deg",
+    "controller.precession_limit_deg": "controller.precession_bound_deg",
+}
+_RENAME_NOTES = {
+    "wave.water_density": "one water density for the wave moment and the hull's draught and GZ",
+    "gyro.precession_limit_deg": "the angle where the gyro counts as lost",
+    "controller.precession_limit_deg": "the NMPC's soft bound on the precession",
+}
+
+
+def renamed_key(path: str, origin: str = "scenario") -> str:
+    """The current name of ``section.key`` (warning once per use when it is a renamed one)."""
+    new = RENAMED_KEYS.get(path)
+    if new is None:
+        return path
+    warnings.warn(f"{origin}: {path} is deprecated, use {new} ({_RENAME_NOTES[path]})",
+                  DeprecatedKeyWarning, stacklevel=3)
+    return new
+
+
+def _upgrade(data: dict, origin: str) -> dict:
+    """A copy of a scenario dict with renamed keys moved to their new names."""
+    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
+    for old, new in RENAMED_KEYS.items():
+        section, key = old.split(".")
+        values = out.get(section)
+        if not isinstance(values, dict) or key not in values:
+            continue
+        new_section, new_key = renamed_key(old, origin).split(".")
+        target = out.setdefault(new_section, {})
+        if not isinstance(target, dict):
+            continue  # reported as not a table by scenario_from_dict
+        value = values.pop(key)
+        if new_key in target and target[new_key] != value:
+            raise ParameterError(old, value, f"only {new} (= {target[new_key]!r}), its new name",
+                                 reason=f"both the old and the new key given in {origin}")
+        target[new_key] = value
+    return out
 
 
 def preset_names() -> list[str]:
@@ -46,46 +90,16 @@ def _parse_toml(text: str, origin: str) -> dict:
         raise InputFileError(origin, line, f"valid TOML ({exc})") from None
 
 
-@functools.lru_cache(maxsize=None)
-def _field_types(section_cls) -> dict[str, typing.Any]:
-    hints = typing.get_type_hints(section_cls)
-    return {f.name: hints[f.name] for f in dataclasses.fields(section_cls)}
-
-
-def _coerce(key: str, value, hint):
-    """Check ``value`` against the field's type ``hint``; convert ints to floats where due."""
-    origin = typing.get_origin(hint)
-    args = typing.get_args(hint)
-    if origin is typing.Union:  # Optional[X]
-        if value is None:
-            return None
-        hint = next(a for a in args if a is not type(None))
-        return _coerce(key, value, hint)
-    if hint is bool:
-        if not isinstance(value, bool):
-            raise ParameterError(key, value, "true or false")
-        return value
-    if hint is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise ParameterError(key, value, "an integer")
-        return value
-    if hint is float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ParameterError(key, value, "a number")
-        return float(value)
-    if hint is str:
-        if not isinstance(value, str):
-            raise ParameterError(key, value, "a string")
-        return value
-    if hint is tuple or origin is tuple:
-        if not isinstance(value, (list, tuple)):
-            raise ParameterError(key, value, "a list of numbers, e.g. [1, 2, 3, 4]")
-        return tuple(value)
-    return value
+#: The type hints of a section's fields, and the coercion of a value to one (models.overrides);
+#: kept under these names for the callers that still import them from here.
+_field_types = field_types
+_coerce = coerce
 
 
 def scenario_from_dict(data: dict, origin: str = "scenario") -> Scenario:
-    """Build and validate a :class:`Scenario` from a nested dict (as read from TOML)."""
+    """Build and validate a :class:`Scenario` from a nested dict (as read from TOML); renamed
+    keys (:data:`RENAMED_KEYS`) are read under their new names, with a deprecation warning."""
+    data = _upgrade(data, origin)
     unknown = [k for k in data if k not in TOP_KEYS and k not in SECTIONS]
     if unknown:
         raise ParameterError(unknown[0], data[unknown[0]],
@@ -94,57 +108,62 @@ def scenario_from_dict(data: dict, origin: str = "scenario") -> Scenario:
     kwargs = {}
     for key in TOP_KEYS:
         if key in data:
-            kwargs[key] = _coerce(key, data[key], str)
+            kwargs[key] = coerce(key, data[key], str)
     for section, cls in SECTIONS.items():
         values = data.get(section, {})
         if not isinstance(values, dict):
             raise ParameterError(section, values, f"a [{section}] table")
-        types = _field_types(cls)
+        types = field_types(cls)
         for key in values:
             if key not in types:
                 raise ParameterError(f"{section}.{key}", values[key],
                                      f"keys of [{section}]: " + ", ".join(types),
                                      reason=f"unknown key in {origin}")
-        clean = {k: _coerce(f"{section}.{k}", v, types[k]) for k, v in values.items()}
+        clean = {k: coerce(f"{section}.{k}", v, types[k]) for k, v in values.items()}
         kwargs[section] = cls(**clean)
     return Scenario(**kwargs)
 
 
-def _parse_override(text: str) -> tuple[str, str, object]:
-    """Split ``section.key=value``; the value is read as TOML, or else as a bare string."""
-    if "=" not in text:
-        raise ParameterError("--set", text, "SECTION.KEY=VALUE, e.g. gyro.mass=10")
-    path, raw = text.split("=", 1)
-    path, raw = path.strip(), raw.strip()
+def key_type(path: str):
+    """The type hint of a scenario key (``section.key`` or a top-level key), or None."""
+    parts = path.split(".")
+    if len(parts) == 1 and parts[0] in TOP_KEYS:
+        return str
+    if len(parts) == 2 and parts[0] in SECTIONS:
+        return field_types(SECTIONS[parts[0]]).get(parts[1])
+    return None
+
+
+def parse_override(text: str) -> tuple[str, str, object]:
+    """``section.key=value`` -> ``(section, key, value)`` (section "" for a top-level key), the
+    key checked and renamed keys read under their new names; the value read by
+    :func:`models.overrides.read_value` (not yet coerced: the scenario checks it)."""
+    path, raw = split_item(text, "--set", "SECTION.KEY=VALUE, e.g. gyro.mass=10")
+    path = renamed_key(path, "--set")
     parts = path.split(".")
     if len(parts) == 1 and parts[0] in TOP_KEYS:
         section, key = "", parts[0]
     elif len(parts) == 2 and parts[0] in SECTIONS:
         section, key = parts
-        if key not in _field_types(SECTIONS[section]):
+        if key not in field_types(SECTIONS[section]):
             raise ParameterError(f"--set {path}", raw, f"keys of [{section}]: "
-                                 + ", ".join(_field_types(SECTIONS[section])),
+                                 + ", ".join(field_types(SECTIONS[section])),
                                  reason="unknown key")
     else:
         raise ParameterError(f"--set {path}", raw, "mode, name, description or SECTION.KEY with "
                              "SECTION one of " + ", ".join(SECTIONS), reason="unknown key")
-    if raw.lower() in ("none", "null"):
-        hint = _field_types(SECTIONS[section])[key] if section else str
-        if typing.get_origin(hint) is typing.Union:  # an optional key: unset it
-            return section, key, None
-        return section, key, raw  # a string value such as wave.kind = none
-    try:
-        value = tomllib.loads(f"v = {raw}")["v"]
-    except tomllib.TOMLDecodeError:
-        value = raw
-    return section, key, value
+    return section, key, read_value(raw, key_type(path))
+
+
+_parse_override = parse_override
 
 
 def apply_overrides(data: dict, overrides: typing.Iterable[str]) -> dict:
-    """A copy of the scenario dict with each ``section.key=value`` override applied."""
-    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
+    """A copy of the scenario dict (renamed keys moved to their new names) with each
+    ``section.key=value`` override applied."""
+    out = _upgrade(data, "scenario")
     for text in overrides:
-        section, key, value = _parse_override(text)
+        section, key, value = parse_override(text)
         if section:
             out.setdefault(section, {})[key] = value
         else:

@@ -3,13 +3,13 @@
 The thesis restarts ``ode45`` at every control period (Appendix D, ``imp3.m``); here the plant
 is integrated by the model's fixed-step RK4 inside each period (``simulation.substeps`` steps),
 with the supplied work integrated alongside so that the energy identity of physics.md
-section 2 can be checked. A run ends at its duration, or when ``|theta|`` reaches the
-precession limit or ``|rho|`` the roll limit, whichever comes first.
+section 2 can be checked. A run ends at its duration, or when ``|theta|`` reaches the gyro's
+loss angle (``gyro.loss_angle_deg``) or ``|rho|`` the roll limit, whichever comes first.
 
-Controllers are duck-typed (no import of ``mpc``): ``setup(plant)``, ``reset()``,
-``__call__(t, x) -> torque`` and, for pure state feedback ``u = sat(-K x)``, a
-``state_feedback`` attribute ``(K, torque_limit)`` that lets the whole run go to CasADi in one
-call.
+Controllers implement :class:`models.controller.Controller` (no import of ``mpc``):
+``setup(plant)``, ``reset()``, ``__call__(t, x) -> torque`` and, for pure state feedback
+``u = sat(-K x)``, a ``state_feedback`` attribute ``(K, torque_limit)`` that lets the whole run
+go to CasADi in one call.
 """
 from __future__ import annotations
 
@@ -22,6 +22,7 @@ import numpy as np
 
 from gyrostab.models.disturbances import Disturbance, disturbance_for
 from gyrostab.models.dynamics import GyroRollModel, model_for, parameter_vector
+from gyrostab.models.integrators import feedback_batch_simulator, feedback_simulator, plant_step
 from gyrostab.models.params import Scenario
 
 RECOVERY_BAND_DEG = 1.0  # |roll| below this counts as recovered (issue 2)
@@ -65,7 +66,7 @@ class SimulationResult:
     duration: float
     stop_reason: str
     endurance_s: float | None
-    precession_limit_deg: float
+    loss_angle_deg: float
     roll_limit_deg: float
     controller_stats: dict = field(default_factory=dict)
     metrics: dict = field(default_factory=dict)
@@ -179,7 +180,7 @@ class Simulator:
         self.disturbance = disturbance if disturbance is not None else disturbance_for(scenario)
         sim = scenario.simulation
         self.dt, self.substeps = sim.dt, sim.substeps
-        self.theta_limit = math.radians(scenario.gyro.precession_limit_deg)
+        self.theta_limit = math.radians(scenario.gyro.loss_angle_deg)
         self.rho_limit = math.radians(sim.roll_limit_deg)
         self._dist_cache: dict = {}
 
@@ -217,7 +218,7 @@ class Simulator:
 
     def _run_feedback(self, feedback, x0, D, steps):
         K, umax = feedback
-        sim = self.model.feedback_simulator(self.dt, self.substeps, steps)
+        sim = feedback_simulator(self.model, self.dt, self.substeps, steps)
         # Column k is D[:, k, :] flattened column-major, as CasADi's reshape reads it.
         Dflat = D.transpose(2, 0, 1).reshape(-1, steps)
         X, U, W = sim(x0, Dflat, self.p, np.asarray(K, float).reshape(1, 4), umax or 0.0)
@@ -225,7 +226,7 @@ class Simulator:
         return X, np.array(U).ravel(), np.array(W).T
 
     def _run_loop(self, controller, x0, D, steps):
-        step = self.model.plant_step(self.dt, self.substeps)
+        step = plant_step(self.model, self.dt, self.substeps)
         X = np.empty((steps + 1, 4))
         U = np.empty(steps)
         W = np.empty((steps, 2))
@@ -265,7 +266,7 @@ class Simulator:
             t=t, x=X, u=U, gyro_torque=tau, energy=energy, work=work, impulse=impulse,
             disturbance=dist,
             dt=self.dt, duration=float(steps * self.dt), stop_reason=stop, endurance_s=endurance,
-            precession_limit_deg=sc.gyro.precession_limit_deg,
+            loss_angle_deg=sc.gyro.loss_angle_deg,
             roll_limit_deg=sc.simulation.roll_limit_deg, controller_stats=stats, metrics=metrics)
 
     # ------------------------------------------------------------------------------------
@@ -284,8 +285,8 @@ class Simulator:
         threads = max(1, min(os.cpu_count() or 1, n // BATCH_CHUNK_MIN))
         m = -(-n // threads)  # runs per thread; the last chunk padded with copies
         padded = np.vstack([x0s, np.repeat(x0s[-1:], threads * m - n, axis=0)])
-        batch = self.model.feedback_batch_simulator(self.dt, self.substeps, steps,
-                                                    threads * m, threads)
+        batch = feedback_batch_simulator(self.model, self.dt, self.substeps, steps,
+                                         threads * m, threads)
         X = batch(padded.T, Dflat, self.p, np.asarray(K, float).reshape(1, 4),
                   torque_limit or 0.0)
         # chunk-major, period-major -> (4, run, period)

@@ -20,13 +20,15 @@ import time
 import numpy as np
 
 from gyrostab.models.compile_cache import jit_enabled
-from gyrostab.models.dynamics import GyroRollModel, model_for, parameter_vector
+from gyrostab.models.controller import Controller
 from gyrostab.models.disturbances import Disturbance, disturbance_for
+from gyrostab.models.dynamics import GyroRollModel, model_for, parameter_vector
 from gyrostab.models.params import Scenario
-from gyrostab.mpc.base import Controller
-from gyrostab.mpc.heel import SteadyHeel
-from gyrostab.mpc.nmpc_options import NOMINAL_RATE, NMPCOptions, with_options
 from gyrostab.mpc import ocp
+from gyrostab.mpc.heel import SteadyHeel
+from gyrostab.mpc.nlp import IpoptSolver
+from gyrostab.mpc.nmpc_options import NOMINAL_RATE, NMPCOptions, with_options
+from gyrostab.mpc.observer import DisturbanceObserver
 from gyrostab.mpc.rti import CostData, RTISolver
 
 SOLVER_KINDS = {"osqp-rti": ("rti", "osqp"), "qrqp-rti": ("rti", "qrqp"), "ipopt": ("nlp", None)}
@@ -79,7 +81,7 @@ def dominant_frequencies(disturbance: Disturbance) -> tuple:
 
 
 class NMPC(Controller):
-    """The nonlinear MPC of issue 3 behind the :class:`mpc.base.Controller` interface.
+    """The nonlinear MPC of issue 3 behind the :class:`models.controller.Controller` interface.
 
     Build with :meth:`from_scenario`; :meth:`setup` (called by the simulator) builds the
     solver once per plant; ``__call__(t, x)`` is one control period. ``log`` holds every
@@ -142,8 +144,6 @@ class NMPC(Controller):
             self.solver = RTISolver(N, qp, self.cost, engine=engine, hessian=o.hessian,
                                     inner_rates=self.intervals - 1)
         else:
-            from gyrostab.mpc.nlp import IpoptSolver
-
             self.solver = IpoptSolver(N, step, self.cost, inner=_inner_rates(*key))
         self._offsets = stage_offsets(hk)
         self._plan_length = float(np.sum(hk[1:]))
@@ -151,8 +151,6 @@ class NMPC(Controller):
         self._heel = SteadyHeel(self.model, self.p)
         self.observer = None
         if o.disturbance == "estimated":
-            from gyrostab.mpc.observer import DisturbanceObserver
-
             self.observer = DisturbanceObserver(
                 self.model, self.p, self.dt, dominant_frequencies(self.disturbance),
                 estimate_frequency=(o.observer_frequency == "estimated"))
@@ -238,7 +236,7 @@ class NMPC(Controller):
         self._u_prev, self._t_prev = u, t
         o = self.options
         self.max_precession_violation = max(self.max_precession_violation,
-                                            abs(x[0]) - o.precession_limit_rad)
+                                            abs(x[0]) - o.precession_bound_rad)
         self.max_rate_violation = max(self.max_rate_violation,
                                       abs(x[1]) - o.precession_rate_limit_rad_s)
         self.log["fallback"].append(fallback)

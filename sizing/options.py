@@ -10,10 +10,16 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 from dataclasses import dataclass, fields
 
-from gyrostab.models.errors import ParameterError
+from gyrostab.models.constants import (AIR_GAS_CONSTANT_J_KGK, AIR_VISCOSITY_20C_PA_S,
+                                       ROOM_TEMPERATURE_K, STANDARD_PRESSURE_PA)
+from gyrostab.models.criteria import CRITERIA_SETS
+from gyrostab.models.errors import DeprecatedKeyWarning, ParameterError
+from gyrostab.models.overrides import coerce, parse_field_item, read_value, split_item
 from gyrostab.models.params import unit_field
+from gyrostab.models.validation import check_bool, check_integer, check_number
 from gyrostab.sizing.flywheel import WHEELS, wheel_shape_factor
 from gyrostab.sizing.materials import MATERIALS, Material, material
 
@@ -28,20 +34,7 @@ _f = unit_field  # the same unit-carrying field as the scenario's (models.params
 
 
 def _num(key, value, lo=None, hi=None, lo_open=False, hi_open=False, optional=False):
-    if value is None and optional:
-        return
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-    if ok and lo is not None:
-        ok = value > lo if lo_open else value >= lo
-    if ok and hi is not None:
-        ok = value < hi if hi_open else value <= hi
-    if not ok:
-        lo_s = "-inf" if lo is None else f"{lo:g}"
-        hi_s = "inf" if hi is None else f"{hi:g}"
-        br = ("(" if lo_open or lo is None else "[") + f"{lo_s}, {hi_s}" + \
-             (")" if hi_open or hi is None else "]")
-        raise ParameterError(f"sizing.{key}", value, f"a finite number in {br}"
-                             + (" or none" if optional else ""))
+    check_number(f"sizing.{key}", value, lo, hi, lo_open, hi_open, optional)
 
 
 def parse_fixed(items) -> tuple[tuple[str, float], ...]:
@@ -52,15 +45,9 @@ def parse_fixed(items) -> tuple[tuple[str, float], ...]:
     out: dict[str, float] = {}
     for item in items or ():
         if isinstance(item, str):
-            key, sep, raw = item.partition("=")
-            key = key.strip()
-            if not sep:
-                raise ParameterError("--fix", item, "NAME=VALUE with NAME one of gyro.mass, "
-                                     "gyro.radius, gyro.spin, gyro.spin_rpm")
-            try:
-                value = float(raw)
-            except ValueError:
-                raise ParameterError(f"--fix {key}", raw, "a number") from None
+            key, raw = split_item(item, "--fix", "NAME=VALUE with NAME one of gyro.mass, "
+                                  "gyro.radius, gyro.spin, gyro.spin_rpm")
+            value = coerce(f"--fix {key}", read_value(raw, float), float)
         else:
             key, value = item
         key = str(key)
@@ -68,10 +55,8 @@ def parse_fixed(items) -> tuple[tuple[str, float], ...]:
             key, value = "spin", float(value) * math.pi / 30.0
         if key not in _FIX_ALIASES:
             raise ParameterError("--fix", key, "gyro.mass, gyro.radius, gyro.spin or gyro.spin_rpm")
-        v = float(value)
-        if not (math.isfinite(v) and v > 0):
-            raise ParameterError(f"--fix {key}", value, "a finite number > 0")
-        out[_FIX_ALIASES[key]] = v
+        check_number(f"--fix {key}", value, 0.0, lo_open=True)
+        out[_FIX_ALIASES[key]] = float(value)
     return tuple(sorted(out.items()))
 
 
@@ -107,12 +92,12 @@ class SizingOptions:
     motor_power_W: float = _f(500.0, "W", "spin motor power (spin-up time = energy / power)")
     spin_up_time_max_s: float = _f(1800.0, "s", "longest acceptable spin-up time")
     # -- windage (Daily and Nece 1960) ----------------------------------------------------
-    enclosure_pressure_Pa: float = _f(101325.0, "Pa", "gas pressure in the flywheel enclosure "
+    enclosure_pressure_Pa: float = _f(STANDARD_PRESSURE_PA, "Pa", "gas pressure in the flywheel enclosure "
                                                       "(Seakeeper services its vacuum at 20 torr "
                                                       "= 2666 Pa)")
-    gas_temperature_K: float = _f(293.15, "K", "enclosure gas temperature")
-    gas_constant_J_kgK: float = _f(287.05, "J/(kg K)", "specific gas constant (air)")
-    gas_viscosity_Pa_s: float = _f(1.81e-5, "Pa s", "dynamic viscosity of the gas (air, 20 C)")
+    gas_temperature_K: float = _f(ROOM_TEMPERATURE_K, "K", "enclosure gas temperature")
+    gas_constant_J_kgK: float = _f(AIR_GAS_CONSTANT_J_KGK, "J/(kg K)", "specific gas constant (air)")
+    gas_viscosity_Pa_s: float = _f(AIR_VISCOSITY_20C_PA_S, "Pa s", "dynamic viscosity of the gas (air, 20 C)")
     gap_m: float = _f(0.01, "m", "axial gap s between each disk face and the enclosure")
     # -- bearings ------------------------------------------------------------------------
     bearing_mu: float = _f(0.0015, "-", "bearing friction coefficient (SKF deep groove 0.0015)")
@@ -178,11 +163,8 @@ class SizingOptions:
         if self.objective not in OBJECTIVES:
             raise ParameterError("sizing.objective", self.objective, "one of " + ", ".join(OBJECTIVES))
         for key in ("count_gyro_mass", "bearing_gyro_load"):
-            if not isinstance(getattr(self, key), bool):
-                raise ParameterError(f"sizing.{key}", getattr(self, key), "true or false")
+            check_bool(f"sizing.{key}", getattr(self, key))
         if self.required_gz_added_m is None:
-            from gyrostab.models.criteria import CRITERIA_SETS
-
             if self.criteria not in CRITERIA_SETS:
                 raise ParameterError("sizing.criteria", self.criteria,
                                      "one of " + ", ".join(CRITERIA_SETS))
@@ -232,28 +214,12 @@ class SizingOptions:
 
 
 def options_from_items(items, base: SizingOptions | None = None) -> SizingOptions:
-    """``base`` with ``KEY=VALUE`` strings applied (``--option``); values parsed as numbers,
-    true/false, none or strings. Unknown keys name the allowed ones."""
+    """``base`` with ``KEY=VALUE`` strings applied (``--option``), each value read and coerced
+    by the field's type (:func:`models.overrides.parse_field_item`). Unknown keys name the
+    allowed ones."""
     base = base or SizingOptions()
-    names = {f.name: f for f in fields(SizingOptions)}
-    changes = {}
-    for item in items or ():
-        key, sep, raw = str(item).partition("=")
-        key = key.strip().replace("-", "_")
-        if not sep or key not in names or key == "fixed":
-            raise ParameterError("--option", item, "KEY=VALUE with KEY one of "
-                                 + ", ".join(n for n in names if n != "fixed"))
-        raw = raw.strip()
-        if raw.lower() in ("none", "null"):
-            value = None
-        elif raw.lower() in ("true", "false"):
-            value = raw.lower() == "true"
-        else:
-            try:
-                value = float(raw)
-            except ValueError:
-                value = raw
-        changes[key] = value
+    changes = dict(parse_field_item(item, SizingOptions, "--option", "sizing.", ("fixed",))
+                   for item in items or ())
     return dataclasses.replace(base, **changes)
 
 
@@ -262,7 +228,7 @@ class DynamicOptions:
     """Targets and transcription of the dynamic co-design (issue 5, beyond the thesis)."""
 
     roll_target_deg: float = _f(3.0, "deg", "|roll| bound over the periodic orbit")
-    precession_limit_deg: float = _f(70.0, "deg", "|precession| bound over the orbit")
+    precession_bound_deg: float = _f(70.0, "deg", "|precession| bound over the orbit")
     motor_torque_limit_Nm: float = _f(300.0, "N m", "|gimbal motor torque| bound")
     intervals: int = _f(40, "-", "shooting intervals over one wave period (piecewise-constant "
                                  "torque on each)")
@@ -276,16 +242,31 @@ class DynamicOptions:
 
     def __post_init__(self):
         _num("roll_target_deg", self.roll_target_deg, 0, 90, lo_open=True, hi_open=True)
-        _num("precession_limit_deg", self.precession_limit_deg, 0, 90, lo_open=True, hi_open=True)
+        _num("precession_bound_deg", self.precession_bound_deg, 0, 90, lo_open=True, hi_open=True)
         _num("motor_torque_limit_Nm", self.motor_torque_limit_Nm, 0, None, lo_open=True)
         _num("motor_power_smoothing_W", self.motor_power_smoothing_W, 0, None, lo_open=True)
         _num("torque_regularisation", self.torque_regularisation, 0, None)
         for key, lo, hi in (("intervals", 4, 2000), ("substeps", 1, 50)):
-            v = getattr(self, key)
-            if not isinstance(v, int) or isinstance(v, bool) or not lo <= v <= hi:
-                raise ParameterError(f"sizing.{key}", v, f"an integer in [{lo}, {hi}]")
-        if not isinstance(self.include_wind, bool):
-            raise ParameterError("sizing.include_wind", self.include_wind, "true or false")
+            check_integer(f"sizing.{key}", getattr(self, key), lo, hi)
+        check_bool("sizing.include_wind", self.include_wind)
+
+    @property
+    def precession_limit_deg(self) -> float:
+        """Deprecated name of :attr:`precession_bound_deg`, deg."""
+        warnings.warn("DynamicOptions.precession_limit_deg is deprecated, use "
+                      "precession_bound_deg", DeprecatedKeyWarning, stacklevel=2)
+        return self.precession_bound_deg
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "DynamicOptions":
+        """Options from a dict such as :meth:`to_dict`'s; the old ``precession_limit_deg`` is
+        read as ``precession_bound_deg`` with a deprecation warning."""
+        data = dict(data)
+        if "precession_limit_deg" in data:
+            warnings.warn("precession_limit_deg of the co-design is deprecated, use "
+                          "precession_bound_deg", DeprecatedKeyWarning, stacklevel=2)
+            data.setdefault("precession_bound_deg", data.pop("precession_limit_deg"))
+        return cls(**data)
 
     def replace(self, **changes) -> "DynamicOptions":
         return dataclasses.replace(self, **changes)

@@ -15,6 +15,7 @@ import numpy as np
 
 from gyrostab.models.atomic import write_text_atomic  # noqa: F401  (re-exported for studies)
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.jsonout import _clean, to_json  # noqa: F401  (re-exported for the commands)
 
 
 def add_scenario_args(parser: argparse.ArgumentParser, default: str | None = None) -> None:
@@ -32,31 +33,6 @@ def scenario_from_args(args: argparse.Namespace):
     from gyrostab.models.scenario import load_scenario  # lazy: only when a command runs
 
     return load_scenario(args.scenario, args.overrides)
-
-
-def _clean(obj: Any) -> Any:
-    """Make an object JSON-safe: numpy to Python, NaN and inf to None, dataclasses by to_dict."""
-    if hasattr(obj, "to_dict"):
-        return _clean(obj.to_dict())
-    if isinstance(obj, dict):
-        return {str(k): _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _clean(obj.tolist())
-    if isinstance(obj, (np.bool_,)):
-        return bool(obj)
-    if isinstance(obj, (np.integer,)):
-        return int(obj)
-    if isinstance(obj, (float, np.floating)):
-        value = float(obj)
-        return value if math.isfinite(value) else None
-    return obj
-
-
-def to_json(obj: Any, indent: int | None = 2) -> str:
-    """JSON text of ``obj`` (see :func:`_clean` for the conversions)."""
-    return json.dumps(_clean(obj), indent=indent)
 
 
 def print_json(obj: Any) -> None:

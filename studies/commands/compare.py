@@ -11,7 +11,8 @@ DEFAULT_SCENARIO = "thesis-disturbed-periodic-wave"
 
 def register(subparsers) -> argparse.ArgumentParser:
     """Add the ``compare`` parser to the sub-command parsers ``subparsers``."""
-    from gyrostab.studies.compare import CONTROLLERS, DEFAULT_CONTROLLERS  # lazy: start-up
+    from gyrostab.mpc.factory import controllers_help  # lazy: start-up
+    from gyrostab.studies.compare import DEFAULT_CONTROLLERS  # lazy: start-up
 
     parser = subparsers.add_parser(
         "compare", help="compare controllers (pole, LQR, NMPC, locked gyro) on one scenario",
@@ -20,8 +21,8 @@ def register(subparsers) -> argparse.ArgumentParser:
                     "the time over its limit, motor energy, solver times and failures).")
     add_scenario_args(parser, default=DEFAULT_SCENARIO)
     parser.add_argument("--controllers", default=None, metavar="A,B,...",
-                        help="comma-separated, from " + ", ".join(CONTROLLERS)
-                             + " (default " + ",".join(DEFAULT_CONTROLLERS) + ")")
+                        help="comma-separated names (default " + ",".join(DEFAULT_CONTROLLERS)
+                             + "): " + controllers_help())
     parser.add_argument("--duration", type=float, default=None, metavar="S",
                         help="simulated time, s (default the scenario's)")
     parser.add_argument("--json", action="store_true",
@@ -61,8 +62,8 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print_json(result.to_dict())
     else:
-        print(f"scenario {result.scenario}, {result.duration_s:g} s, precession limit "
-              f"{result.precession_limit_deg:g} deg")
+        print(f"scenario {result.scenario}, {result.duration_s:g} s, precession bound "
+              f"{result.precession_bound_deg:g} deg")
         print_table(result.rows(), TABLE_COLUMNS)
     note_written(args, args.csv, args.plot)
     return 0

@@ -6,7 +6,7 @@ import argparse
 import numpy as np
 
 from gyrostab.models.errors import ParameterError
-from gyrostab.models.params import CONTROLLER_KINDS
+from gyrostab.mpc.factory import controller_entry, controller_names, controllers_help
 from gyrostab.studies.common import (add_scenario_args, check_outputs, note_written, print_json,
                                      print_table, scenario_from_args, write_csv)
 
@@ -34,8 +34,9 @@ def register(sub) -> None:
                        description="Simulate one scenario in closed loop and report the "
                                    "metrics (endurance, roll, torques, energy balance).")
     add_scenario_args(p, default="thesis-water-a")
-    p.add_argument("--controller", choices=CONTROLLER_KINDS, help="controller kind "
-                   "(default: the scenario's controller.kind)")
+    p.add_argument("--controller", choices=controller_names(), metavar="NAME",
+                   help="controller (default: the scenario's controller.kind): "
+                        + controllers_help())
     p.add_argument("--gains", metavar="K1,K2,K3,K4", help="explicit gains of u = -K x")
     p.add_argument("--poles", metavar="P1,P2,P3,P4",
                    help="poles to place (1/s); write --poles=-20,-20,-20,-20 (with =)")
@@ -52,7 +53,7 @@ def scenario_for(args: argparse.Namespace):
     """The scenario with the command-line controller options folded in as overrides."""
     extra = []
     if args.controller:
-        extra.append(f'controller.kind="{args.controller}"')
+        extra += controller_entry(args.controller, "--controller").overrides()
     if args.gains:
         extra.append(f"controller.gains={_floats(args.gains, '--gains')}")
         extra.append("controller.poles=none")
@@ -84,13 +85,13 @@ def run(args: argparse.Namespace) -> int:
     scenario = scenario_for(args)
     check_outputs(args)  # before the run, and without creating the files
     controller = make_controller(scenario)
-    result = Simulator(scenario).run(controller, name=scenario.controller.kind)
+    result = Simulator(scenario).run(controller, name=args.controller or scenario.controller.kind)
     if args.csv:
         write_series_csv(result, args.csv)
     if args.plot:
         from gyrostab.studies.plots import plot_run  # lazy: matplotlib only for --plot
 
-        plot_run([result], args.plot, precession_limit_deg=scenario.gyro.precession_limit_deg)
+        plot_run([result], args.plot, loss_angle_deg=scenario.gyro.loss_angle_deg)
     if args.json:
         print_json(result.to_dict(series=args.series))
         return 0
