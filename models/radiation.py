@@ -20,7 +20,7 @@ from scipy import signal, special
 
 from gyrostab.models.errors import ParameterError
 
-ERROR_TARGET = 0.05      # lowest order whose A and B errors are both within 5 % is chosen
+ERROR_TARGET = 0.05      # lowest (passive) order whose A and B errors are both within 5 %
 MAX_ORDER = 10
 MIN_ORDER = 2            # P(0) = 0 and relative degree 1 need deg Q >= 2
 SK_ITERATIONS = 40
@@ -56,7 +56,8 @@ class RadiationFit:
 
     @property
     def n_dof(self) -> int:
-        return int(np.atleast_2d(self.Cr).shape[0]) if self.Cr.ndim == 2 else 1
+        """1 for one DOF, 2 for sway-roll."""
+        return 1 if self.Cr.ndim == 1 else int(self.Cr.shape[0])
 
     def kernel(self, omega) -> np.ndarray:
         """The fitted ``K(jw) = Cr (jw I - Ar)^-1 Br`` at ``omega`` (rad/s): complex, shape
@@ -230,19 +231,25 @@ def _entry(w, A, B, a_inf, n, ws):
     return Ar, Br, Cr, a_hat, eA, eB
 
 
-def _fit_auto(w, A, B, a_inf, order, max_order, target):
-    """Lowest order from MIN_ORDER to ``max_order`` whose errors meet ``target``, else the
-    order with the smallest error."""
+def _fit_auto(w, A, B, a_inf, order, max_order, target, dense, diagonal=True):
+    """Lowest order from MIN_ORDER to ``max_order`` whose errors meet ``target`` and, for a
+    diagonal entry, whose ``Re K(jw)`` is non-negative on ``dense``; else the lowest order that
+    meets the target, else the order with the smallest error. Returns (order, fit, met)."""
     ws = float(w[-1])
     orders = [order] if order is not None else range(MIN_ORDER, max_order + 1)
-    best = None
+    best = first_met = None
+    tol = 1e-9 * max(float(np.max(np.abs(B))), 1e-300)
     for n in orders:
         res = _entry(w, A, B, a_inf, n, ws)
         if best is None or max(res[4:]) < max(best[1][4:]):
             best = (n, res)
         if max(res[4:]) <= target:
-            return n, res, True
-    return best[0], best[1], max(best[1][4:]) <= target
+            first_met = first_met or (n, res)
+            if not diagonal or np.min(_frequency_response(*res[:3], dense).real) >= -tol:
+                return n, res, True
+    if first_met is not None:
+        return first_met[0], first_met[1], True
+    return best[0], best[1], False
 
 
 # --- validation and the public fit ----------------------------------------------------------
@@ -295,14 +302,16 @@ def fit_radiation(omega, added_mass, damping, a_inf=None, *, band=None, order=No
     ``omega`` rad/s increasing; ``added_mass``, ``damping`` shape ``(n_w,)`` or ``(n_w, 2, 2)``
     (index 0 sway, 1 roll); ``a_inf`` the infinite-frequency added mass, estimated with the fit
     when None. ``band`` (rad/s) restricts the data; ``order`` fixes the number of states per
-    entry, else the lowest order up to ``max_order`` meeting ``error_target`` is taken.
+    entry, else the lowest order up to ``max_order`` meeting ``error_target`` is taken (the
+    lowest passive one among those, for sway and roll). ``meets_target`` says whether it was met.
     """
     w, A, B = _check(omega, added_mass, damping, a_inf, band, order, max_order, error_target)
     band_rad_s = (float(w[0]), float(w[-1]))
     dense = np.geomspace(w[0], w[-1], 2000)
     if A.ndim == 1:
         n, (Ar, Br, Cr, a_hat, eA, eB), ok = _fit_auto(
-            w, A, B, None if a_inf is None else float(a_inf), order, max_order, error_target)
+            w, A, B, None if a_inf is None else float(a_inf), order, max_order, error_target,
+            dense)
         re_min = float(np.min(_frequency_response(Ar, Br, Cr, dense).real))
         tol = 1e-9 * max(float(np.max(np.abs(B))), 1e-300)
         return RadiationFit(Ar, Br, Cr, float(a_hat), n, band_rad_s, eA, eB, re_min >= -tol,
@@ -327,7 +336,8 @@ def _fit_matrix(w, A, B, a_inf, order, max_order, target, band_rad_s, dense):
             orders[key], errors[key] = 0, (0.0, 0.0)
             continue
         ai = None if a_inf is None else float(np.asarray(a_inf)[i, j])
-        n, (Ar, Br, Cr, aij, eA, eB), met = _fit_auto(w, Aij, Bij, ai, order, max_order, target)
+        n, (Ar, Br, Cr, aij, eA, eB), met = _fit_auto(w, Aij, Bij, ai, order, max_order, target,
+                                                      dense, diagonal=i == j)
         blocks[key] = (Ar, Br, Cr)
         a_hat[i, j] = a_hat[j, i] = aij
         orders[key], errors[key] = n, (eA, eB)
@@ -363,7 +373,7 @@ def cummins_state_space(fit: RadiationFit, mass, stiffness):
     inertia and ``stiffness`` the hydrostatic restoring (scalars, or 2x2 for sway-roll; kg, kg m^2,
     N/m, N m/rad). Returns the matrices ``(A, B, C)``.
     """
-    nd = 1 if np.ndim(fit.a_inf) == 0 else 2
+    nd = fit.n_dof
     M = np.atleast_2d(np.asarray(mass, float)) + np.atleast_2d(fit.a_inf)
     Kc = np.atleast_2d(np.asarray(stiffness, float))
     if M.shape != (nd, nd) or Kc.shape != (nd, nd):
