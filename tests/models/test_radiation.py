@@ -64,7 +64,7 @@ def test_fit_reproduces_added_mass_and_damping_within_5_percent(a_inf):
     A, B = data(kernel6)
     fit = fit_radiation(W, A, B, a_inf)
     assert fit.meets_target and fit.band_rad_s == (W[0], W[-1])
-    assert 2 <= fit.order < 6
+    assert fit.order == 4                      # of the 6th-order kernel
     assert fit.error_added_mass <= 0.05 and fit.error_damping <= 0.05
     assert np.max(np.abs(fit.added_mass(W) - A)) <= 0.05 * np.max(np.abs(A))
     assert np.max(np.abs(fit.damping(W) - B)) <= 0.05 * np.max(np.abs(B))
