@@ -54,6 +54,12 @@ class RadiationFit:
     entry_orders: dict = field(default_factory=dict)
     entry_errors: dict = field(default_factory=dict)
 
+    def __post_init__(self):
+        for name in ("Ar", "Br", "Cr", "a_inf"):
+            value = getattr(self, name)
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)      # frozen: the matrices too
+
     @property
     def n_dof(self) -> int:
         """1 for one DOF, 2 for sway-roll."""
@@ -171,7 +177,8 @@ def _reflect(q):
     """Monic ``Q`` (coefficients low to high, leading 1 omitted) with roots mirrored into
     Re s < 0 (Perez and Fossen 2009: stability by reflecting unstable roots)."""
     roots = np.roots(np.concatenate([[1.0], q[::-1]]))
-    roots = -np.abs(roots.real) + 1j * roots.imag
+    # Roots on the imaginary axis get a small damping so the memory fades.
+    roots = -np.maximum(np.abs(roots.real), 1e-9 * np.abs(roots)) + 1j * roots.imag
     return np.real(np.poly(roots))[1:][::-1]
 
 
