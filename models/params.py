@@ -10,6 +10,7 @@ import math
 from dataclasses import dataclass, field, fields
 from typing import Optional
 
+from gyrostab.models import limits
 from gyrostab.models.errors import ParameterError
 
 
@@ -126,6 +127,10 @@ class Gyro:
         _finite(s, self, "cg_height")
         _in_range(s, self, "precession_limit_deg", 0.0, 180.0, lo_open=True)
         _in_range(s, self, "shape_factor", 0.5, 1.0)
+        if self.mass < limits.GYRO_MASS_MIN_KG:
+            raise ParameterError(f"{s}.mass", self.mass, f"at least {limits.GYRO_MASS_MIN_KG:g} kg",
+                                 reason="a lighter flywheel carries no usable angular momentum")
+        limits.check_spin(self.spin, self.radius)
 
     @property
     def angular_momentum(self) -> float:
@@ -156,6 +161,8 @@ class Wave:
             raise ParameterError(f"{s}.seed", self.seed, "an integer >= 0")
         if not isinstance(self.components, int) or not (1 <= self.components <= 5000):
             raise ParameterError(f"{s}.components", self.components, "an integer in [1, 5000]")
+        limits.check_upper(f"{s}.height", self.height, limits.WAVE_HEIGHT_MAX_M, "m",
+                           "beyond the largest recorded sea states and linear wave theory")
 
 
 @dataclass(frozen=True)
@@ -175,6 +182,8 @@ class Wind:
         _non_negative(s, self, "speed", "area")
         _finite(s, self, "arm")
         _positive(s, self, "period", "air_density")
+        limits.check_upper(f"{s}.speed", self.speed, limits.WIND_SPEED_MAX_M_S, "m/s",
+                           "beyond hurricane force and small-craft operation")
 
     @property
     def force(self) -> float:
@@ -293,6 +302,7 @@ class Simulation:
                 or not (1 <= self.substeps <= 1000):
             raise ParameterError(f"{s}.substeps", self.substeps, "an integer in [1, 1000]")
         _in_range(s, self, "roll_limit_deg", 0.0, 180.0, lo_open=True)
+        limits.check_run_length(f"{s}.duration", self.duration, self.dt, self.substeps)
 
     @property
     def steps(self) -> int:

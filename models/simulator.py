@@ -4,7 +4,20 @@ The thesis restarts ``ode45`` at every control period (Appendix D, ``imp3.m``); 
 is integrated by the model's fixed-step RK4 inside each period (``simulation.substeps`` steps),
 with the supplied work integrated alongside so that the energy identity of physics.md
 section 2 can be checked. A run ends at its duration, or when ``|theta|`` reaches the
-precession limit or ``|rho|`` the roll limit, whichever comes first.
+precession limit or ``|rho|`` the roll limit, whichever comes first, or when the numbers
+break (``stop_reason = "diverged"``, below).
+
+Divergence: a control period is *unresolved* when the state at either of its ends is not
+finite, or when the fastest local mode there, the spectral radius ``|lambda|`` of the plant's
+Jacobian ``d xdot / d x`` (the model's own, :attr:`GyroRollModel.jacobians`), times the RK4
+substep ``h = dt / substeps`` exceeds :data:`RK4_STABILITY_LIMIT`. Within a period the torque
+is held, so this Jacobian (independent of ``u``, which enters additively) is exactly what
+governs RK4's error growth; beyond the limit that growth is unbounded (Hairer & Wanner,
+*Solving ODEs II*, sec. IV.2). A run whose first unresolved period starts before its
+physical stop ends there: ``stop_reason = "diverged"``, no endurance, ``diverged_at_s`` the
+start of that period, the metrics over the states up to it, and ``divergence_hint`` naming
+the likely cause (the substep against the nutation ``H / sqrt(IG22 I_rho)``, the spin, the
+gains). A diverged run is never reported as a precession or roll limit.
 
 Controllers are duck-typed (no import of ``mpc``): ``setup(plant)``, ``reset()``,
 ``__call__(t, x) -> torque`` and, for pure state feedback ``u = sat(-K x)``, a
@@ -22,10 +35,19 @@ import numpy as np
 
 from gyrostab.models.disturbances import Disturbance, disturbance_for
 from gyrostab.models.dynamics import GyroRollModel, model_for, parameter_vector
+from gyrostab.models.limits import check_run_length
 from gyrostab.models.params import Scenario
 
 RECOVERY_BAND_DEG = 1.0  # |roll| below this counts as recovered (issue 2)
 RECOVERY_HOLD_S = 1.0    # ... if it stays there at least this long before the run ends
+#: Largest |lambda| h one RK4 step resolves: its stability interval is 2.785 on the negative
+#: real axis and 2 sqrt(2) = 2.83 on the imaginary one (Hairer & Wanner, sec. IV.2).
+RK4_STABILITY_LIMIT = 2.78
+#: |lambda| dt beyond which a torque held over a control period cannot follow a closed-loop
+#: pole (a sampled loop with |lambda| dt > 2 is unstable for a real pole: Franklin, Powell
+#: & Workman, *Digital Control of Dynamic Systems*, sec. 4.3); used only in the hint.
+HELD_POLE_LIMIT = 2.0
+STOP_REASONS = ("duration", "precession_limit", "roll_limit", "diverged")
 BATCH_CHUNK_MIN = 16     # runs per CPU thread below which a batch stays on one thread
 
 
@@ -69,6 +91,8 @@ class SimulationResult:
     roll_limit_deg: float
     controller_stats: dict = field(default_factory=dict)
     metrics: dict = field(default_factory=dict)
+    diverged_at_s: float | None = None
+    divergence_hint: str | None = None
 
     def to_dict(self, series: bool = False) -> dict:
         out = {"scenario": self.scenario, "controller": self.controller, "gains": self.gains,
@@ -126,7 +150,7 @@ def stop_of(t, theta, rho, theta_limit, rho_limit):
 def run_metrics(t, x, u, gyro_torque, energy, work, stop_reason, endurance) -> dict:
     """The metrics of issue 2 from a run's time series (SI in, degrees out where named)."""
     roll = x[:, 2]
-    finite = np.isfinite(x).all(axis=1)
+    finite = np.isfinite(x).all(axis=1) & np.isfinite(energy) & np.isfinite(gyro_torque)
     rollf = roll[finite]
     recovery = None
     if stop_reason == "duration":
@@ -146,6 +170,7 @@ def run_metrics(t, x, u, gyro_torque, energy, work, stop_reason, endurance) -> d
     scale = max(float(np.max(np.abs(de), initial=0.0)), float(np.max(np.abs(wk), initial=0.0)),
                 float(np.max(np.abs(energy[finite]), initial=0.0)), 1e-12)
     residual = float(np.max(np.abs(de - wk), initial=0.0))
+    rel_error = residual / scale if finite.any() and math.isfinite(residual / scale) else None
     return {
         "endurance_s": endurance,
         "stop_reason": stop_reason,
@@ -158,8 +183,73 @@ def run_metrics(t, x, u, gyro_torque, energy, work, stop_reason, endurance) -> d
         # Motor energy: integral of |u theta_dot| (u held, theta_dot by trapezoid), J.
         "motor_energy_J": float(np.sum(np.abs(u * 0.5 * (x[:-1, 1] + x[1:, 1])) * np.diff(t)))
         if u.size else 0.0,
-        "energy_balance_rel_error": residual / scale,
+        "energy_balance_rel_error": rel_error,
     }
+
+
+def fastest_local_modes(model: GyroRollModel, p, X: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """Spectral radius ``|lambda|`` (1/s) of the plant Jacobian ``d xdot / d x`` at each state
+    (rows of ``X``, n x 4) with the disturbance ``d`` (n x 2) there; inf where the state or its
+    Jacobian is not finite."""
+    n = X.shape[0]
+    lam = np.full(n, np.inf)
+    ok = np.isfinite(X).all(axis=1) & np.isfinite(d).all(axis=1)
+    if not ok.any():
+        return lam
+    jac = model.jacobians.map(int(ok.sum()))
+    with np.errstate(all="ignore"):
+        A = np.array(jac(X[ok].T, 0.0, d[ok].T, p)[0])  # 4 x 4m, block j = A at state j
+    A = A.reshape(4, -1, 4).transpose(1, 0, 2)
+    good = np.isfinite(A).all(axis=(1, 2))
+    rad = np.full(A.shape[0], np.inf)
+    if good.any():
+        rad[good] = np.max(np.abs(np.linalg.eigvals(A[good])), axis=1)
+    lam[ok] = rad
+    return lam
+
+
+def first_unresolved(lam: np.ndarray, h: float) -> np.ndarray:
+    """Per row of ``lam`` (runs x samples, 1/s): the first period ``k`` whose end states
+    ``k`` or ``k + 1`` have ``|lambda| h > RK4_STABILITY_LIMIT`` or are not finite (-1 if
+    none)."""
+    lam = np.atleast_2d(lam)
+    worst = np.maximum(lam[:, :-1], lam[:, 1:]) * h
+    bad = ~(worst <= RK4_STABILITY_LIMIT)
+    return np.where(bad.any(axis=1), np.argmax(bad, axis=1), -1)
+
+
+def divergence_hint(model: GyroRollModel, p, scenario: Scenario, lam: float, t: float,
+                    gains=None) -> str:
+    """The likely cause of a diverged run, with its numbers: the RK4 substep against the
+    nutation ``H / sqrt(IG22 I_rho)`` (upright), the spin, the gains."""
+    sim, gy = scenario.simulation, scenario.gyro
+    h = sim.dt / sim.substeps
+    A, B = model.linearise(p)
+    # Upright: d theta_ddot / d rho_dot = H / IG22 and d rho_ddot / d theta_dot = -H / I_rho.
+    nutation = math.sqrt(abs(A[1, 3] * A[3, 1]))
+    local = ("a non-finite state or Jacobian" if not math.isfinite(lam) else
+             f"a local mode |lambda| = {lam:.3g} 1/s, |lambda| h = {lam * h:.3g} > "
+             f"{RK4_STABILITY_LIMIT}")
+    text = (f"the RK4 substep h = dt / substeps = {sim.dt:g} / {sim.substeps} = {h:.3g} s met "
+            f"{local} in the period from t = {t:g} s; ")
+    need = max(1, math.ceil(sim.dt * nutation))  # |lambda| h <= 1 on the nutation
+    text += (f"the nutation H / sqrt(IG22 I_roll) = {nutation:.4g} rad/s at gyro.spin = "
+             f"{gy.spin:g} rad/s gives |lambda| h = {nutation * h:.3g}")
+    if nutation * h > RK4_STABILITY_LIMIT:
+        return text + (f": the step cannot resolve it; raise simulation.substeps to at least "
+                       f"{need}, or lower simulation.dt or gyro.spin")
+    if gains is not None:
+        K = np.asarray(gains, float).reshape(1, 4)
+        pole = float(np.max(np.abs(np.linalg.eigvals(A - B @ K))))
+        text += (f"; the gains K = {[float(f'{k:.4g}') for k in K.ravel()]} put the fastest "
+                 f"closed-loop pole at |lambda| = {pole:.3g} 1/s, |lambda| dt = "
+                 f"{pole * sim.dt:.3g}")
+        if pole * sim.dt > HELD_POLE_LIMIT:
+            return text + (f": a torque held over dt = {sim.dt:g} s cannot follow it (above "
+                           f"{HELD_POLE_LIMIT}); choose slower poles or gains, or set "
+                           "controller.torque_limit")
+    return text + ("; the initial rates, the disturbance or the torque drove the state beyond "
+                   "what the step resolves: lower them or simulation.dt")
 
 
 def _stage_times(t0: float, dt: float, substeps: int, steps: int) -> np.ndarray:
@@ -183,6 +273,13 @@ class Simulator:
         self.rho_limit = math.radians(sim.roll_limit_deg)
         self._dist_cache: dict = {}
 
+    def _steps(self, duration: float | None) -> int:
+        """Control periods of a run of ``duration`` s (default the scenario's), checked
+        before anything is allocated (:func:`models.limits.check_run_length`)."""
+        if duration is None:
+            return self.scenario.simulation.steps
+        return check_run_length("simulation.duration", float(duration), self.dt, self.substeps)
+
     @property
     def plant(self) -> Plant:
         return Plant(self.scenario, self.model, self.p, self.disturbance, self.dt)
@@ -198,8 +295,7 @@ class Simulator:
     def run(self, controller, duration: float | None = None, x0=None,
             name: str | None = None) -> SimulationResult:
         """Simulate ``controller`` from ``x0`` (the scenario's initial state by default)."""
-        duration = self.scenario.simulation.duration if duration is None else float(duration)
-        steps = int(round(duration / self.dt))
+        steps = self._steps(duration)
         x0 = np.asarray(self.scenario.initial.state if x0 is None else x0, float)
         D = self.disturbance_samples(steps)
         if hasattr(controller, "setup"):
@@ -241,11 +337,25 @@ class Simulator:
                 return X[:k + 2], U[:k + 1], W[:k + 1]
         return X, U, W
 
+    def _sample_disturbance(self, D, n: int) -> np.ndarray:
+        """The disturbance (n x 2, N m) at the first ``n`` control instants."""
+        return np.vstack([D[:, :, 0].T, D[:, -1:, -1].T])[:n]
+
     def _result(self, controller, name, t, X, U, W, D, steps, wall) -> SimulationResult:
         sc = self.scenario
         reason, end, k = stop_of(t, X[:, 0], X[:, 2], self.theta_limit, self.rho_limit)
         stop, k_end = str(reason[0]), int(k[0])
         endurance = None if np.isnan(end[0]) else float(end[0])
+        dist = self._sample_disturbance(D, X.shape[0])
+        lam = fastest_local_modes(self.model, self.p, X, dist)
+        k_div = int(first_unresolved(lam, self.dt / self.substeps)[0])
+        K = getattr(controller, "gains", None)
+        diverged_at = hint = None
+        if 0 <= k_div < k_end:  # the numbers broke before any physical stop
+            stop, endurance, k_end = "diverged", None, k_div
+            diverged_at = float(t[k_div])
+            hint = divergence_hint(self.model, self.p, sc, float(max(lam[k_div], lam[k_div + 1])),
+                                   diverged_at, K)
         X, t = X[:k_end + 1], t[:k_end + 1]
         U, W = U[:k_end], W[:k_end]
         work = np.concatenate([[0.0], np.cumsum(W[:, 0])])
@@ -254,11 +364,11 @@ class Simulator:
         Xg = np.where(good[:, None], X, 0.0).T
         energy = np.where(good, np.array(self.model.energy(Xg, self.p)).ravel(), np.nan)
         tau = np.where(good, np.array(self.model.counter_torque(Xg, self.p)).ravel(), np.nan)
-        dist = np.vstack([D[:, :, 0].T, D[:, -1:, -1].T])[:k_end + 1]
+        dist = dist[:k_end + 1]
         metrics = run_metrics(t, X, U, tau, energy, work, stop, endurance)
+        metrics["diverged_at_s"], metrics["divergence_hint"] = diverged_at, hint
         metrics["wall_time_s"] = wall
         stats = controller.stats() if hasattr(controller, "stats") else {}
-        K = getattr(controller, "gains", None)
         return SimulationResult(
             scenario=sc.name, controller=name or getattr(controller, "name", type(controller).__name__),
             gains=None if K is None else [float(k) for k in np.ravel(K)],
@@ -266,17 +376,19 @@ class Simulator:
             disturbance=dist,
             dt=self.dt, duration=float(steps * self.dt), stop_reason=stop, endurance_s=endurance,
             precession_limit_deg=sc.gyro.precession_limit_deg,
-            roll_limit_deg=sc.simulation.roll_limit_deg, controller_stats=stats, metrics=metrics)
+            roll_limit_deg=sc.simulation.roll_limit_deg, controller_stats=stats, metrics=metrics,
+            diverged_at_s=diverged_at, divergence_hint=hint)
 
     # ------------------------------------------------------------------------------------
     def run_batch(self, K, torque_limit: float, x0s, duration: float | None = None) -> dict:
         """Many runs of the state feedback ``u = sat(-K x)`` from the rows of ``x0s``.
 
-        One mapped CasADi call; returns arrays ``endurance_s`` (NaN where held to the end),
-        ``max_abs_roll_deg``, ``max_abs_precession_deg`` and the final states.
+        One mapped CasADi call; returns arrays ``endurance_s`` (NaN where held to the end or
+        diverged), ``stop_reason`` (``"diverged"`` as in :meth:`run`), ``diverged_at_s``
+        (NaN unless diverged), ``max_abs_roll_deg``, ``max_abs_precession_deg`` (up to the
+        stop) and the final states (NaN for a diverged run).
         """
-        duration = self.scenario.simulation.duration if duration is None else float(duration)
-        steps = int(round(duration / self.dt))
+        steps = self._steps(duration)
         x0s = np.atleast_2d(np.asarray(x0s, float))
         n = x0s.shape[0]
         D = self.disturbance_samples(steps)
@@ -295,12 +407,21 @@ class Simulator:
         t = self.dt * np.arange(steps + 1)
         theta, rho = X[0], X[2]
         reason, endurance, k_end = stop_of(t, theta, rho, self.theta_limit, self.rho_limit)
+        dist = np.tile(self._sample_disturbance(D, steps + 1), (n, 1))
+        lam = fastest_local_modes(self.model, self.p, X.reshape(4, -1).T, dist)
+        k_div = first_unresolved(lam.reshape(n, steps + 1), self.dt / self.substeps)
+        diverged = (k_div >= 0) & (k_div < k_end)
+        reason = np.where(diverged, "diverged", reason)
+        endurance = np.where(diverged, np.nan, endurance)
+        k_end = np.where(diverged, k_div, k_end)
         mask = np.arange(steps + 1)[None, :] <= k_end[:, None]
         with np.errstate(invalid="ignore"):
             max_roll = np.degrees(np.nanmax(np.where(mask, np.abs(rho), 0.0), axis=1))
             max_prec = np.degrees(np.nanmax(np.where(mask, np.abs(theta), 0.0), axis=1))
+        final = np.where(diverged[:, None], np.nan, X[:, :, -1].T)
         return {"endurance_s": endurance, "stop_reason": reason, "max_abs_roll_deg": max_roll,
-                "max_abs_precession_deg": max_prec, "final_state": X[:, :, -1].T}
+                "max_abs_precession_deg": max_prec, "final_state": final,
+                "diverged_at_s": np.where(diverged, t[np.maximum(k_div, 0)], np.nan)}
 
 
 def simulate(scenario: Scenario, controller, duration: float | None = None) -> SimulationResult:
