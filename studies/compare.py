@@ -3,7 +3,9 @@
 ``compare(scenario, controllers, duration)`` runs each named controller through the same
 simulator (same plant, disturbance and initial state) and reports the simulate metrics plus
 the time over the precession limit, the motor energy, the roll reduction against the locked
-gyro, the solver's times and failures, and the NMPC's closed-loop cost.
+gyro, the solver's times and failures, and the NMPC's closed-loop cost. A run whose numbers
+broke (``stop_reason = "diverged"``, :mod:`models.simulator`) is flagged ``diverged`` and has
+no roll reduction (nor is it the reference for the others').
 """
 from __future__ import annotations
 
@@ -13,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.limits import check_run_length
 from gyrostab.models.params import Scenario
 from gyrostab.models.simulator import SimulationResult, Simulator
 
@@ -107,6 +110,8 @@ def _metrics(scenario: Scenario, run: SimulationResult, limit_rad: float) -> dic
     m = dict(run.metrics)
     st = run.controller_stats or {}
     m["held"] = run.stop_reason == "duration"
+    # The numbers broke: not a result of the controller, kept apart from the physical ones.
+    m["diverged"] = run.stop_reason == "diverged"
     m["time_over_precession_limit_s"] = time_over_limit(run.t, run.x[:, 0], limit_rad)
     m["solve_ms_median"] = st.get("solve_ms_median")
     m["solve_ms_p99"] = st.get("solve_ms_p99")
@@ -129,8 +134,9 @@ def compare(scenario: Scenario, controllers=None, duration: float | None = None)
     for n in names:
         if n not in CONTROLLERS:
             raise ParameterError("controllers", n, "names from " + ", ".join(CONTROLLERS))
-    if duration is not None and not (math.isfinite(duration) and duration > 0):
-        raise ParameterError("--duration", duration, "a number of seconds > 0")
+    if duration is not None:  # before any build: at least one period, bounded RK4 steps
+        sim_spec = scenario.simulation
+        check_run_length("--duration", duration, sim_spec.dt, sim_spec.substeps)
     sim = Simulator(scenario)
     duration = float(duration or scenario.simulation.duration)
     limit = math.radians(scenario.controller.precession_limit_deg)
@@ -139,9 +145,9 @@ def compare(scenario: Scenario, controllers=None, duration: float | None = None)
         run = sim.run(build_controller(scenario, n), duration, name=n)
         runs[n] = run
         metrics[n] = _metrics(scenario, run, limit)
-    ref = metrics["locked"]["rms_roll_deg"]
+    ref = None if metrics["locked"]["diverged"] else metrics["locked"]["rms_roll_deg"]
     for n, m in metrics.items():
-        rms = m["rms_roll_deg"]
+        rms = None if m["diverged"] else m["rms_roll_deg"]
         m["roll_reduction_pct"] = (100.0 * (1.0 - rms / ref)) if (ref and rms is not None) else None
     if "locked" not in names:
         metrics.pop("locked")

@@ -36,7 +36,8 @@ def flywheel_overrides(design: dict) -> dict:
 def endurance_metrics(scenario: Scenario, controllers=DEFAULT_CONTROLLERS,
                       duration: float | None = None, sizing_options=None) -> dict:
     """For the scenario's ``gyro.mass``: the max-momentum flywheel and each controller's
-    endurance (s, capped at ``duration``), stop reason, peak precession and roll RMS."""
+    endurance (s, capped at ``duration``), stop reason, peak precession and roll RMS. A run
+    that diverged (numbers broke, not the craft) has no endurance (None) and its time."""
     from gyrostab.models.scenario import replace
     from gyrostab.models.simulator import Simulator
     from gyrostab.mpc.factory import make_controller
@@ -57,10 +58,13 @@ def endurance_metrics(scenario: Scenario, controllers=DEFAULT_CONTROLLERS,
     for kind in controllers:
         res = sim.run(make_controller(sized, kind), name=kind)
         m = res.metrics
-        held = m["endurance_s"] is None
-        out[f"{kind}.endurance_s"] = duration if held else min(m["endurance_s"], duration)
+        diverged = m["stop_reason"] == "diverged"  # numbers broke: no endurance, off the front
+        held = m["stop_reason"] == "duration"
+        out[f"{kind}.endurance_s"] = None if diverged else \
+            duration if held else min(m["endurance_s"], duration)
         out[f"{kind}.held"] = held
         out[f"{kind}.stop_reason"] = m["stop_reason"]
+        out[f"{kind}.diverged_at_s"] = m.get("diverged_at_s")
         out[f"{kind}.max_abs_precession_deg"] = m["max_abs_precession_deg"]
         out[f"{kind}.rms_roll_deg"] = m["rms_roll_deg"]
     return out
@@ -171,7 +175,7 @@ def mass_endurance_front(scenario: Scenario, masses, controllers=DEFAULT_CONTROL
         row = {k: v for k, v in rec.items() if k not in ("index", "point_id", "elapsed_s")}
         row["mass_kg"] = rec.get("mass_kg", rec["gyro.mass"])
         row.pop("gyro.mass", None)
-        if rec["status"] != "ok":
+        if rec["status"] == "failed":  # a diverged point keeps its other controllers' rows
             for c in kinds:
                 row[f"{c}.endurance_s"] = None
         front.rows.append(row)

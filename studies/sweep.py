@@ -31,6 +31,9 @@ WHAT = ("simulate", "size", "compare", "gz")
 #: Columns every result row has, before the varied keys and the metrics.
 ROW_HEAD = ("index", "point_id")
 ROW_TAIL = ("status", "error", "elapsed_s")
+#: Row status of a point with a run whose numbers broke (``stop_reason = "diverged"``); the
+#: others are ``ok`` and ``failed``.
+DIVERGED = "diverged"
 
 
 # ----------------------------------------------------------------------- varied keys
@@ -315,7 +318,8 @@ def validate(definition: StudyDefinition) -> None:
 @dataclass(frozen=True)
 class ResultTable:
     """The collected study: one row per point (ordered by index), columns
-    ``index, point_id, <varied keys>, status, error, elapsed_s, <metrics>``."""
+    ``index, point_id, <varied keys>, status, error, elapsed_s, <metrics>``; ``status`` is
+    ``ok``, ``failed`` (an error) or ``diverged`` (a run's numbers broke)."""
 
     keys: tuple
     metrics: tuple
@@ -327,12 +331,17 @@ class ResultTable:
 
     @property
     def failed(self) -> int:
-        return sum(1 for r in self.rows if r["status"] != "ok")
+        return sum(1 for r in self.rows if r["status"] == "failed")
+
+    @property
+    def diverged(self) -> int:
+        """Points with a run whose numbers broke (status ``diverged``): not physical results."""
+        return sum(1 for r in self.rows if r["status"] == DIVERGED)
 
     def to_dict(self) -> dict:
         return {"keys": list(self.keys), "metrics": list(self.metrics),
                 "columns": self.columns, "rows": [dict(r) for r in self.rows],
-                "points": len(self.rows), "failed": self.failed}
+                "points": len(self.rows), "failed": self.failed, "diverged": self.diverged}
 
     def write_csv(self, path) -> None:
         import io
@@ -380,8 +389,12 @@ def collect(definition: StudyDefinition, records: typing.Iterable[dict]) -> Resu
             if name not in seen:
                 seen.add(name)
                 metrics.append(name)
+        status = rec.get("status")
+        if status == "ok" and any(k.endswith("stop_reason") and v == DIVERGED
+                                  for k, v in m.items()):
+            status = DIVERGED  # a run of the point diverged: kept apart from physical results
         row = {"index": p.index, "point_id": p.id, **p.values,
-               "status": rec.get("status"), "error": rec.get("error"),
+               "status": status, "error": rec.get("error"),
                "elapsed_s": rec.get("elapsed_s")}
         row.update(m)
         rows.append(row)

@@ -164,6 +164,10 @@ def _print(table) -> None:
     if len(metrics) > len(shown):
         print(f"({len(metrics) - len(shown)} more metrics in --json and results.csv: "
               + ", ".join(metrics[len(shown):]) + ")")
-    failed = [r for r in table.rows if r["status"] != "ok"]
+    failed = [r for r in table.rows if r["status"] == "failed"]
     for r in failed:
         print(f"point {r['index']} failed: {r['error']}")
+    for r in table.rows:
+        if r["status"] == "diverged":
+            print(f"point {r['index']} diverged (numerical, not a physical result): see its "
+                  "divergence_hint")
