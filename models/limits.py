@@ -19,6 +19,8 @@ The validators of :mod:`models.params` call these; every bound is a
 - Flywheel mass: at least 1 g; a lighter wheel has no angular momentum worth the name
   (``H = k m r^2 Omega`` below about 0.5 N m s even at the burst rim speed) and the
   linearisation's controllability test cannot tell it from no flywheel at all.
+- Cost weights: at most :data:`WEIGHT_MAX`; the LQR's and the NMPC's Riccati equations have
+  no finite floating-point solution with weights near 1e300.
 - Run length: the simulator allocates its disturbance samples and states up front, so
   ``(duration / dt) substeps`` RK4 steps are capped at :data:`MAX_RK4_STEPS`.
 """
@@ -34,6 +36,9 @@ STRONGEST_MATERIAL = {"name": "cfrp", "density_kg_m3": 1550.0, "allowable_stress
 WIND_SPEED_MAX_M_S = 70.0
 WAVE_HEIGHT_MAX_M = 20.0
 GYRO_MASS_MIN_KG = 1e-3
+#: Largest cost weight (LQR and NMPC): beyond it the Riccati equations that give the LQR
+#: gain and the NMPC's terminal weight lose every digit of the smaller weights.
+WEIGHT_MAX = 1e12
 #: Most RK4 steps (control periods times substeps) one run may take.
 MAX_RK4_STEPS = 10_000_000
 

@@ -279,6 +279,15 @@ class ControllerSpec:
             object.__setattr__(self, name, tuple(float(v) for v in value))
         if self.lqr_input_weight <= 0:
             raise ParameterError(f"{s}.lqr_input_weight", self.lqr_input_weight, "a number > 0")
+        for name in ("lqr_weights", "weights", "lqr_input_weight", "torque_weight",
+                     "soft_l1_weight", "soft_l2_weight"):
+            value = getattr(self, name)
+            if max(value if isinstance(value, tuple) else (value,)) > limits.WEIGHT_MAX:
+                raise ParameterError(f"{s}.{name}", list(value) if isinstance(value, tuple)
+                                     else value, f"weights at most {limits.WEIGHT_MAX:g}",
+                                     reason="the Riccati equations of the LQR and of the NMPC's "
+                                            "terminal weight lose their finite solution in floating "
+                                            "point at larger weights")
 
 
 @dataclass(frozen=True)

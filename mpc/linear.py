@@ -55,7 +55,12 @@ def place_gains(A, B, poles) -> np.ndarray:
 
 def lqr_gains(A, B, Q, R) -> np.ndarray:
     """The continuous-time LQR gain of ``(A, B)`` with weights ``Q`` (4x4) and ``R`` (1x1)."""
-    K, _, _ = control.lqr(A, B, np.atleast_2d(Q), np.atleast_2d(R))
+    try:
+        K, _, _ = control.lqr(A, B, np.atleast_2d(Q), np.atleast_2d(R))
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise ParameterError("controller.lqr_weights", np.diag(np.atleast_2d(Q)).tolist(),
+                             "weights whose Riccati equation has a finite solution",
+                             reason=f"the LQR design failed: {exc}") from None
     return np.asarray(K, float).ravel()
 
 

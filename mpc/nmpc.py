@@ -19,7 +19,9 @@ import time
 
 import numpy as np
 
-from gyrostab.models.dynamics import GyroRollModel, jit_enabled, model_for, parameter_vector
+from gyrostab.models.dynamics import (PARAM_NAMES, GyroRollModel, jit_enabled, model_for,
+                                      parameter_vector)
+from gyrostab.models.errors import ParameterError
 from gyrostab.models.disturbances import Disturbance, disturbance_for
 from gyrostab.models.params import Scenario
 from gyrostab.mpc.base import Controller
@@ -31,6 +33,10 @@ from gyrostab.mpc.rti import CostData, RTISolver
 SOLVER_KINDS = {"osqp-rti": ("rti", "osqp"), "qrqp-rti": ("rti", "qrqp"), "ipopt": ("nlp", None)}
 #: RTI iterations on the first sample of a run (cold start), so the first move is converged.
 FIRST_SAMPLE_ITERATIONS = 5
+#: Most integrator substeps unrolled in one prediction stage (substeps per control period
+#: times periods per stage): the stage and its Hessian are unrolled and compiled, so the
+#: build grows with this; a faster nutation (higher spin) needs more (mpc.ocp.substeps_for).
+MAX_STAGE_SUBSTEPS = 64
 
 
 @functools.lru_cache(maxsize=64)
@@ -117,6 +123,14 @@ class NMPC(Controller):
         N, h = o.stages, o.prediction_step_s
         self.substeps = ocp.substeps_for(self.model, self.p, o.integrator, self.dt)
         self.intervals = int(round(h / self.dt))
+        if self.substeps * self.intervals > MAX_STAGE_SUBSTEPS:  # refused before any build
+            raise ParameterError(
+                "gyro.spin", float(self.p[PARAM_NAMES.index("spin")]),
+                f"a flywheel whose nutation needs at most {MAX_STAGE_SUBSTEPS} integrator "
+                f"substeps per prediction stage of {h:g} s",
+                reason=f"the NMPC stage would unroll {self.substeps} x {self.intervals} "
+                       f"substeps (nutation {ocp.fastest_mode(self.model, self.p):.4g} rad/s); "
+                       "lower gyro.spin, controller.prediction_step or simulation.dt")
         self.damping = ocp.rate_damping(self.model, self.p, self.dt)
         # The flywheel-dependent scales go into the prediction model as expressions of p
         # (None), so flywheels of one study share its compiled functions.
@@ -127,8 +141,13 @@ class NMPC(Controller):
         hk = np.full(N, h)
         g = self.damping * self.xs[1] / self.us
         M = ocp.stage_weight(o.weights, o.torque_weight, g)
-        Pt, Kd = ocp.terminal_weight(step, self.p, ocp.stage_weight(
-            o.weights, max(o.torque_weight, 1e-9), g), h)
+        try:
+            Pt, Kd = ocp.terminal_weight(step, self.p, ocp.stage_weight(
+                o.weights, max(o.torque_weight, 1e-9), g), h)
+        except (np.linalg.LinAlgError, ValueError) as exc:
+            raise ParameterError("controller.weights", list(o.weights),
+                                 "weights whose terminal Riccati equation has a finite solution",
+                                 reason=f"the NMPC's terminal weight failed: {exc}") from None
         self.cost = CostData(hk=hk, M=M, P=Pt, g=g, l1=o.soft_l1_weight,
                              l2=o.soft_l2_weight, bound=o.bound_scaled,
                              umax=o.torque_bound_scaled)

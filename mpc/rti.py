@@ -250,8 +250,14 @@ class RTISolver:
 
     def solve(self, z0, D, p, zref) -> SolveOutcome:
         """One RTI step from the current (already shifted) iterate; on success the iterate
-        moves by the full QP step, on failure it is left as it was."""
-        Pflat, Jflat, q, lo, up, lbx, ubx = self.build(z0, D, p, zref)
+        moves by the full QP step, on failure it is left as it was. QP data that are not
+        finite (the Hessian projection cannot decompose them) are a failed solve, so the
+        controller takes its fallback."""
+        try:
+            with np.errstate(all="ignore"):
+                Pflat, Jflat, q, lo, up, lbx, ubx = self.build(z0, D, p, zref)
+        except np.linalg.LinAlgError:
+            return SolveOutcome(False, "non-finite QP data", 0.0, 0)
         if self.engine == "osqp":
             return self._solve_osqp(Pflat, Jflat, q, lo, up)
         return self._solve_qrqp(Pflat, Jflat, q, lo, up, lbx, ubx)
