@@ -285,9 +285,9 @@ class ControllerSpec:
             if max(value if isinstance(value, tuple) else (value,)) > limits.WEIGHT_MAX:
                 raise ParameterError(f"{s}.{name}", list(value) if isinstance(value, tuple)
                                      else value, f"weights at most {limits.WEIGHT_MAX:g}",
-                                     reason="the Riccati equations of the LQR and of the NMPC's "
-                                            "terminal weight lose their finite solution in floating "
-                                            "point at larger weights")
+                                     reason="the Riccati equations of the LQR and of the "
+                                            "NMPC's terminal weight lose their finite "
+                                            "solution in floating point at larger weights")
 
 
 @dataclass(frozen=True)
