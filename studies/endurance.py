@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.limits import check_run_length
 from gyrostab.models.params import Scenario
 
 DEFAULT_CONTROLLERS = ("pole", "nmpc")
@@ -158,6 +159,7 @@ def mass_endurance_front(scenario: Scenario, masses, controllers=DEFAULT_CONTROL
     duration = scenario.simulation.duration if duration is None else float(duration)
     if not (math.isfinite(duration) and duration > 0):
         raise ParameterError("--duration", duration, "a number > 0 (s)")
+    check_run_length("--duration", duration, scenario.simulation.dt, scenario.simulation.substeps)
     axis = Axis("gyro.mass", tuple(float(m) for m in masses))
     definition = StudyDefinition(base=scenario.to_dict(), axes=(axis,), what="endurance",
                                  options={"controllers": list(kinds), "duration": duration},

@@ -94,6 +94,10 @@ def definition_from_args(args: argparse.Namespace):
         if kinds:
             options["controllers"] = kinds
         if args.duration is not None:
+            from gyrostab.models.limits import check_run_length
+
+            sim = base.simulation  # refused up front, not in every point
+            check_run_length("--duration", args.duration, sim.dt, sim.substeps)
             options["duration"] = args.duration
     if args.option:
         if args.what != "size":

@@ -79,6 +79,9 @@ def test_pareto_command_rejects_bad_input_before_running(capsys):
     assert "--controllers" in capsys.readouterr().err
     assert main(["pareto", "--mass-range", "40:2"]) == 2
     assert main(["pareto", "--set", "gyro.colour=1"]) == 2
+    capsys.readouterr()
+    assert main(["pareto", "--mass-range", "2:4", "--points", "2", "--duration", "1e9"]) == 2
+    assert "RK4 steps" in capsys.readouterr().err
 
 
 def test_endurance_csv(tmp_path):

@@ -203,3 +203,26 @@ def test_cli_bad_input_before_any_point(args, needle, tmp_path, capsys):
     err = capsys.readouterr().err
     assert rc == 2 and needle in err and "Traceback" not in err
     assert not out.exists()
+
+
+def test_diverged_points_are_kept_apart(tmp_path, capsys):
+    """A point whose run diverged (dt = 1 s) is status "diverged", counted apart from the
+    physical results and from the failed points."""
+    rc = main(["sweep", "--set", "simulation.duration=2", "--vary", "simulation.dt=0.01,1",
+               "--workers", "1", "--json", "--quiet"])
+    assert rc == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["points"] == 2 and data["failed"] == 0 and data["diverged"] == 1
+    ok, bad = data["rows"]
+    assert ok["status"] == "ok" and ok["stop_reason"] == "duration"
+    assert bad["status"] == "diverged" and bad["stop_reason"] == "diverged"
+    assert bad["endurance_s"] is None and bad["diverged_at_s"] == 0.0
+
+
+@pytest.mark.parametrize("what", ["compare"])
+def test_cli_duration_steps_refused_before_any_point(what, tmp_path, capsys):
+    out = tmp_path / "never"
+    rc = main(["sweep", "--out", str(out), "--quiet", "--vary", "gyro.mass=10,20",
+               "--what", what, "--controllers", "pole", "--duration", "1e9"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "--duration" in err and "RK4 steps" in err and not out.exists()
