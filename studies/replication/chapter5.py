@@ -129,11 +129,13 @@ def case_rows() -> list[ReplicationRow]:
         if "held_beyond" in pub:
             duration = load_scenario(name).simulation.duration
             ours = m["endurance_s"]
+            diverged = m["stop_reason"] == "diverged"  # no endurance, but not held either
             held = duration if ours is None else ours
-            ok = held > pub["held_beyond"]
+            ok = held > pub["held_beyond"] and not diverged
             rows.append(ReplicationRow(
                 name, "time the gyro stays effective", "s", f"> {pub['held_beyond']:g}",
-                f"> {held:g}" if ours is None else round(ours, 3), ok,
+                None if diverged else f"> {held:g}" if ours is None else round(ours, 3), ok,
+                f"the run diverged: {m['divergence_hint']}" if diverged else
                 f"held for the whole {duration:g} s run" if ours is None else
                 "lost before the thesis's 10 s"))
     return rows
