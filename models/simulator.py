@@ -26,15 +26,18 @@ call.
 """
 from __future__ import annotations
 
+import functools
 import math
 import os
 import time
 from dataclasses import dataclass, field
 
+import casadi as ca
 import numpy as np
+import scipy.linalg
 
 from gyrostab.models.disturbances import Disturbance, disturbance_for
-from gyrostab.models.dynamics import GyroRollModel, model_for, parameter_vector
+from gyrostab.models.dynamics import GyroRollModel, compiled, model_for, parameter_vector
 from gyrostab.models.limits import check_run_length
 from gyrostab.models.params import Scenario
 
@@ -47,6 +50,9 @@ RK4_STABILITY_LIMIT = 2.78
 #: pole (a sampled loop with |lambda| dt > 2 is unstable for a real pole: Franklin, Powell
 #: & Workman, *Digital Control of Dynamic Systems*, sec. 4.3); used only in the hint.
 HELD_POLE_LIMIT = 2.0
+#: The controller loop checks the fastest local mode every this many periods (the whole
+#: run is checked afterwards at every sample): an unresolved run stops within them.
+LOOP_CHECK_PERIODS = 10
 STOP_REASONS = ("duration", "precession_limit", "roll_limit", "diverged")
 BATCH_CHUNK_MIN = 16     # runs per CPU thread below which a batch stays on one thread
 
@@ -187,23 +193,74 @@ def run_metrics(t, x, u, gyro_torque, energy, work, stop_reason, endurance) -> d
     }
 
 
-def fastest_local_modes(model: GyroRollModel, p, X: np.ndarray, d: np.ndarray) -> np.ndarray:
+JACOBIAN_CHUNK = 256  # states per call of the compiled, mapped plant Jacobian
+
+
+@functools.lru_cache(maxsize=16)
+def _jacobian_chunk(model: GyroRollModel):
+    """The model's ``d xdot / d x`` mapped over :data:`JACOBIAN_CHUNK` states, compiled."""
+    x = ca.SX.sym("x", 4)
+    d = ca.SX.sym("d", 2)
+    p = ca.SX.sym("p", model.p.numel())
+    A = model.jacobians(x, 0.0, d, p)[0]  # u enters additively: A does not depend on it
+    one = ca.Function("plant_jacobian", [x, d, p], [ca.reshape(A, 16, 1)])
+    return compiled(one.map(JACOBIAN_CHUNK))
+
+
+def _jacobians(model: GyroRollModel, p, X: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """``d xdot / d x`` (n x 4 x 4) at the rows of ``X`` (n x 4) and ``d`` (n x 2)."""
+    n = X.shape[0]
+    if n == 1:  # one state (the controller loop's check): no padded chunk
+        return np.array(model.jacobians(X[0], 0.0, d[0], p)[0])[None, :, :]
+    pad = -n % JACOBIAN_CHUNK
+    Xp = np.vstack([X, np.zeros((pad, 4))]).T
+    dp = np.vstack([d, np.zeros((pad, 2))]).T
+    jac = _jacobian_chunk(model)
+    out = [np.array(jac(Xp[:, i:i + JACOBIAN_CHUNK], dp[:, i:i + JACOBIAN_CHUNK], p))
+           for i in range(0, n + pad, JACOBIAN_CHUNK)]
+    # column j holds A(x_j) column-major (CasADi reshape)
+    return np.hstack(out)[:, :n].T.reshape(n, 4, 4).transpose(0, 2, 1)
+
+
+@functools.lru_cache(maxsize=64)
+def _balancing(model: GyroRollModel, p: tuple) -> np.ndarray:
+    """Diagonal ``T`` balancing the upright Jacobian (scipy ``matrix_balance``)."""
+    _, (scale, _) = scipy.linalg.matrix_balance(model.linearise(np.array(p))[0], permute=False,
+                                                separate=True)
+    return scale
+
+
+def fastest_local_modes(model: GyroRollModel, p, X: np.ndarray, d: np.ndarray,
+                        below: float | None = None) -> np.ndarray:
     """Spectral radius ``|lambda|`` (1/s) of the plant Jacobian ``d xdot / d x`` at each state
     (rows of ``X``, n x 4) with the disturbance ``d`` (n x 2) there; inf where the state or its
-    Jacobian is not finite."""
+    Jacobian is not finite.
+
+    With ``below`` (1/s), states whose bound ``|lambda| <= ||T^-1 A T||_inf`` (``T`` the
+    diagonal balancing of the upright Jacobian, scipy ``matrix_balance``) is already below it
+    get that bound instead of the eigenvalues: the verdict ``|lambda| <= below`` is the same
+    and the eigenvalues are computed only where they matter."""
     n = X.shape[0]
     lam = np.full(n, np.inf)
     ok = np.isfinite(X).all(axis=1) & np.isfinite(d).all(axis=1)
     if not ok.any():
         return lam
-    jac = model.jacobians.map(int(ok.sum()))
     with np.errstate(all="ignore"):
-        A = np.array(jac(X[ok].T, 0.0, d[ok].T, p)[0])  # 4 x 4m, block j = A at state j
-    A = A.reshape(4, -1, 4).transpose(1, 0, 2)
+        A = _jacobians(model, p, X[ok], d[ok])
     good = np.isfinite(A).all(axis=(1, 2))
     rad = np.full(A.shape[0], np.inf)
-    if good.any():
-        rad[good] = np.max(np.abs(np.linalg.eigvals(A[good])), axis=1)
+    need = good.copy()
+    if below is not None and good.any():
+        scale = _balancing(model, tuple(np.asarray(p, float).ravel()))
+        with np.errstate(all="ignore"):
+            bound = np.abs(A[good] / scale[None, :, None] * scale[None, None, :]).sum(axis=2)
+        bound = bound.max(axis=1)
+        small = bound <= below
+        idx = np.nonzero(good)[0]
+        rad[idx[small]] = bound[small]
+        need[idx[small]] = False
+    if need.any():
+        rad[need] = np.max(np.abs(np.linalg.eigvals(A[need])), axis=1)
     lam[ok] = rad
     return lam
 
@@ -327,15 +384,25 @@ class Simulator:
         W = np.empty((steps, 2))
         X[0] = x0
         x = x0
+        h = self.dt / self.substeps
         for k in range(steps):
+            # an unresolved period (the whole run is checked afterwards) ends the loop: the
+            # controller never sees the garbage after it
+            unresolved = k % LOOP_CHECK_PERIODS == 0 and not self._resolved(x, D[:, k, 0], h)
             u = float(controller(k * self.dt, x))
             xn, w = step(x, u, D[:, k, :], self.p)
             x = np.array(xn).ravel()
             X[k + 1], U[k], W[k] = x, u, np.array(w).ravel()
-            if not (np.isfinite(x).all() and abs(x[0]) < self.theta_limit
-                    and abs(x[2]) < self.rho_limit):
+            if unresolved or not (np.isfinite(x).all() and abs(x[0]) < self.theta_limit
+                                  and abs(x[2]) < self.rho_limit):
                 return X[:k + 2], U[:k + 1], W[:k + 1]
         return X, U, W
+
+    def _resolved(self, x, d, h: float) -> bool:
+        """Whether RK4 at substep ``h`` resolves the fastest local mode at state ``x``."""
+        lam = fastest_local_modes(self.model, self.p, np.asarray(x, float)[None, :],
+                                  np.asarray(d, float)[None, :], RK4_STABILITY_LIMIT / h)
+        return bool(lam[0] * h <= RK4_STABILITY_LIMIT)
 
     def _sample_disturbance(self, D, n: int) -> np.ndarray:
         """The disturbance (n x 2, N m) at the first ``n`` control instants."""
@@ -347,8 +414,9 @@ class Simulator:
         stop, k_end = str(reason[0]), int(k[0])
         endurance = None if np.isnan(end[0]) else float(end[0])
         dist = self._sample_disturbance(D, X.shape[0])
-        lam = fastest_local_modes(self.model, self.p, X, dist)
-        k_div = int(first_unresolved(lam, self.dt / self.substeps)[0])
+        h = self.dt / self.substeps
+        lam = fastest_local_modes(self.model, self.p, X, dist, RK4_STABILITY_LIMIT / h)
+        k_div = int(first_unresolved(lam, h)[0])
         K = getattr(controller, "gains", None)
         diverged_at = hint = None
         if 0 <= k_div < k_end:  # the numbers broke before any physical stop
@@ -408,8 +476,10 @@ class Simulator:
         theta, rho = X[0], X[2]
         reason, endurance, k_end = stop_of(t, theta, rho, self.theta_limit, self.rho_limit)
         dist = np.tile(self._sample_disturbance(D, steps + 1), (n, 1))
-        lam = fastest_local_modes(self.model, self.p, X.reshape(4, -1).T, dist)
-        k_div = first_unresolved(lam.reshape(n, steps + 1), self.dt / self.substeps)
+        h = self.dt / self.substeps
+        lam = fastest_local_modes(self.model, self.p, X.reshape(4, -1).T, dist,
+                                  RK4_STABILITY_LIMIT / h)
+        k_div = first_unresolved(lam.reshape(n, steps + 1), h)
         diverged = (k_div >= 0) & (k_div < k_end)
         reason = np.where(diverged, "diverged", reason)
         endurance = np.where(diverged, np.nan, endurance)
