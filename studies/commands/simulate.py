@@ -16,7 +16,7 @@ METRIC_UNITS = {
     "endurance_s": "s", "stop_reason": "", "max_abs_precession_deg": "deg",
     "max_abs_roll_deg": "deg", "rms_roll_deg": "deg", "max_abs_gyro_torque_Nm": "N m",
     "max_abs_motor_torque_Nm": "N m", "recovery_time_s": "s", "motor_energy_J": "J",
-    "energy_balance_rel_error": "-",
+    "energy_balance_rel_error": "-", "diverged_at_s": "s",
 }
 
 
@@ -113,6 +113,8 @@ def run(args: argparse.Namespace) -> int:
           f"duration {d['duration_s']:g} s  dt {d['dt_s']:g} s")
     rows = [{"metric": k, "value": d.get(k), "unit": u} for k, u in METRIC_UNITS.items()]
     print_table(rows, ["metric", "value", "unit"])
+    if d.get("divergence_hint"):  # the numbers broke: say why, beside the table
+        print(f"diverged: {d['divergence_hint']}")
     for path in filter(None, (args.csv, args.plot)):
         print(f"wrote {path}", file=sys.stderr)
     return 0
