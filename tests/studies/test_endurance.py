@@ -92,3 +92,18 @@ def test_endurance_csv(tmp_path):
     text = path.read_text().splitlines()
     assert text[0].split(",") == ["mass_kg", "pole.endurance_s", "pole.on_front"]
     assert text[1:] == ["2.0,1.0,True", "4.0,3.0,True"]
+
+
+def test_diverged_run_has_no_endurance_and_is_off_the_front():
+    """dt = 1 s: the numbers break at once; that is no endurance (not 'held', not 0 s)."""
+    from gyrostab.models.scenario import load_scenario
+    from gyrostab.studies.endurance import endurance_metrics
+
+    s = load_scenario("design-wave-hold", ["gyro.mass=20", "simulation.dt=1",
+                                           "simulation.duration=4"])
+    row = endurance_metrics(s, ("pole",))
+    assert row["pole.stop_reason"] == "diverged" and row["pole.endurance_s"] is None
+    assert row["pole.held"] is False and row["pole.diverged_at_s"] == 0.0
+    good = {"mass_kg": 30.0, "pole.endurance_s": 2.0}
+    front = EnduranceFront("x", 4.0, ("pole",), rows=[{**row, "mass_kg": 20.0}, good])
+    assert front.fronts()["pole"] == [False, True]
