@@ -11,6 +11,7 @@ import warnings
 from dataclasses import dataclass, field, fields
 from typing import Optional
 
+from gyrostab.models import limits
 from gyrostab.models.constants import AIR_DENSITY_KG_M3, SEA_WATER_DENSITY_KG_M3
 from gyrostab.models.errors import DeprecatedKeyWarning, ParameterError
 from gyrostab.models.validation import (check_bool, check_choice, check_integer, check_number,
@@ -113,6 +114,10 @@ class Gyro:
         _finite(s, self, "cg_height")
         _in_range(s, self, "loss_angle_deg", 0.0, 180.0, lo_open=True)
         _in_range(s, self, "shape_factor", 0.5, 1.0)
+        if self.mass < limits.GYRO_MASS_MIN_KG:
+            raise ParameterError(f"{s}.mass", self.mass, f"at least {limits.GYRO_MASS_MIN_KG:g} kg",
+                                 reason="a lighter flywheel carries no usable angular momentum")
+        limits.check_spin(self.spin, self.radius)
 
     @property
     def precession_limit_deg(self) -> float:
@@ -147,6 +152,8 @@ class Wave:
         if not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0:
             raise ParameterError(f"{s}.seed", self.seed, "an integer >= 0")
         check_integer(f"{s}.components", self.components, 1, 5000)
+        limits.check_upper(f"{s}.height", self.height, limits.WAVE_HEIGHT_MAX_M, "m",
+                           "beyond the largest recorded sea states and linear wave theory")
 
 
 @dataclass(frozen=True)
@@ -166,6 +173,8 @@ class Wind:
         _non_negative(s, self, "speed", "area")
         _finite(s, self, "arm")
         _positive(s, self, "period", "air_density")
+        limits.check_upper(f"{s}.speed", self.speed, limits.WIND_SPEED_MAX_M_S, "m/s",
+                           "beyond hurricane force and small-craft operation")
 
     @property
     def force(self) -> float:
@@ -262,6 +271,15 @@ class ControllerSpec:
             object.__setattr__(self, name, tuple(float(v) for v in value))
         if self.lqr_input_weight <= 0:
             raise ParameterError(f"{s}.lqr_input_weight", self.lqr_input_weight, "a number > 0")
+        for name in ("lqr_weights", "weights", "lqr_input_weight", "torque_weight",
+                     "soft_l1_weight", "soft_l2_weight"):
+            value = getattr(self, name)
+            if max(value if isinstance(value, tuple) else (value,)) > limits.WEIGHT_MAX:
+                raise ParameterError(f"{s}.{name}", list(value) if isinstance(value, tuple)
+                                     else value, f"weights at most {limits.WEIGHT_MAX:g}",
+                                     reason="the Riccati equations of the LQR and of the "
+                                            "NMPC's terminal weight lose their finite "
+                                            "solution in floating point at larger weights")
 
     @property
     def precession_limit_deg(self) -> float:
@@ -289,6 +307,7 @@ class Simulation:
                                  f"at most 2e6 control periods ({2e6 * self.dt:g} s at dt = {self.dt})")
         check_integer(f"{s}.substeps", self.substeps, 1, 1000)
         _in_range(s, self, "roll_limit_deg", 0.0, 180.0, lo_open=True)
+        limits.check_run_length(f"{s}.duration", self.duration, self.dt, self.substeps)
 
     @property
     def steps(self) -> int:

@@ -92,6 +92,10 @@ def definition_from_args(args: argparse.Namespace):
         if kinds:
             options["controllers"] = kinds
         if args.duration is not None:
+            from gyrostab.models.limits import check_run_length
+
+            sim = base.simulation  # refused up front, not in every point
+            check_run_length("--duration", args.duration, sim.dt, sim.substeps)
             options["duration"] = args.duration
     if args.option:
         if args.what != "size":
@@ -186,6 +190,10 @@ def _print(table) -> None:
     if len(metrics) > len(shown):
         print(f"({len(metrics) - len(shown)} more metrics in --json and results.csv: "
               + ", ".join(metrics[len(shown):]) + ")")
-    failed = [r for r in table.rows if r["status"] != "ok"]
+    failed = [r for r in table.rows if r["status"] == "failed"]
     for r in failed:
         print(f"point {r['index']} failed: {r['error']}")
+    for r in table.rows:
+        if r["status"] == "diverged":
+            print(f"point {r['index']} diverged (numerical, not a physical result): see its "
+                  "divergence_hint")
