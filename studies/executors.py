@@ -29,6 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from gyrostab.models.errors import GyrostabError, ParameterError
+from gyrostab.studies.points import run_point, warm_up
 from gyrostab.studies.progress import Progress
 from gyrostab.studies.sweep import ResultTable, StudyDefinition, collect
 
@@ -57,8 +58,6 @@ def error_text(exc: BaseException) -> str:
 
 def run_tasks(tasks, what: str, base: dict, options: dict) -> list[dict]:
     """Run points one after the other; a record per point (``status`` ok or failed)."""
-    from gyrostab.studies.points import run_point
-
     out = []
     for t in tasks:
         start = time.perf_counter()
@@ -89,8 +88,6 @@ def _worker_init(what: str, base: dict, options: dict) -> None:
         except OSError:
             pass
     _HELD_LOCKS.clear()
-    from gyrostab.studies.points import warm_up
-
     warm_up(what, base, options)
 
 
@@ -268,8 +265,6 @@ class LocalExecutor:
         self.close()
         ctx = _mp_context()
         if ctx.get_start_method() == "fork":
-            from gyrostab.studies.points import warm_up
-
             warm_up(what, base, options)  # compiled once here, inherited by every worker
         self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_worker_init,
                                          initargs=(what, base, options))
@@ -441,8 +436,6 @@ class DaskExecutor:
                                  "import gyrostab (install it on every worker)",
                                  reason=error_text(exc)) from None
         try:
-            from gyrostab.studies.points import warm_up
-
             self.client.run(warm_up, what, base, options)  # CasADi objects once per worker
         except Exception:  # noqa: BLE001 - warming is best effort
             pass

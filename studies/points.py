@@ -3,7 +3,8 @@
 ``run_point(what, base, overrides, options)`` raises on failure (the executor records the
 error); the metrics are a flat dict of numbers, booleans, strings and None, in the units of
 the command that produced them (their names end in the unit: ``_s``, ``_deg``, ``_Nm``, ``_m``).
-The modules behind ``compare``, ``size`` and ``gz`` are imported only when a point needs them.
+The modules behind ``simulate``, ``compare`` and ``size`` are imported only when a point needs
+them. ``what = "study"`` runs a part of `gyrostab study` (:func:`run_study_part`).
 """
 from __future__ import annotations
 
@@ -24,6 +25,9 @@ except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 from gyrostab.models.params import SECTIONS
 from gyrostab.models.scenario import apply_overrides, scenario_from_dict
+from gyrostab.models.stability import analyse_scenario
+from gyrostab.studies.endurance import DEFAULT_CONTROLLERS, endurance_metrics
+from gyrostab.studies.study_parts import run_part
 
 #: Names of the gains' columns, in the state order of u = -K x.
 STATE_NAMES = ("theta", "theta_dot", "rho", "rho_dot")
@@ -220,41 +224,45 @@ GZ_SUMMARY = ("gm0_m", "max_gz_m", "angle_of_max_gz_deg", "vanishing_angle_deg",
 
 def run_gz(scenario, options: dict) -> dict:
     """GZ curve of the scenario's hull (``vessel.hull``, length, width, height; displacement
-    body_mass + point_mass + gyro.mass, kg; KG m) and the stability criteria on it."""
-    from gyrostab.models.criteria import evaluate_criteria, required_added_lever
-    from gyrostab.models.hydrostatics import gz_curve
-    from gyrostab.models.hull import load_hull_or_table
-
-    v = scenario.vessel
-    hull = load_hull_or_table(v.hull, v.length, v.width, v.height)
-    displacement = scenario.displacement_kg
-    curve = gz_curve(hull, displacement, v.kg, v.lcg_m,
-                     np.arange(0.0, 181.0, 1.0))
+    body_mass + point_mass + gyro.mass, kg; KG m) and the stability criteria on it
+    (:func:`models.stability.analyse_scenario`)."""
     set_name = options.get("criteria") or "msa-small-workboat"
-    report = evaluate_criteria(curve.angles_rad, curve.gz_m, curve.gm0_m, set_name)
-    d = curve.to_dict()
+    analysis = analyse_scenario(scenario, (set_name,))
+    verdict = analysis.verdict(set_name)
+    d = analysis.curve.to_dict()
     out = {k: _scalar(d.get(k)) for k in GZ_SUMMARY}
-    out["displacement_kg"] = float(displacement)
-    for c in report.criteria:
-        out[f"{c.name}"] = _scalar(c.value)
-        out[f"{c.name}.pass"] = bool(c.passed)
-    out["criteria_pass"] = bool(report.passes)
-    out["required_added_lever_m"] = _scalar(required_added_lever(
-        curve.angles_rad, curve.gz_m, curve.gm0_m, set_name))
+    out["displacement_kg"] = float(scenario.displacement_kg)
+    for c in verdict.criteria:
+        out[f"{c['name']}"] = _scalar(c["value"])
+        out[f"{c['name']}.pass"] = bool(c["pass"])
+    out["criteria_pass"] = bool(verdict.passes)
+    out["required_added_lever_m"] = _scalar(verdict.required_gz_added_m)
     return out
 
 
 def run_endurance(scenario, options: dict) -> dict:
     """The mass-endurance point: the max-momentum flywheel of ``gyro.mass`` and each
     controller's endurance (:func:`studies.endurance.endurance_metrics`)."""
-    from gyrostab.studies.endurance import DEFAULT_CONTROLLERS, endurance_metrics
-
     return endurance_metrics(scenario, tuple(options.get("controllers") or DEFAULT_CONTROLLERS),
                              options.get("duration"))
 
 
 RUNNERS = {"simulate": run_simulate, "compare": run_compare, "size": run_size, "gz": run_gz,
            "endurance": run_endurance}
+#: The ``what`` of a part of `gyrostab study` (:mod:`studies.study_parts`).
+STUDY_WHAT = "study"
+#: The varied key of a study's plan: the part key of each point.
+PART_KEY = "part"
+
+
+def run_study_part(base: dict, overrides, options: dict) -> dict:
+    """One part of `gyrostab study`: its only override is ``part="KEY"``, ``options["config"]``
+    the study's configuration; the part's :meth:`PartResult.to_dict`."""
+    parts = [o.split("=", 1) for o in overrides]
+    if len(parts) != 1 or parts[0][0].strip() != PART_KEY:
+        raise ParameterError("part", list(overrides), 'one override part="KEY"')
+    key = _value(parts[0][1])
+    return run_part(str(key), base, options.get("config") or {}).to_dict()
 
 
 # ----------------------------------------------------------------------- entry points
@@ -278,6 +286,9 @@ def _crash_hooks(options: dict, overrides) -> None:
 def run_point(what: str, base: dict, overrides, options: dict | None = None) -> dict:
     """Flat metrics of one point; raises (ParameterError and others) when it fails."""
     options = options or {}
+    if what == STUDY_WHAT:
+        _crash_hooks(options, tuple(overrides))
+        return run_study_part(base, overrides, options)
     runner = RUNNERS.get(what)
     if runner is None:
         raise ParameterError("--what", what, "one of " + ", ".join(RUNNERS))

@@ -1,12 +1,20 @@
-"""The sections of the study report, assembled from the study's task results (no physics).
+"""The sections of the study report, assembled from the study's part results (no physics).
 
-Each builder takes the results dict of :func:`studies.study.run_tasks` and returns a report
-section (see :mod:`studies.report`): text, tables whose rows are the JSON's own values, and
-the figures the tasks wrote.
+Each builder is handed ``(config, results)``: the :class:`studies.study_parts.StudyConfig` and
+the results by part key, each ``{"ok", "status", "error", "value", "figures", "seconds"}``
+(:func:`studies.study.collect_parts`). It returns a report section (see :mod:`studies.report`):
+text, tables whose rows are the JSON's own values, and the figures the parts rendered (a
+figure the builder renders from the results carries its PNG as ``png_base64``; the study
+writes every figure into the output folder). No builder computes an analysis.
 """
 from __future__ import annotations
 
 from gyrostab.studies.common import format_value
+from gyrostab.studies.endurance import DESIGN_PRESET, EnduranceFront
+from gyrostab.studies.nmpc_stability import COLUMNS as NMPC_STABILITY_COLUMNS
+from gyrostab.studies.plots_pareto import plot_endurance_front
+from gyrostab.studies.study_parts import (compare_keys, endurance_key, render_png,
+                                          stability_presets)
 
 
 def _table(title, columns, rows, headers=None) -> dict:
@@ -21,13 +29,17 @@ def _failed(results: dict, key: str) -> str | None:
     return None if r["ok"] else r["error"]
 
 
+def _error_of(r: dict | None) -> str:
+    return r["error"] if r else "not run"
+
+
 def _section(sid, title, text="", tables=(), figures=(), error=None, data=None) -> dict:
     return {"id": sid, "title": title, "text": text, "tables": list(tables),
             "figures": list(figures), "error": error, "data": data or {}}
 
 
 # --------------------------------------------------------------------------- stability
-def stability(results: dict, scenario) -> dict:
+def stability(config, results: dict) -> dict:
     err = _failed(results, "stability")
     if err:
         return _section("stability", "Stability of the hull (GZ and criteria)", error=err)
@@ -62,11 +74,11 @@ def stability(results: dict, scenario) -> dict:
                              ["name", "value", "required", "unit", "margin", "pass"],
                              c["criteria"]))
     return _section("stability", "Stability of the hull (GZ and criteria)", text, tables,
-                    v.get("figures", []))
+                    results["stability"]["figures"])
 
 
 # --------------------------------------------------------------------------- sizing
-def sizing(results: dict, scenario) -> dict:
+def sizing(config, results: dict) -> dict:
     title = "Static sizing of the flywheel (GZ criteria, weight and power)"
     err = _failed(results, "sizing")
     if err:
@@ -98,10 +110,10 @@ def sizing(results: dict, scenario) -> dict:
         cols = [c for c in ("mass_kg", "power_W", "radius_m", "spin_rad_s", "status")
                 if c in front_rows[0]]
         tables.append(_table("Mass-power front (epsilon-constraint)", cols, front_rows))
-    return _section("sizing", title, text, tables, v.get("figures", []))
+    return _section("sizing", title, text, tables, results["sizing"]["figures"])
 
 
-def codesign(results: dict, scenario) -> dict:
+def codesign(config, results: dict) -> dict:
     title = "Dynamic co-design (flywheel and periodic torque in the design wave)"
     err = _failed(results, "codesign")
     if err:
@@ -124,7 +136,7 @@ def codesign(results: dict, scenario) -> dict:
         tables.append(_table("Check in the core simulator (closed loop, several periods)",
                              ["quantity", "value"], [{"quantity": k, "value": val}
                                                      for k, val in ver.items()]))
-    return _section("codesign", title, text, tables, v.get("figures", []))
+    return _section("codesign", title, text, tables, results["codesign"]["figures"])
 
 
 # --------------------------------------------------------------------------- comparison
@@ -134,11 +146,8 @@ COMPARE_COLUMNS = ("controller", "stop_reason", "endurance_s", "max_abs_precessi
                    "solver_failures")
 
 
-def comparison(results: dict, scenario) -> dict:
+def comparison(config, results: dict) -> dict:
     title = "Controllers compared: NMPC against pole placement, LQR and the locked gyro"
-    from gyrostab.studies.study import compare_keys
-
-    config = results["_config"]
     tables, figures, errors = [], [], []
     for key in compare_keys(config):
         if key not in results:
@@ -151,28 +160,24 @@ def comparison(results: dict, scenario) -> dict:
         v = r["value"]
         rows = [{"controller": name, **m} for name, m in v["controllers"].items()]
         tables.append(_table(v["title"], COMPARE_COLUMNS, rows))
-        figures += v.get("figures", [])
-    text = (f"Each controller on the same scenario, {config.compare_duration_s:g} s. The NMPC keeps the precession "
-            "within 70 deg (soft); the thesis's pole placement lets it run to 90 deg under "
-            "sustained disturbance, where the gyro is lost. Roll reduction is against the "
-            "locked gyro (the passive reference); `pole` is the scenario's pole placement "
+        figures += r["figures"]
+    text = (f"Each controller on the same scenario, {config.compare_duration_s:g} s. The NMPC "
+            "keeps the precession within 70 deg (soft); the thesis's pole placement lets it "
+            "run to 90 deg under sustained disturbance, where the gyro is lost. Roll reduction "
+            "is against the locked gyro (the passive reference); `pole` is the scenario's pole placement "
             "(published gains on the thesis presets). The model has no hydrodynamic roll "
             "damping (as the thesis), so the locked hull may resonate in an irregular sea.")
     return _section("comparison", title, text, tables, figures,
                     error="; ".join(errors) or None)
 
 
-def nmpc_stability(results: dict, scenario) -> dict:
-    from gyrostab.studies.nmpc_stability import COLUMNS
-    from gyrostab.studies.study import stability_presets
-
-    config = results["_config"]
+def nmpc_stability(config, results: dict) -> dict:
     title = "NMPC stability on every preset (RTI with OSQP, projected exact Hessian)"
     rows, errors = [], []
     for preset in stability_presets(config):
         r = results.get(f"nmpc-stability:{preset}")
         if r is None or not r["ok"]:
-            errors.append(f"{preset}: {r['error'] if r else 'not run'}")
+            errors.append(f"{preset}: {_error_of(r)}")
         else:
             rows.append(r["value"])
     held = sum(1 for r in rows if r["stop_reason"] == "duration" and not r["solver_failures"]
@@ -182,46 +187,43 @@ def nmpc_stability(results: dict, scenario) -> dict:
             "Hessian is projected per stage onto the positive semidefinite cone so OSQP sees "
             "a convex QP (issue 3); tests/mpc/test_nmpc_stability.py asserts the same rows, "
             "with the Gauss-Newton Hessian too.")
-    return _section("nmpc-stability", title, text, [_table("Per preset", COLUMNS, rows)],
-                    error="; ".join(errors) or None)
+    table = _table("Per preset", NMPC_STABILITY_COLUMNS, rows)
+    return _section("nmpc-stability", title, text, [table], error="; ".join(errors) or None)
 
 
 # --------------------------------------------------------------------------- endurance
-def endurance(results: dict, scenario) -> dict:
-    from gyrostab.models.scenario import load_scenario
-    from gyrostab.studies.endurance import DESIGN_PRESET, EnduranceFront
-
+def endurance(config, results: dict) -> dict:
     title = "Flywheel mass against endurance"
-    config = results["_config"]
     controllers = config.endurance_controllers
-    design = load_scenario(DESIGN_PRESET)
-    duration = config.endurance_duration_s or design.simulation.duration
+    design = next((r["value"]["design"] for m in config.endurance_masses_kg
+                   if (r := results.get(endurance_key(m))) and r["ok"]), None)
+    duration = design["duration_s"] if design else config.endurance_duration_s
     front = EnduranceFront(DESIGN_PRESET, duration, controllers)
     errors = []
     for m in config.endurance_masses_kg:
-        r = results.get(f"endurance:{m:g}")
+        r = results.get(endurance_key(m))
         if r is None or not r["ok"]:
-            errors.append(f"{m:g} kg: {r['error'] if r else 'not run'}")
-            front.rows.append({"mass_kg": m, "error": r["error"] if r else "not run",
+            errors.append(f"{m:g} kg: {_error_of(r)}")
+            front.rows.append({"mass_kg": m, "error": _error_of(r),
                                **{f"{c}.endurance_s": None for c in controllers}})
         else:
-            front.rows.append(r["value"])
+            front.rows.append(r["value"]["row"])
     front.rows.sort(key=lambda row: row["mass_kg"])
     figures = []
-    out = results.get("_out")
-    if out:
-        from gyrostab.studies.plots_pareto import plot_endurance_front
-
-        plot_endurance_front(front, f"{out}/endurance_front.png")
-        figures.append({"file": "endurance_front.png", "caption": "Endurance against "
-                        "flywheel mass per controller (filled: non-dominated)"})
-    text = (f"Design scenario `{DESIGN_PRESET}`: {design.description}. For each mass the "
-            "flywheel with the most angular momentum the sizing limits allow (stress, fit, "
-            "thickness, spin); endurance is the time until the precession or roll limit, "
-            f"capped at {duration:g} s. The hull alone rolls far past the "
-            "10 deg limit in this sea, so a light flywheel loses the craft and the time held "
-            "grows with mass; `pole` is pole placement on each flywheel's own linearisation at "
-            f"{list(design.controller.poles)} 1/s.")
+    if front.rows:
+        figures.append(render_png(plot_endurance_front, front, "endurance_front.png",
+                                  "Endurance against flywheel mass per controller (filled: "
+                                  "non-dominated)"))
+    if design:
+        text = (f"Design scenario `{DESIGN_PRESET}`: {design['description']}. For each mass the "
+                "flywheel with the most angular momentum the sizing limits allow (stress, fit, "
+                "thickness, spin); endurance is the time until the precession or roll limit, "
+                f"capped at {duration:g} s. The hull alone rolls far past the "
+                "10 deg limit in this sea, so a light flywheel loses the craft and the time held "
+                "grows with mass; `pole` is pole placement on each flywheel's own linearisation "
+                f"at {design['poles']} 1/s.")
+    else:
+        text = f"Design scenario `{DESIGN_PRESET}`: no mass of the front was computed."
     cols = ["mass_kg", "angular_momentum_Nms", "radius_m", "spin_rad_s"]
     for c in controllers:
         cols += [f"{c}.endurance_s", f"{c}.stop_reason", f"{c}.on_front"]
@@ -231,13 +233,13 @@ def endurance(results: dict, scenario) -> dict:
 
 
 # --------------------------------------------------------------------------- replication
-def replication(results: dict, scenario) -> dict:
+def replication(config, results: dict) -> dict:
     title = "Replication of the thesis (Zhang 2014)"
     rows, errors = [], []
-    for section in results["_config"].replication_sections:
+    for section in config.replication_sections:
         r = results.get(f"replication:{section}")
         if r is None or not r["ok"]:
-            errors.append(f"{section}: {r['error'] if r else 'not run'}")
+            errors.append(f"{section}: {_error_of(r)}")
             continue
         rows += r["value"]["rows"]
     agree = sum(1 for r in rows if r["agrees"])

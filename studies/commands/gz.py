@@ -1,6 +1,8 @@
-"""`gyrostab gz`: GZ curve, upright hydrostatics and stability criteria of a hull (thesis chapter 4).
+"""`gyrostab gz`: GZ curve, upright hydrostatics and stability criteria of a hull (thesis ch. 4),
+a thin layer over :func:`models.stability.analyse_loading`.
 
-Single curve: ``gyrostab gz --hull box --mass 450 --kg 0.4 [--gz-added 0.1374] [--json] [--plot F]``.
+Single curve: ``gyrostab gz --hull box --mass 450 --kg 0.4 [--gz-added 0.1374] [--json]
+[--plot F]``.
 Families (thesis Figures 4.2.2-4.2.4): ``--family mass=350,400,450 --family kg=0.3,0.4,0.5,0.6
 --family beam=0.8,1.0,1.2,1.4``; every combination is computed and its criteria tabulated.
 """
@@ -11,15 +13,14 @@ import itertools
 
 import numpy as np
 
-from gyrostab.models.criteria import (CRITERIA_SETS, binding_criterion, criterion_values, evaluate_criteria,
-                             lever_infeasibility_reason, required_lever_from_values)
+from gyrostab.models.criteria import CRITERIA_SETS
 from gyrostab.models.errors import ParameterError
-from gyrostab.models.hull import GZTable, load_hull_or_table
-from gyrostab.models.hydrostatics import gz_curve, upright_hydrostatics
+from gyrostab.models.stability import DEFAULT_ANGLES_DEG, DEFAULT_LOADING, analyse_loading
 from gyrostab.studies.common import print_json, print_table
+from gyrostab.studies.plots_gz import plot_families, plot_single
 
 FAMILY_KEYS = ("mass", "kg", "beam", "lcg", "length", "depth")
-DEFAULTS = {"mass": 450.0, "kg": 0.4}
+DEFAULTS = DEFAULT_LOADING
 
 
 def register(subparsers) -> None:
@@ -80,43 +81,12 @@ def _parse_families(specs: list[str]) -> dict[str, list[float]]:
 
 
 def analyse(hull_spec: str, mass=None, kg=None, lcg=None, length=None, beam=None, depth=None,
-            criteria: str = "msa-small-workboat", angles_deg=np.arange(0, 181, 1.0),
+            criteria: str = "msa-small-workboat", angles_deg=DEFAULT_ANGLES_DEG,
             free_trim: bool = True, gz_added: float | None = None) -> dict:
-    """Everything `gyrostab gz` reports for one hull and loading, as a JSON-ready dict."""
-    hull = load_hull_or_table(hull_spec, length, beam, depth)
-    mass = DEFAULTS["mass"] if mass is None else mass
-    kg = DEFAULTS["kg"] if kg is None else kg
-    curve = gz_curve(hull, mass, kg, lcg, angles_deg, free_trim)
-    out = {"hull": getattr(hull, "name", str(hull_spec)), "hull_spec": str(hull_spec),
-           "tabulated": isinstance(hull, GZTable)}
-    if isinstance(hull, GZTable):
-        out.update(displacement_kg=None, kg_m=None, lcg_m=None, draught_m=None, trim_deg=None,
-                   gm0_m=curve.gm0_m)
-    else:
-        up = upright_hydrostatics(hull, mass, kg, lcg)
-        L, B, D = hull.length_m, hull.beam_m, hull.depth_m
-        out.update(length_m=L, beam_m=B, depth_m=D, displacement_kg=float(mass), kg_m=float(kg),
-                   lcg_m=up.lcg_m, draught_m=up.draught_m, trim_deg=up.trim_deg, gm0_m=up.gm0_m,
-                   kb_m=up.kb_m, bm_m=up.bm_m, waterplane_area_m2=up.waterplane_area_m2,
-                   lcb_m=up.lcb_m, volume_m3=up.volume_m3)
-    rep = evaluate_criteria(curve.angles_rad, curve.gz_m, curve.gm0_m, criteria)
-    vals = criterion_values(curve.angles_rad, curve.gz_m, curve.gm0_m, criteria)
-    out.update(
-        free_trim=curve.free_trim, angles_deg=curve.angles_deg, gz_m=curve.gz_m,
-        trims_deg=curve.trims_deg, max_gz_m=curve.max_gz_m,
-        angle_of_max_gz_deg=curve.angle_of_max_gz_deg, vanishing_angle_deg=curve.vanishing_angle_deg,
-        deck_edge_angle_deg=curve.deck_edge_angle_deg, bilge_angle_deg=curve.bilge_angle_deg,
-        criteria_set=criteria, criteria=[c.to_dict() for c in rep.criteria], passes=rep.passes,
-        required_gz_added_m=required_lever_from_values(vals, criteria),
-        required_gz_added_reason=lever_infeasibility_reason(curve.angles_rad, curve.gz_m,
-                                                            curve.gm0_m, criteria),
-        binding_criterion=binding_criterion(vals, criteria))
-    if gz_added is not None:
-        rep2 = evaluate_criteria(curve.angles_rad, curve.gz_m, curve.gm0_m, criteria, gz_added)
-        out.update(gz_added_m=float(gz_added), gz_with_added_m=curve.gz_m + gz_added,
-                   criteria_with_added=[c.to_dict() for c in rep2.criteria],
-                   passes_with_added=rep2.passes)
-    return out
+    """Everything `gyrostab gz` reports for one hull and loading (:mod:`models.stability`), as
+    a JSON-ready dict (kg, m, deg)."""
+    return analyse_loading(hull_spec, mass, kg, lcg, length, beam, depth, (criteria,),
+                           angles_deg, free_trim, gz_added).report(criteria)
 
 
 def _print_single(res: dict) -> None:
@@ -132,7 +102,8 @@ def _print_single(res: dict) -> None:
     print(f"max GZ {res['max_gz_m']:.4f} m at {res['angle_of_max_gz_deg']:.4g} deg, vanishing "
           f"angle {'-' if van is None else f'{van:.2f} deg'}"
           + ("" if res["deck_edge_angle_deg"] is None else
-             f", deck edge {res['deck_edge_angle_deg']:.2f} deg, bilge {res['bilge_angle_deg']:.2f} deg"))
+             f", deck edge {res['deck_edge_angle_deg']:.2f} deg, "
+             f"bilge {res['bilge_angle_deg']:.2f} deg"))
     print(f"criteria {res['criteria_set']}:")
     rows = [dict(c) for c in res["criteria"]]
     cols = ["name", "value", "required", "unit", "margin", "pass"]
@@ -149,28 +120,6 @@ def _print_single(res: dict) -> None:
     if "gz_added_m" in res:
         print(f"with GZ_added = {res['gz_added_m']:.4f} m: passes "
               f"{'yes' if res['passes_with_added'] else 'no'}")
-
-
-def plot_single(res: dict, path: str) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    ax.plot(res["angles_deg"], res["gz_m"], label="GZ")
-    if "gz_with_added_m" in res:
-        ax.plot(res["angles_deg"], res["gz_with_added_m"], "--",
-                label=f"GZ + GZ_added ({res['gz_added_m']:.4g} m)")
-    ax.axhline(0, color="k", lw=0.5)
-    ax.set_xlabel("heel (deg)")
-    ax.set_ylabel("GZ (m)")
-    ax.set_title(f"{res['hull']}" + ("" if res["tabulated"] else
-                 f": {res['displacement_kg']:.0f} kg, KG {res['kg_m']:g} m"))
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 def _families(args, fam: dict[str, list[float]], angles) -> list[dict]:
@@ -200,43 +149,6 @@ def _family_rows(members: list[dict], keys: list[str]) -> list[dict]:
     return rows
 
 
-def _plot_families(members: list[dict], keys: list[str], path: str) -> None:
-    """Panels over every family key but the curve key (kg if varied, else the last); one curve per
-    value of the curve key in each panel: the layout of thesis Figures 4.2.2-4.2.4."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    curve_key = "kg" if "kg" in keys else keys[-1]
-    panel_keys = [k for k in keys if k != curve_key]
-    row_key = panel_keys[0] if panel_keys else None
-    col_keys = panel_keys[1:]
-    row_vals = sorted({m["family"][row_key] for m in members}) if row_key else [None]
-    col_vals = sorted({tuple(m["family"][k] for k in col_keys) for m in members})
-    fig, axes = plt.subplots(len(row_vals), len(col_vals), squeeze=False, sharex=True,
-                             figsize=(3.2 * len(col_vals) + 1, 2.6 * len(row_vals) + 0.6))
-    for i, rv in enumerate(row_vals):
-        for j, cv in enumerate(col_vals):
-            ax = axes[i][j]
-            for m in members:
-                f = m["family"]
-                if (row_key is None or f[row_key] == rv) and tuple(f[k] for k in col_keys) == cv:
-                    ax.plot(m["angles_deg"], m["gz_m"], label=f"{curve_key} {f[curve_key]:g}")
-            ax.axhline(0, color="k", lw=0.5)
-            ax.grid(True, alpha=0.3)
-            title = [f"{row_key} {rv:g}"] if row_key else []
-            title += [f"{k} {v:g}" for k, v in zip(col_keys, cv)]
-            ax.set_title(", ".join(title), fontsize=9)
-            if i == len(row_vals) - 1:
-                ax.set_xlabel("heel (deg)")
-            if j == 0:
-                ax.set_ylabel("GZ (m)")
-    axes[0][0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-
-
 def run(args: argparse.Namespace) -> int:
     angles = _angles(args)
     if args.family:
@@ -253,7 +165,7 @@ def run(args: argparse.Namespace) -> int:
                         keys + ["gm0_m", "max_gz_m", "at_deg", "vanish_deg"] + names
                         + ["passes", "req_added_m"])
         if args.plot:
-            _plot_families(members, keys, args.plot)
+            plot_families(members, keys, args.plot)
         return 0
     res = analyse(args.hull, args.mass, args.kg, args.lcg, args.length, args.beam, args.depth,
                   args.criteria, angles, not args.fixed_trim, args.gz_added)

@@ -40,7 +40,8 @@ def parse_controllers(text: str) -> tuple[str, ...]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from gyrostab.studies.endurance import mass_endurance_front, parse_mass_range
+    from gyrostab.studies.endurance import parse_mass_range
+    from gyrostab.studies.endurance_study import mass_endurance_front
     from gyrostab.studies.executors import LocalExecutor
 
     scenario = scenario_from_args(args)

@@ -1,38 +1,49 @@
-"""`gyrostab study`: the main job, every analysis on one craft, as a report with figures."""
+"""`gyrostab study`: the main job, every analysis on one craft, as a report with figures
+(a thin layer over :func:`studies.study.run_study`)."""
 from __future__ import annotations
 
 import argparse
 import sys
 
-from gyrostab.studies.common import add_scenario_args, scenario_from_args
+from gyrostab.studies.common import add_scenario_args, print_json, scenario_from_args
+from gyrostab.studies.study_parts import DEFAULT_SCENARIO, QUICK
 
 
 def register(sub) -> None:
-    from gyrostab.studies.study import DEFAULT_SCENARIO
-
     p = sub.add_parser("study", help="the main job: GZ, sizing, co-design, controllers, "
                                      "mass-endurance front and replication, as one report",
                        description="Run the whole study on one craft (default: NEWT on the "
                                    "water in the thesis's Stockholm conditions) and write "
                                    "DIR/report.md, DIR/report.html, DIR/study.json and the "
-                                   "figures.")
+                                   "figures. The parts are recorded in DIR/points/ as they "
+                                   "finish: rerun the same command to resume.")
     add_scenario_args(p, default=DEFAULT_SCENARIO)
     p.add_argument("--out", default="study-report", metavar="DIR",
-                   help="output folder (default study-report)")
+                   help="output folder (default study-report); rerun to resume")
     p.add_argument("--workers", type=int, metavar="N", help="processes (default: all cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run the parts on a Dask cluster: scheduler address (tcp://host:8786) "
+                        "or 'local' to start one (needs the 'cluster' extra)")
+    p.add_argument("--retry-failed", action="store_true",
+                   help="on a resume, run the parts that failed before again")
     p.add_argument("--quick", action="store_true", help="a short smoke run (fewer cases, 3 s runs)")
-    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print study.json on standard output")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from gyrostab.studies.common import print_json
-    from gyrostab.studies.study import QUICK, run_study
+    from gyrostab.studies.study import POINTS_DIR, run_study  # the executors only when run
 
     scenario = scenario_from_args(args)
-    report = run_study(scenario, args.out, args.workers, quiet=args.quiet or args.json,
-                       config=QUICK if args.quick else None)
+    try:
+        report = run_study(scenario, args.out, args.workers, quiet=args.quiet or args.json,
+                           config=QUICK if args.quick else None, scheduler=args.scheduler,
+                           retry_failed=args.retry_failed)
+    except KeyboardInterrupt:
+        print(f"gyrostab study: stopped; the finished parts are in {args.out}/{POINTS_DIR}: run "
+              "the same command again to resume", file=sys.stderr)
+        raise
     failed = [k for k, t in report["tasks"].items() if not t["ok"]]
     if args.json:
         print_json(report)
@@ -43,5 +54,5 @@ def run(args: argparse.Namespace) -> int:
             state = "FAILED: " + s["error"] if s.get("error") else "ok"
             print(f"  {s['title']}: {state}")
     if failed:
-        print(f"{len(failed)} task(s) failed: {', '.join(failed)}", file=sys.stderr)
+        print(f"{len(failed)} part(s) failed: {', '.join(failed)}", file=sys.stderr)
     return 1 if failed else 0

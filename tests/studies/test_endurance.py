@@ -4,8 +4,9 @@ import pytest
 
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.scenario import load_scenario, replace
-from gyrostab.studies.endurance import (EnduranceFront, endurance_metrics, mass_endurance_front,
-                               nondominated, parse_mass_range)
+from gyrostab.studies.endurance import (EnduranceFront, endurance_metrics, nondominated,
+                                        parse_mass_range)
+from gyrostab.studies.endurance_study import mass_endurance_front
 
 
 def _dominates(a, b):

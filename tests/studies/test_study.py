@@ -6,7 +6,7 @@ import re
 import pytest
 
 from gyrostab.models.scenario import load_scenario
-from gyrostab.studies import study
+from gyrostab.studies import study, study_parts
 from gyrostab.studies.common import format_value
 from gyrostab.studies.report import linked_files, render_markdown
 
@@ -71,7 +71,7 @@ def test_a_failing_task_is_reported_and_the_study_goes_on(tmp_path, monkeypatch)
     def broken(*args):
         raise RuntimeError("co-design exploded")
 
-    monkeypatch.setattr(study, "task_codesign", broken)
+    monkeypatch.setattr(study_parts, "task_codesign", broken)
     config = study.StudyConfig(disturbed_presets=(), sites=(), endurance_masses_kg=(),
                                replication_sections=("sizing",), sizing_front_points=3,
                                stability_presets=())

@@ -1,0 +1,250 @@
+"""The parts of `gyrostab study`: its configuration, its plan of part keys and the runner of
+each part (GZ and criteria, static sizing, co-design, a comparison, a mass-endurance point,
+the NMPC stability row, a replication section).
+
+A part is a point of a parameter study (:mod:`studies.executors` runs it, ``what = "study"``):
+:func:`run_part` takes the part's key, the study's base scenario (a dict) and its configuration
+(a dict) and returns a :class:`PartResult`. Figures are rendered by the runner to PNG bytes
+(base64) so that a part run on another machine brings its figures back; the study writes them.
+"""
+from __future__ import annotations
+
+import base64
+import importlib
+import tempfile
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.scenario import load_scenario, preset_names, replace, scenario_from_dict
+from gyrostab.models.stability import analyse_scenario
+
+DEFAULT_SCENARIO = "newt-stockholm"
+#: The thesis's Stockholm inner-city sites (Appendix C, Tables 5.3.2-5.3.4): mean period Tz, s.
+STOCKHOLM_SITES = (("Lidingobron", 1.6), ("Nacka Strand", 1.9), ("Slussen", 2.0))
+STOCKHOLM_HS_M = 0.2
+CRITERIA_SETS = ("msa-small-workboat", "imo-is2008-general", "mca-workboat-12b38")
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """What the study runs: the comparison cases and controllers, the masses of the
+    mass-endurance front (kg), run lengths (s). ``QUICK`` is a short smoke run."""
+
+    disturbed_presets: tuple = ("thesis-disturbed-constant", "thesis-disturbed-periodic-wave",
+                                "thesis-disturbed-periodic")
+    sites: tuple = STOCKHOLM_SITES
+    compare_controllers: tuple = ("pole", "lqr", "nmpc", "nmpc-estimated", "locked")
+    compare_duration_s: float = 20.0
+    endurance_masses_kg: tuple = (2.0, 5.0, 10.0, 15.0, 20.0, 30.0, 40.0)
+    endurance_controllers: tuple = ("pole", "nmpc")
+    endurance_duration_s: float | None = None  # None: the design preset's duration
+    sizing_front_points: int = 12
+    replication_sections: tuple = ("chapter4", "sizing", "chapter5")
+    stability_presets: tuple | None = None  # None: every preset
+    stability_duration_s: float = 10.0
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+QUICK = StudyConfig(disturbed_presets=("thesis-disturbed-periodic-wave",),
+                    sites=STOCKHOLM_SITES[:1], compare_controllers=("pole", "nmpc", "locked"),
+                    compare_duration_s=3.0, endurance_masses_kg=(2.0, 20.0),
+                    endurance_controllers=("pole",), endurance_duration_s=3.0,
+                    sizing_front_points=4, replication_sections=("sizing",),
+                    stability_presets=("thesis-water-a",), stability_duration_s=2.0)
+
+
+def _tuples(value):
+    return tuple(_tuples(v) for v in value) if isinstance(value, (list, tuple)) else value
+
+
+def config_from_dict(d: dict) -> StudyConfig:
+    """The :class:`StudyConfig` of ``to_dict()`` (lists back to tuples)."""
+    if isinstance(d, StudyConfig):
+        return d
+    names = set(StudyConfig.__dataclass_fields__)
+    unknown = sorted(set(d) - names)
+    if unknown:
+        raise ParameterError("config", unknown[0], "one of " + ", ".join(sorted(names)),
+                             reason="unknown study configuration key")
+    return StudyConfig(**{k: _tuples(v) for k, v in d.items()})
+
+
+# ============================================================================ the plan
+def sea_tag(site: str) -> str:
+    return "sea-" + site.lower().replace(" ", "-")
+
+
+def stability_presets(config: StudyConfig) -> tuple:
+    """The presets of the NMPC stability table (all built-in ones by default)."""
+    return tuple(config.stability_presets if config.stability_presets is not None
+                 else preset_names())
+
+
+def compare_keys(config: StudyConfig) -> list[str]:
+    """Part keys of the comparisons, in report order: the thesis presets, then the seas."""
+    return [f"compare:{n}" for n in config.disturbed_presets] + \
+        [f"compare:{sea_tag(site)}" for site, _ in config.sites]
+
+
+def endurance_key(mass_kg: float) -> str:
+    return f"endurance:{mass_kg:g}"
+
+
+def plan_keys(config: StudyConfig) -> list[str]:
+    """Every part of the study, in the order they are handed to the executor."""
+    return (["stability", "sizing", "codesign"] + compare_keys(config)
+            + [endurance_key(m) for m in config.endurance_masses_kg]
+            + [f"replication:{s}" for s in config.replication_sections]
+            + [f"nmpc-stability:{p}" for p in stability_presets(config)])
+
+
+# ============================================================================ results
+@dataclass(frozen=True)
+class PartResult:
+    """A part's JSON-ready value and its figures (``file``, ``caption``, ``png_base64``)."""
+
+    key: str
+    value: dict
+    figures: tuple = ()
+
+    def to_dict(self) -> dict:
+        return {"key": self.key, "value": self.value, "figures": [dict(f) for f in self.figures]}
+
+
+def render_png(plot, obj, file: str, caption: str) -> dict:
+    """``plot(obj, path)`` into a temporary file; the figure as ``{file, caption, png_base64}``."""
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / file
+        plot(obj, str(path))
+        data = base64.b64encode(path.read_bytes()).decode("ascii")
+    return {"file": file, "caption": caption, "png_base64": data}
+
+
+# ============================================================================ the runners
+def task_stability(scenario, config: StudyConfig) -> PartResult:
+    """GZ curve at the scenario's loading, computed once, and every criteria set on it."""
+    from gyrostab.studies.plots_gz import plot_single
+
+    analysis = analyse_scenario(scenario, CRITERIA_SETS)
+    base = analysis.report(CRITERIA_SETS[0])
+    keep = ("hull", "displacement_kg", "kg_m", "draught_m", "trim_deg", "gm0_m", "kb_m", "bm_m",
+            "waterplane_area_m2", "max_gz_m", "angle_of_max_gz_deg", "vanishing_angle_deg")
+    value = {"summary": {k: base.get(k) for k in keep},
+             "curve": {"angles_deg": base["angles_deg"], "gz_m": base["gz_m"]},
+             "criteria": {name: {"criteria": list(v.criteria), "passes": v.passes,
+                                 "required_gz_added_m": v.required_gz_added_m,
+                                 "binding_criterion": v.binding_criterion, "reason": v.reason}
+                          for name, v in analysis.verdicts.items()}}
+    fig = render_png(plot_single, base, "stability_gz.png",
+                     "GZ curve of the hull at the study's loading")
+    return PartResult("stability", value, (fig,))
+
+
+def task_sizing(scenario, config: StudyConfig) -> PartResult:
+    """Static sizing (:func:`sizing.static.solve_static`) and its mass-power front."""
+    from gyrostab.sizing.options import SizingOptions
+    from gyrostab.sizing.pareto import pareto_front
+    from gyrostab.sizing.plots import plot_front, plot_gz
+    from gyrostab.sizing.static import solve_static
+
+    options = SizingOptions()
+    res = solve_static(scenario, options)
+    figures = []
+    if res.status == "optimal":
+        figures.append(render_png(plot_gz, res, "sizing_gz.png", "GZ of the hull with and "
+                                  "without the sized gyro's added lever, against the criteria"))
+    front = pareto_front(scenario, options, points=config.sizing_front_points)
+    figures.append(render_png(plot_front, front, "sizing_front.png",
+                              "Flywheel mass against spin-loss power (epsilon-constraint)"))
+    return PartResult("sizing", {"static": res.to_dict(), "front": front.to_dict()},
+                      tuple(figures))
+
+
+def task_codesign(scenario, config: StudyConfig) -> PartResult:
+    """Dynamic co-design in the scenario's regular design wave, checked in the simulator."""
+    from gyrostab.sizing.dynamic import solve_dynamic, verify_in_simulator
+    from gyrostab.sizing.plots import plot_orbit
+
+    design = replace(scenario, wave={"kind": "regular"})
+    res = solve_dynamic(design)
+    figures, check = [], None
+    if res.status == "optimal":
+        check = verify_in_simulator(res, design)
+        figures.append(render_png(plot_orbit, res, "codesign_orbit.png", "Co-designed flywheel: "
+                                  "roll, precession and gimbal torque over one period of the "
+                                  "design wave"))
+    return PartResult("codesign", {"result": res.to_dict(), "verification": check},
+                      tuple(figures))
+
+
+def compare_case(tag: str, scenario, config: StudyConfig):
+    """(scenario, title) of comparison ``tag``: a disturbed thesis preset, or the study's
+    scenario in the irregular sea of a Stockholm site (Hs :data:`STOCKHOLM_HS_M` m, its Tz s)."""
+    if tag in config.disturbed_presets:
+        return load_scenario(tag), f"preset {tag}"
+    for site, tz in config.sites:
+        if sea_tag(site) == tag:
+            sea = replace(scenario, wave={"kind": "irregular", "height": STOCKHOLM_HS_M,
+                                          "period": tz})
+            return sea, f"{site}: irregular sea Hs {STOCKHOLM_HS_M} m, Tz {tz} s"
+    raise ParameterError("part", f"compare:{tag}", "a comparison of the study's configuration")
+
+
+def task_compare(scenario, config: StudyConfig, tag: str) -> PartResult:
+    """The configured controllers on one case (:func:`studies.compare.compare`)."""
+    from gyrostab.studies.compare import compare
+    from gyrostab.studies.plots_compare import plot_comparison
+
+    case, title = compare_case(tag, scenario, config)
+    res = compare(case, config.compare_controllers, config.compare_duration_s)
+    fig = render_png(plot_comparison, res, f"compare_{tag}.png", f"Controllers compared: {title}")
+    return PartResult(f"compare:{tag}", {"tag": tag, "title": title, "scenario": case.name,
+                                         **res.to_dict()}, (fig,))
+
+
+def task_endurance(scenario, config: StudyConfig, mass: float) -> PartResult:
+    """One mass of the mass-endurance front on the design preset
+    (:func:`studies.endurance.endurance_metrics`), with the design's description and poles."""
+    from gyrostab.studies.endurance import DESIGN_PRESET, endurance_metrics
+
+    design = load_scenario(DESIGN_PRESET)
+    duration = config.endurance_duration_s or design.simulation.duration
+    row = endurance_metrics(replace(design, gyro={"mass": float(mass)}),
+                            config.endurance_controllers, duration)
+    return PartResult(endurance_key(mass), {
+        "row": row, "design": {"preset": DESIGN_PRESET, "description": design.description,
+                               "poles": list(design.controller.poles), "duration_s": duration}})
+
+
+def task_nmpc_stability(scenario, config: StudyConfig, preset: str) -> PartResult:
+    """The default NMPC on one preset (:func:`studies.nmpc_stability.run_preset`)."""
+    from gyrostab.studies.nmpc_stability import run_preset
+
+    row, _ = run_preset(preset, duration=config.stability_duration_s)
+    return PartResult(f"nmpc-stability:{preset}", row)
+
+
+def task_replication(scenario, config: StudyConfig, section: str) -> PartResult:
+    """The rows of one section of the thesis replication (:mod:`studies.replication`)."""
+    module = importlib.import_module(f"gyrostab.studies.replication.{section}")
+    return PartResult(f"replication:{section}",
+                      {"section": section, "rows": [r.to_dict() for r in module.rows()]})
+
+
+def run_part(key: str, base: dict, config) -> PartResult:
+    """Run part ``key`` of the study of scenario ``base`` (a dict) and configuration
+    ``config`` (a :class:`StudyConfig` or its dict); raises when the part fails."""
+    config = config_from_dict(config)
+    if key not in plan_keys(config):
+        raise ParameterError("part", key, "a part of the study's plan: "
+                             + ", ".join(plan_keys(config)))
+    scenario = scenario_from_dict(base, "study scenario")
+    kind, _, arg = key.partition(":")
+    # looked up here so that a replaced runner (a test's stand-in) is the one that runs
+    runner = globals()[f"task_{kind.replace('-', '_')}"]
+    if kind == "endurance":
+        return runner(scenario, config, float(arg))
+    return runner(scenario, config, arg) if arg else runner(scenario, config)
