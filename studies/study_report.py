@@ -164,8 +164,8 @@ def comparison(config, results: dict) -> dict:
     text = (f"Each controller on the same scenario, {config.compare_duration_s:g} s. The NMPC "
             "keeps the precession within 70 deg (soft); the thesis's pole placement lets it "
             "run to 90 deg under sustained disturbance, where the gyro is lost. Roll reduction "
-            "is against the locked gyro (the passive reference); `pole` is the scenario's pole placement "
-            "(published gains on the thesis presets). The model has no hydrodynamic roll "
+            "is against the locked gyro (the passive reference); `pole` is the scenario's pole "
+            "placement (published gains on the thesis presets). The model has no hydrodynamic roll "
             "damping (as the thesis), so the locked hull may resonate in an irregular sea.")
     return _section("comparison", title, text, tables, figures,
                     error="; ".join(errors) or None)
