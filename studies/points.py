@@ -3,8 +3,8 @@
 ``run_point(what, base, overrides, options)`` raises on failure (the executor records the
 error); the metrics are a flat dict of numbers, booleans, strings and None, in the units of
 the command that produced them (their names end in the unit: ``_s``, ``_deg``, ``_Nm``, ``_m``).
-The modules behind ``simulate``, ``compare`` and ``size`` are imported only when a point needs
-them. ``what = "study"`` runs a part of `gyrostab study` (:func:`run_study_part`).
+Each command is a runner of :mod:`studies.runners` (its heavy modules imported when a point
+needs them), flattened here. ``what = "study"`` runs a part of `gyrostab study` (:func:`run_study_part`).
 """
 from __future__ import annotations
 
@@ -25,7 +25,7 @@ except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 from gyrostab.models.params import SECTIONS
 from gyrostab.models.scenario import apply_overrides, scenario_from_dict
-from gyrostab.models.stability import analyse_scenario
+from gyrostab.studies import runners
 from gyrostab.studies.endurance import DEFAULT_CONTROLLERS, endurance_metrics
 from gyrostab.studies.study_parts import run_part
 
@@ -130,12 +130,7 @@ def _fast_scenario(base: dict, overrides):
 def run_simulate(scenario, options: dict) -> dict:
     """Closed-loop run: the simulator's metrics and the controller's gains ``gain.theta`` ...
     ``gain.rho_dot`` (N m per rad or per rad/s)."""
-    from gyrostab.models.simulator import Simulator
-    from gyrostab.mpc.factory import make_controller
-
-    kind = options.get("controller") or scenario.controller.kind
-    controller = make_controller(scenario, kind)
-    result = Simulator(scenario).run(controller, options.get("duration"), name=kind)
+    result = runners.simulate(scenario, options.get("controller"), options.get("duration"))
     metrics = {k: v for k, v in result.metrics.items() if k not in DROPPED}
     out = flatten(metrics)
     if result.gains is not None:
@@ -167,10 +162,8 @@ def _controller_rows(d) -> dict:
 def run_compare(scenario, options: dict) -> dict:
     """Controllers on the same scenario (:func:`studies.compare.compare`, names as
     ``gyrostab compare``): columns ``CONTROLLER.metric``."""
-    from gyrostab.studies.compare import compare
-
     controllers = options.get("controllers") or None
-    result = compare(scenario, controllers, options.get("duration"))
+    result = runners.compare(scenario, controllers, options.get("duration"))
     d = result.to_dict() if hasattr(result, "to_dict") else result
     out = {}
     for name, metrics in _controller_rows(d).items():
@@ -197,10 +190,7 @@ def _criteria_columns(rows, prefix: str) -> dict:
 def run_size(scenario, options: dict) -> dict:
     """Static flywheel sizing (:func:`sizing.static.solve_static`, ``options["size_options"]``
     as ``--option KEY=VALUE`` items): the design, power, lever and criteria, flattened."""
-    from gyrostab.sizing.options import options_from_items
-    from gyrostab.sizing.static import solve_static
-
-    result = solve_static(scenario, options_from_items(options.get("size_options") or ()))
+    result = runners.size(scenario, list(options.get("size_options") or ()))
     d = result.to_dict()
     for key in ("options", "constraints"):
         d.pop(key, None)
@@ -227,7 +217,7 @@ def run_gz(scenario, options: dict) -> dict:
     body_mass + point_mass + gyro.mass, kg; KG m) and the stability criteria on it
     (:func:`models.stability.analyse_scenario`)."""
     set_name = options.get("criteria") or "msa-small-workboat"
-    analysis = analyse_scenario(scenario, (set_name,))
+    analysis = runners.gz(scenario, (set_name,))
     verdict = analysis.verdict(set_name)
     d = analysis.curve.to_dict()
     out = {k: _scalar(d.get(k)) for k in GZ_SUMMARY}

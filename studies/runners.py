@@ -1,0 +1,70 @@
+"""The analyses as functions: a scenario and options in, a result with ``to_dict()`` out.
+
+These are what the command line prints and what the executors run (:mod:`studies.points`
+flattens them into a sweep's columns): the closed-loop run (:class:`models.simulator.Simulator`),
+the controller comparison (:func:`studies.compare.compare`), the GZ analysis with every
+criteria set (:func:`models.stability.analyse_scenario`), the static sizing
+(:func:`sizing.static.solve_static`) and the dynamic co-design (:func:`sizing.dynamic.solve_dynamic`).
+The heavy modules (CasADi, the optimisers) are imported when a runner is first called.
+"""
+from __future__ import annotations
+
+from gyrostab.models.criteria import CRITERIA_SETS
+from gyrostab.models.params import Scenario
+from gyrostab.models.stability import StabilityAnalysis, analyse_scenario
+
+__all__ = ["simulate", "compare", "gz", "size", "codesign"]
+
+
+def simulate(scenario: Scenario, controller: str | None = None, duration: float | None = None):
+    """A closed-loop run of ``controller`` (a kind of :func:`mpc.factory.make_controller`;
+    default the scenario's) for ``duration`` s (default the scenario's): a
+    :class:`models.simulator.SimulationResult` (time series in SI, ``metrics``)."""
+    from gyrostab.models.simulator import Simulator
+    from gyrostab.mpc.factory import make_controller
+
+    kind = controller or scenario.controller.kind
+    return Simulator(scenario).run(make_controller(scenario, kind), duration, name=kind)
+
+
+def compare(scenario: Scenario, controllers=None, duration: float | None = None):
+    """The controllers (names as ``gyrostab compare``; default the scenario's set) on the same
+    scenario for ``duration`` s: a :class:`studies.compare.ComparisonResult`."""
+    from gyrostab.studies.compare import compare as _compare
+
+    return _compare(scenario, controllers, duration)
+
+
+def gz(scenario: Scenario, criteria=tuple(CRITERIA_SETS), gz_added_m: float | None = None,
+       **kwargs) -> StabilityAnalysis:
+    """The GZ curve at the scenario's loading (computed once) and the verdict of each criteria
+    set in ``criteria`` (a name or names of :data:`models.criteria.CRITERIA_SETS`), with an
+    optional constant added lever ``gz_added_m`` (m, thesis eq. 4.5)."""
+    return analyse_scenario(scenario, criteria, gz_added_m=gz_added_m, **kwargs)
+
+
+def _sizing_options(options):
+    from gyrostab.sizing.options import SizingOptions, options_from_items
+
+    if options is None or isinstance(options, SizingOptions):
+        return options or SizingOptions()
+    if isinstance(options, dict):
+        return options_from_items([f"{k}={v}" for k, v in options.items()])
+    return options_from_items(options)
+
+
+def size(scenario: Scenario, options=None):
+    """Static flywheel sizing against the GZ criteria, weight and power: a
+    :class:`sizing.static.StaticSizingResult`. ``options``: a :class:`sizing.options.SizingOptions`,
+    ``KEY=VALUE`` items as ``gyrostab size --option`` or a dict of them."""
+    from gyrostab.sizing.static import solve_static
+
+    return solve_static(scenario, _sizing_options(options))
+
+
+def codesign(scenario: Scenario, options=None):
+    """Dynamic co-design of flywheel and periodic torque over one period of the scenario's
+    regular wave: a :class:`sizing.dynamic.DynamicSizingResult` (``options`` as :func:`size`)."""
+    from gyrostab.sizing.dynamic import solve_dynamic
+
+    return solve_dynamic(scenario, _sizing_options(options))
