@@ -4,7 +4,8 @@
 error); the metrics are a flat dict of numbers, booleans, strings and None, in the units of
 the command that produced them (their names end in the unit: ``_s``, ``_deg``, ``_Nm``, ``_m``).
 Each command is a runner of :mod:`studies.runners` (its heavy modules imported when a point
-needs them), flattened here. ``what = "study"`` runs a part of `gyrostab study` (:func:`run_study_part`).
+needs them), flattened here. ``what = "study"`` runs a part of `gyrostab study`
+(:func:`run_study_part`).
 """
 from __future__ import annotations
 

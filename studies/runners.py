@@ -4,7 +4,8 @@ These are what the command line prints and what the executors run (:mod:`studies
 flattens them into a sweep's columns): the closed-loop run (:class:`models.simulator.Simulator`),
 the controller comparison (:func:`studies.compare.compare`), the GZ analysis with every
 criteria set (:func:`models.stability.analyse_scenario`), the static sizing
-(:func:`sizing.static.solve_static`) and the dynamic co-design (:func:`sizing.dynamic.solve_dynamic`).
+(:func:`sizing.static.solve_static`) and the dynamic co-design
+(:func:`sizing.dynamic.solve_dynamic`).
 The heavy modules (CasADi, the optimisers) are imported when a runner is first called.
 """
 from __future__ import annotations
