@@ -34,6 +34,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from gyrostab.models.errors import GyrostabError, ParameterError
+from gyrostab.studies.points import run_point, warm_up
 from gyrostab.studies.progress import Progress
 from gyrostab.studies.records import (  # noqa: F401 - re-exported: the study's store
     HELD_LOCKS, POINTS_FILE, STUDY_FILE, PointStore, RecordFileWarning, open_study_dir)
@@ -66,8 +67,6 @@ def error_text(exc: BaseException) -> str:
 
 def run_tasks(tasks, what: str, base: dict, options: dict) -> list[dict]:
     """Run points one after the other; a record per point (``status`` ok or failed)."""
-    from gyrostab.studies.points import run_point
-
     out = []
     for t in tasks:
         start = time.perf_counter()
@@ -101,8 +100,6 @@ def _worker_init(what: str, base: dict, options: dict, parent: int | None = None
         except OSError:
             pass
     HELD_LOCKS.clear()
-    from gyrostab.studies.points import warm_up
-
     warm_up(what, base, options)
 
 
@@ -190,8 +187,6 @@ class LocalExecutor:
         self.close()
         ctx = _mp_context()
         if ctx.get_start_method() == "fork":
-            from gyrostab.studies.points import warm_up
-
             warm_up(what, base, options)  # compiled once here, inherited by every worker
         self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_worker_init,
                                          initargs=(what, base, options, os.getpid()))
@@ -438,8 +433,6 @@ class DaskExecutor:
                                  "can import gyrostab (install it on every worker)",
                                  reason=error_text(exc)) from None
         try:
-            from gyrostab.studies.points import warm_up
-
             self.client.run(warm_up, what, base, options)  # CasADi objects once per worker
         except Exception:  # noqa: BLE001 - warming is best effort
             pass

@@ -42,7 +42,8 @@ def parse_controllers(text: str) -> tuple[str, ...]:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``gyrostab pareto``; returns the exit status."""
-    from gyrostab.studies.endurance import mass_endurance_front, parse_mass_range  # lazy
+    from gyrostab.studies.endurance import parse_mass_range  # lazy: start-up
+    from gyrostab.studies.endurance_study import mass_endurance_front  # lazy: start-up
     from gyrostab.studies.executors import LocalExecutor  # lazy: start-up
 
     scenario = scenario_from_args(args)
