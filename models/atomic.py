@@ -76,3 +76,10 @@ def write_bytes_atomic(path: str | os.PathLike, data: bytes) -> None:
 def write_text_atomic(path: str | os.PathLike, text: str, encoding: str = "utf-8") -> None:
     """Write ``text`` to ``path`` atomically, line endings as given (no translation)."""
     write_bytes_atomic(path, text.encode(encoding))
+
+
+def savefig_atomic(fig, path: str | os.PathLike, **kwargs) -> None:
+    """``fig.savefig(path, **kwargs)`` (a matplotlib Figure) through :func:`atomic_path`: the
+    format follows ``path``'s suffix, and a failed save leaves ``path`` as it was."""
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, **kwargs)

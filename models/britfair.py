@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from gyrostab.models.atomic import write_text_atomic
 from gyrostab.models.errors import InputFileError, ParameterError
 from gyrostab.models.hull import Hull
 
@@ -122,5 +123,5 @@ def write_britfair(hull: Hull, path) -> Path:
             out.append("0")
     out.append("0 0 0")
     p = Path(path)
-    p.write_text("\n".join(out) + "\n")
+    write_text_atomic(p, "\n".join(out) + "\n")
     return p

@@ -11,11 +11,13 @@ One :class:`sizing.static.StaticProblem` is built and solved repeatedly (warm-st
 from __future__ import annotations
 
 import csv
+import io
 import time
 from dataclasses import dataclass
 
 import numpy as np
 
+from gyrostab.models.atomic import write_text_atomic
 from gyrostab.models.params import Scenario
 from gyrostab.sizing.options import SizingOptions
 from gyrostab.sizing.static import (M_S, StaticProblem, StaticSizingResult, _solve_checked,
@@ -55,17 +57,19 @@ class ParetoFront:
                 "designs": [p.to_dict() for p in self.points]}
 
     def write_csv(self, path) -> None:
-        with open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(CSV_COLUMNS)
-            for row in self.rows():
-                w.writerow(["" if row[c] is None else row[c] for c in CSV_COLUMNS])
+        """The rows as CSV at ``path``, written atomically (whole or absent)."""
+        buf = io.StringIO()
+        w = csv.writer(buf)
+        w.writerow(CSV_COLUMNS)
+        for row in self.rows():
+            w.writerow(["" if row[c] is None else row[c] for c in CSV_COLUMNS])
+        write_text_atomic(path, buf.getvalue())
 
     def write_json(self, path) -> None:
+        """The front as JSON at ``path``, written atomically (whole or absent)."""
         from gyrostab.studies.common import to_json
 
-        with open(path, "w") as fh:
-            fh.write(to_json(self.to_dict()) + "\n")
+        write_text_atomic(path, to_json(self.to_dict()) + "\n")
 
 
 def pareto_front(scenario: Scenario, options: SizingOptions | None = None,

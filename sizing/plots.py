@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from gyrostab.models.atomic import savefig_atomic
+
 
 def _figure(rows: int = 1, height: float = 4.5):
     import matplotlib
@@ -48,7 +50,7 @@ def plot_gz(result, path) -> None:
     if ax.get_legend_handles_labels()[0]:
         ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    savefig_atomic(fig, path, dpi=120)
     plt.close(fig)
 
 
@@ -64,7 +66,7 @@ def plot_front(front, path) -> None:
     ax.set_title("Pareto front, epsilon-constraint")
     ax.grid(alpha=0.3, which="both")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    savefig_atomic(fig, path, dpi=120)
     plt.close(fig)
 
 
@@ -85,5 +87,5 @@ def plot_orbit(result, path) -> None:
     for a in ax:
         a.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    savefig_atomic(fig, path, dpi=120)
     plt.close(fig)

@@ -15,11 +15,13 @@ held grows with mass until it lasts the whole run.
 from __future__ import annotations
 
 import csv
+import io
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from gyrostab.models.atomic import write_text_atomic
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import Scenario
 
@@ -119,11 +121,12 @@ class EnduranceFront:
     def write_csv(self, path) -> None:
         rows = self.table_rows()
         keys = list(dict.fromkeys(k for r in rows for k in r))
-        with open(path, "w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=keys)
-            w.writeheader()
-            for r in rows:
-                w.writerow(r)
+        buf = io.StringIO()
+        w = csv.DictWriter(buf, fieldnames=keys)
+        w.writeheader()
+        for r in rows:
+            w.writerow(r)
+        write_text_atomic(path, buf.getvalue())
 
 
 def parse_mass_range(text: str, points: int) -> np.ndarray:

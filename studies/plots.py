@@ -7,6 +7,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from gyrostab.models.atomic import savefig_atomic  # noqa: E402
+
 
 def plot_run(results, path: str, precession_limit_deg: float | None = None,
              title: str | None = None) -> None:
@@ -31,5 +33,5 @@ def plot_run(results, path: str, precession_limit_deg: float | None = None,
     axes[0].legend(loc="best", fontsize=8)
     fig.suptitle(title or (results[0].scenario if results else ""))
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    savefig_atomic(fig, path, dpi=110)
     plt.close(fig)

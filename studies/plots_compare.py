@@ -7,6 +7,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from gyrostab.models.atomic import savefig_atomic  # noqa: E402
+
 
 def plot_comparison(result, path: str) -> str:
     """Overlay every controller's run of a :class:`studies.compare.ComparisonResult` in a
@@ -35,6 +37,6 @@ def plot_comparison(result, path: str) -> str:
     for ax in axes:
         ax.grid(True, alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    savefig_atomic(fig, path, dpi=110)
     plt.close(fig)
     return path

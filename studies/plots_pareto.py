@@ -7,6 +7,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from gyrostab.models.atomic import savefig_atomic  # noqa: E402
+
 THESIS_DESIGN_KG = 20.0  # thesis Table 4.3.2 type 1 / Table 5.1.1 flywheel
 
 
@@ -32,5 +34,5 @@ def plot_endurance_front(front, path: str) -> None:
     ax.grid(True, alpha=0.4)
     ax.legend(title="controller (filled: on the front)", fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    savefig_atomic(fig, path, dpi=110)
     plt.close(fig)

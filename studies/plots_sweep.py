@@ -17,6 +17,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from gyrostab.models.atomic import savefig_atomic  # noqa: E402
+
 MAX_LEVELS = 20  # a key with more distinct values is binned for marginal means
 
 
@@ -119,7 +121,7 @@ def plot_metric(table, metric: str, path, grid: bool = True) -> None:
             axes[0][0].legend(fontsize=7, loc="best")
     fig.suptitle(metric)
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
+    savefig_atomic(fig, path, dpi=90)
     plt.close(fig)
 
 

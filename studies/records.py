@@ -20,6 +20,7 @@ import os
 import warnings
 from pathlib import Path
 
+from gyrostab.models.atomic import write_text_atomic
 from gyrostab.models.errors import ParameterError
 
 POINTS_FILE, STUDY_FILE = "points.jsonl", "study.json"
@@ -237,6 +238,4 @@ def _check_definition(out: Path, new: dict) -> None:
         raise ParameterError("--out", str(out), "a new directory, or a study directory",
                              reason=f"{POINTS_FILE} exists without {STUDY_FILE}")
     else:
-        tmp = study.with_suffix(".json.tmp")
-        tmp.write_text(json.dumps(new, indent=2) + "\n")
-        tmp.replace(study)
+        write_text_atomic(study, json.dumps(new, indent=2) + "\n")

@@ -13,6 +13,7 @@ import numpy as np
 
 from gyrostab.models.criteria import (CRITERIA_SETS, binding_criterion, criterion_values, evaluate_criteria,
                              lever_infeasibility_reason, required_lever_from_values)
+from gyrostab.models.atomic import savefig_atomic
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.hull import GZTable, load_hull_or_table
 from gyrostab.models.hydrostatics import gz_curve, upright_hydrostatics
@@ -170,7 +171,7 @@ def plot_single(res: dict, path: str) -> None:
     ax.grid(True, alpha=0.3)
     ax.legend()
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    savefig_atomic(fig, path, dpi=110)
     plt.close(fig)
 
 
@@ -234,7 +235,7 @@ def _plot_families(members: list[dict], keys: list[str], path: str) -> None:
                 ax.set_ylabel("GZ (m)")
     axes[0][0].legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    savefig_atomic(fig, path, dpi=100)
     plt.close(fig)
 
 
