@@ -100,15 +100,28 @@ def print_table(rows: Iterable[dict], columns: Sequence[str],
     sys.stdout.write(format_table(list(rows), columns, headers) + "\n")
 
 
-def check_writable(flag: str, path) -> None:
+def plot_suffixes() -> tuple[str, ...]:
+    """The file suffixes (no dot, lower case) matplotlib can write: png, pdf, svg, ..."""
+    from matplotlib.figure import Figure  # lazy: only when a --plot flag is given
+
+    return tuple(sorted(Figure().canvas.get_supported_filetypes()))
+
+
+def check_writable(flag: str, path, suffixes: Sequence[str] | None = None) -> None:
     """A file can be written at ``path``: its folder exists and is writable (nothing is
-    created); raises a ParameterError naming the option otherwise. ``None`` passes."""
+    created) and, with ``suffixes`` (no dot), its suffix is one of them; raises a
+    ParameterError naming the option otherwise. ``None`` passes."""
     if not path:
         return
     path = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(path))
     if os.path.isdir(path) or not os.path.isdir(folder) or not os.access(folder, os.W_OK):
         raise ParameterError(flag, path, "a file path in an existing, writable folder")
+    if suffixes is not None:
+        suffix = os.path.splitext(path)[1].lower().lstrip(".")
+        if suffix not in suffixes:
+            raise ParameterError(flag, path, "a file name ending in ."
+                                 + ", .".join(suffixes), reason="unknown file suffix")
 
 
 def check_writable_dir(flag: str, path) -> None:
@@ -132,9 +145,12 @@ def check_writable_dir(flag: str, path) -> None:
 def check_outputs(args: argparse.Namespace, files: Sequence[str] = ("csv", "json_out", "plot"),
                   folders: Sequence[str] = ("out",)) -> None:
     """Check every output option of ``args`` that is set (file options ``--csv``,
-    ``--json-out``, ``--plot``; folder option ``--out``) before anything is computed."""
+    ``--json-out``, ``--plot``, the last with a suffix matplotlib can write; folder option
+    ``--out``) before anything is computed."""
     for name in files:
-        check_writable("--" + name.replace("_", "-"), getattr(args, name, None))
+        path = getattr(args, name, None)
+        suffixes = plot_suffixes() if name == "plot" and path else None
+        check_writable("--" + name.replace("_", "-"), path, suffixes)
     for name in folders:
         check_writable_dir("--" + name.replace("_", "-"), getattr(args, name, None))
 

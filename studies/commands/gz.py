@@ -17,7 +17,7 @@ from gyrostab.models.atomic import savefig_atomic
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.hull import GZTable, load_hull_or_table
 from gyrostab.models.hydrostatics import gz_curve, upright_hydrostatics
-from gyrostab.studies.common import print_json, print_table
+from gyrostab.studies.common import check_outputs, print_json, print_table
 
 FAMILY_KEYS = ("mass", "kg", "beam", "lcg", "length", "depth")
 DEFAULTS = {"mass": 450.0, "kg": 0.4}
@@ -241,8 +241,9 @@ def _plot_families(members: list[dict], keys: list[str], path: str) -> None:
 
 def run(args: argparse.Namespace) -> int:
     angles = _angles(args)
+    fam = _parse_families(args.family) if args.family else {}
+    check_outputs(args)  # --plot: before any curve, and without creating the file
     if args.family:
-        fam = _parse_families(args.family)
         members = _families(args, fam, angles)
         keys = list(fam)
         if args.json:

@@ -4,7 +4,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from gyrostab.studies.common import add_scenario_args, scenario_from_args
+from gyrostab.studies.common import add_scenario_args, check_outputs, scenario_from_args
 
 
 def register(sub) -> None:
@@ -31,6 +31,7 @@ def run(args: argparse.Namespace) -> int:
     from gyrostab.studies.study import QUICK, run_study
 
     scenario = scenario_from_args(args)
+    check_outputs(args, files=())  # --out: before any task, and without creating it
     report = run_study(scenario, args.out, args.workers, quiet=args.quiet or args.json,
                        config=QUICK if args.quick else None)
     failed = [k for k, t in report["tasks"].items() if not t["ok"]]
