@@ -15,6 +15,7 @@ import numpy as np
 from gyrostab.models.atomic import write_text_atomic
 from gyrostab.models.errors import InputFileError, ParameterError
 from gyrostab.models.hull import Hull
+from gyrostab.models.textfile import read_text
 
 KNUCKLE = -999.0
 
@@ -35,9 +36,12 @@ class _Tokens:
         line, tok = self.items[self.pos]
         self.pos += 1
         try:
-            return float(tok), line
+            value = float(tok)
         except ValueError:
             raise InputFileError(self.path, line, f"{what} (a number); got {tok!r}") from None
+        if not np.isfinite(value):  # nan, inf, or a number too large for a float (1e400)
+            raise InputFileError(self.path, line, f"{what} (a finite number); got {tok!r}")
+        return value, line
 
     def integer(self, what: str) -> tuple[int, int]:
         v, line = self.number(what)
@@ -49,7 +53,7 @@ class _Tokens:
 def read_britfair(path) -> Hull:
     """Read a KTH-flavour Britfair file into a :class:`Hull` (knuckle points merged)."""
     try:
-        lines = Path(path).read_text().splitlines()
+        lines = read_text(path, "a Britfair hull file").splitlines()
     except OSError as exc:
         raise InputFileError(path, None, f"a readable Britfair file ({exc.strerror})") from None
     if len(lines) < 3:

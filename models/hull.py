@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from gyrostab.models.errors import InputFileError, ParameterError
+from gyrostab.models.textfile import read_text
 
 #: Folder of the hulls shipped with the package.
 HULLS_DIR = Path(__file__).resolve().parent / "hulls"
@@ -301,7 +302,7 @@ def read_offsets_csv(path) -> Hull:
 def _read_csv_numbers(path, ncols: int, what: str) -> list:
     """(line number, tuple of floats) for the data rows of a CSV file with ``ncols`` columns."""
     try:
-        text = Path(path).read_text()
+        text = read_text(path, "a CSV file")
     except OSError as exc:
         raise InputFileError(path, None, f"a readable file ({exc.strerror})") from None
     out = []
@@ -335,7 +336,7 @@ def _is_number(s: str) -> bool:
 def csv_columns(path) -> int:
     """Number of columns of the first data row of a CSV file (2: GZ table, 3: offsets)."""
     try:
-        lines = Path(path).read_text().splitlines()
+        lines = read_text(path, "a CSV file").splitlines()
     except OSError as exc:
         raise InputFileError(path, None, f"a readable file ({exc.strerror})") from None
     for raw in lines:
@@ -355,7 +356,7 @@ def read_gz_table_csv(path, gm0_m: float | None = None) -> GZTable:
     GZ = GM0 phi + a phi^3 (odd, physics.md section 5) to the points up to 10 deg.
     """
     rows = _read_csv_numbers(path, 2, "heel_deg, gz_m")
-    text = Path(path).read_text()
+    text = read_text(path, "a GZ table CSV file")
     for raw in text.splitlines():
         s = raw.strip().lstrip("#").strip().replace(" ", "")
         if raw.strip().startswith("#") and s.lower().startswith("gm0_m="):
@@ -401,7 +402,10 @@ def load_hull(spec, length: float | None = None, beam: float | None = None,
 
     s = str(spec)
     if s == "box":
-        return box_hull(length or NEWT_LENGTH_M, beam or NEWT_BEAM_M, depth or NEWT_DEPTH_M)
+        # None takes NEWT's dimension; 0 or a negative one is refused (box_hull), not replaced
+        return box_hull(NEWT_LENGTH_M if length is None else length,
+                        NEWT_BEAM_M if beam is None else beam,
+                        NEWT_DEPTH_M if depth is None else depth)
     if s in SHIPPED_HULLS:
         hull = read_britfair(HULLS_DIR / SHIPPED_HULLS[s])
         hull = Hull(s, hull.x, hull.halves, hull.knuckles)

@@ -16,6 +16,7 @@ except ModuleNotFoundError:  # Python 3.10
 
 from gyrostab.models.errors import InputFileError, ParameterError
 from gyrostab.models.params import SECTIONS, Scenario
+from gyrostab.models.textfile import read_text
 
 PRESET_PACKAGE = "gyrostab.models.presets"
 TOP_KEYS = ("name", "description", "mode")
@@ -163,7 +164,12 @@ def read_scenario_data(spec: str | None) -> tuple[dict, str]:
         if not path.is_file():
             raise ParameterError("scenario", spec, "a preset (" + ", ".join(preset_names())
                                  + ") or an existing .toml file", reason="file not found")
-        data = _parse_toml(path.read_text(), str(path))
+        try:
+            text = read_text(path, "a scenario TOML file")
+        except OSError as exc:
+            raise InputFileError(path, None, f"a readable scenario TOML file ({exc.strerror})") \
+                from None
+        data = _parse_toml(text, str(path))
         data.setdefault("name", path.stem)
         return data, str(path)
     raise ParameterError("scenario", spec, "a preset (" + ", ".join(preset_names())
