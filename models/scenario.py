@@ -16,6 +16,7 @@ except ModuleNotFoundError:  # Python 3.10
 
 from gyrostab.models.errors import InputFileError, ParameterError
 from gyrostab.models.params import SECTIONS, Scenario
+from gyrostab.models.repeats import check_repeats
 from gyrostab.models.textfile import read_text
 
 PRESET_PACKAGE = "gyrostab.models.presets"
@@ -177,14 +178,18 @@ def read_scenario_data(spec: str | None) -> tuple[dict, str]:
 
 
 def load_scenario(spec: str | None, overrides: typing.Iterable[str] = ()) -> Scenario:
-    """The validated scenario of a preset name or TOML file, with ``--set`` overrides."""
+    """The validated scenario of a preset name or TOML file, with ``--set`` overrides (a key
+    given twice with different values is a ParameterError)."""
+    overrides = check_repeats("--set", overrides)
     data, origin = read_scenario_data(spec)
     return scenario_from_dict(apply_overrides(data, overrides), origin)
 
 
 def with_overrides(scenario: Scenario, overrides: typing.Iterable[str]) -> Scenario:
-    """A copy of ``scenario`` with ``section.key=value`` overrides applied and validated."""
-    return scenario_from_dict(apply_overrides(scenario.to_dict(), overrides))
+    """A copy of ``scenario`` with ``section.key=value`` overrides applied and validated (a key
+    given twice with different values is a ParameterError)."""
+    return scenario_from_dict(apply_overrides(scenario.to_dict(),
+                                              check_repeats("--set", overrides)))
 
 
 def replace(scenario: Scenario, **sections) -> Scenario:

@@ -71,7 +71,11 @@ def parse_fixed(items) -> tuple[tuple[str, float], ...]:
         v = float(value)
         if not (math.isfinite(v) and v > 0):
             raise ParameterError(f"--fix {key}", value, "a finite number > 0")
-        out[_FIX_ALIASES[key]] = v
+        name = _FIX_ALIASES[key]
+        if name in out and not math.isclose(out[name], v, rel_tol=1e-12):
+            raise ParameterError(f"--fix gyro.{name}", (out[name], v), "one value per key",
+                                 reason="repeated with different values")
+        out[name] = v
     return tuple(sorted(out.items()))
 
 

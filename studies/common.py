@@ -15,6 +15,7 @@ import numpy as np
 
 from gyrostab.models.atomic import write_text_atomic  # noqa: F401  (re-exported for studies)
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.repeats import check_repeats
 
 
 def add_scenario_args(parser: argparse.ArgumentParser, default: str | None = None) -> None:
@@ -28,10 +29,11 @@ def add_scenario_args(parser: argparse.ArgumentParser, default: str | None = Non
 
 
 def scenario_from_args(args: argparse.Namespace):
-    """The validated scenario named by ``--scenario`` with the ``--set`` overrides applied."""
+    """The validated scenario named by ``--scenario`` with the ``--set`` overrides applied (a
+    key given twice with different values is a ParameterError)."""
     from gyrostab.models.scenario import load_scenario  # lazy: only when a command runs
 
-    return load_scenario(args.scenario, args.overrides)
+    return load_scenario(args.scenario, check_repeats("--set", args.overrides))
 
 
 def _clean(obj: Any) -> Any:

@@ -20,6 +20,7 @@ import numpy as np
 
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import SECTIONS
+from gyrostab.models.repeats import check_repeats
 from gyrostab.models.scenario import TOP_KEYS, apply_overrides, scenario_from_dict
 
 try:
@@ -278,7 +279,7 @@ def make_definition(base: dict, vary: typing.Sequence[str], what: str = "simulat
         raise ParameterError("--what", what, "one of " + ", ".join(WHAT))
     if not vary:
         raise ParameterError("--vary", None, "at least one KEY=START:STOP:COUNT or KEY=V1,V2,...")
-    axes = tuple(parse_vary(v) for v in vary)
+    axes = tuple(parse_vary(v) for v in check_repeats("--vary", vary))
     keys = [a.key for a in axes]
     dup = next((k for k in keys if keys.count(k) > 1), None)
     if dup:

@@ -17,6 +17,7 @@ from gyrostab.models.atomic import savefig_atomic
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.hull import GZTable, load_hull_or_table
 from gyrostab.models.hydrostatics import gz_curve, upright_hydrostatics
+from gyrostab.models.repeats import check_repeats
 from gyrostab.studies.common import check_outputs, print_json, print_table
 
 FAMILY_KEYS = ("mass", "kg", "beam", "lcg", "length", "depth")
@@ -65,7 +66,7 @@ def _angles(args) -> np.ndarray:
 
 def _parse_families(specs: list[str]) -> dict[str, list[float]]:
     fam: dict[str, list[float]] = {}
-    for spec in specs:
+    for spec in check_repeats("--family", specs):
         key, sep, vals = spec.partition("=")
         key = key.strip().lower()
         if not sep or key not in FAMILY_KEYS:

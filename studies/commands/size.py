@@ -83,9 +83,10 @@ def register(sub) -> None:
 
 def options_from_args(args: argparse.Namespace):
     """The :class:`sizing.options.SizingOptions` of the command line (validated)."""
+    from gyrostab.models.repeats import check_repeats  # lazy: start-up
     from gyrostab.sizing.options import SizingOptions, options_from_items  # lazy: start-up
 
-    kw = {"objective": args.objective, "fixed": tuple(args.fix)}
+    kw = {"objective": args.objective, "fixed": tuple(check_repeats("--fix", args.fix))}
     for flag, key in (("criteria", "criteria"), ("power_weight", "power_weight_kg_per_W"),
                       ("precession_rate", "precession_rate_max_rad_s"),
                       ("theta_design", "theta_design_deg"),
@@ -100,7 +101,7 @@ def options_from_args(args: argparse.Namespace):
     if args.thesis_displacement:
         kw["count_gyro_mass"] = False
     base = SizingOptions(**{k: v for k, v in kw.items() if k != "fixed"})
-    opts = options_from_items(args.option, base)
+    opts = options_from_items(check_repeats("--option", args.option), base)
     return opts.replace(fixed=kw["fixed"] + opts.fixed)
 
 

@@ -106,6 +106,9 @@ def definition_from_args(args: argparse.Namespace):
             raise ParameterError("--option", args.option[0], "only with --what size")
         from gyrostab.sizing.options import options_from_items  # lazy: start-up
 
+        from gyrostab.models.repeats import check_repeats  # lazy: start-up
+
+        args.option = check_repeats("--option", args.option)
         options_from_items(args.option)  # unknown or bad options fail before any point
         options["size_options"] = list(args.option)
     if args.criteria and args.what != "gz":
