@@ -273,8 +273,9 @@ class StudyDefinition:
 
 def make_definition(base: dict, vary: typing.Sequence[str], what: str = "simulate",
                     options: dict | None = None, sample: int | None = None, seed: int = 0,
-                    scenario: str = "") -> StudyDefinition:
-    """Parse and check a study before any point runs (:func:`validate`)."""
+                    scenario: str = "", check: bool = True) -> StudyDefinition:
+    """Parse and check a study before any point runs (:func:`validate`; ``check=False`` parses
+    only, so a bad point becomes a failed row when it runs)."""
     if what not in WHAT:
         raise ParameterError("--what", what, "one of " + ", ".join(WHAT))
     if not vary:
@@ -289,19 +290,25 @@ def make_definition(base: dict, vary: typing.Sequence[str], what: str = "simulat
         raise ParameterError("--sample", sample, "an integer N >= 1")
     definition = StudyDefinition(dict(base), axes, what, dict(options or {}), sample, seed,
                                  scenario)
-    validate(definition)
+    if check:
+        validate(definition)
     return definition
 
 
 def validate(definition: StudyDefinition) -> None:
-    """Every varied key exists and its first and last values give a valid scenario (values in
-    between are not checked here: a bad one becomes a failed row)."""
+    """Check the whole study before any point runs: every value of every varied key (for a
+    Latin hypercube, a range's START and STOP) gives a valid scenario, naming the key and
+    the value; then every point's scenario is built (not run), naming the point's overrides;
+    and every file the points refer to (``vessel.hull``, the sizing ``gz_table``) is read
+    once, so a missing or bad file names itself."""
+    from gyrostab.studies.points import point_scenario  # lazy: start-up
+
     for axis in definition.axes:
-        ends = [axis.values[0], axis.values[-1]] if axis.values else []
+        values = axis.values
         if axis.is_range and definition.sample is not None:
-            ends = [axis.start, axis.stop] if not axis.integer else \
+            values = [axis.start, axis.stop] if not axis.integer else \
                 [int(round(axis.start)), int(round(axis.stop))]
-        for value in ends:
+        for value in values:
             text = f"{axis.key}={toml_value(value)}"
             try:
                 scenario_from_dict(apply_overrides(definition.base, [text]), "--vary")
@@ -310,6 +317,32 @@ def validate(definition: StudyDefinition) -> None:
                     f"it makes {exc.key} = {exc.value!r} invalid"
                 raise ParameterError(f"--vary {axis.key}", value, exc.allowed,
                                      reason=reason) from None
+    files = set()
+    for p in definition.points():
+        try:
+            scenario = point_scenario(definition.base, p.overrides)
+        except ParameterError as exc:
+            raise ParameterError("--vary", ", ".join(p.overrides), exc.allowed,
+                                 reason=f"point {p.index} makes {exc.key} = {exc.value!r} "
+                                        "invalid") from None
+        files.add(scenario.vessel.hull)
+    _read_files(files, definition.options)
+
+
+def _read_files(hulls: set, options: dict) -> None:
+    """Read each hull file and the sizing ``gz_table`` of a study once (box and shipped hulls
+    need no file); a missing or bad file raises the reader's error, which names it."""
+    from gyrostab.models.hull import SHIPPED_HULLS, load_hull_or_table  # lazy: start-up
+
+    specs = {h for h in hulls if h != "box" and h not in SHIPPED_HULLS}
+    if options.get("size_options"):
+        from gyrostab.sizing.options import options_from_items  # lazy: start-up
+
+        table = options_from_items(options["size_options"]).gz_table
+        if table is not None:
+            specs.add(table)
+    for spec in sorted(specs):
+        load_hull_or_table(spec)
 
 
 # ----------------------------------------------------------------------- result table

@@ -24,7 +24,8 @@ from gyrostab.studies.progress import Progress
 from gyrostab.studies.sweep import make_definition
 
 SHORT = ["simulation.duration=0.5", "controller.gains=none"]
-# 12 points; gyro.radius = 0.6 m does not fit the 1 m beam: 4 failed rows.
+# 12 points; gyro.radius = 0.6 m does not fit the 1 m beam: 4 failed rows (the definitions are
+# built unchecked, check=False, so these points reach the workers and fail there).
 VARY = ["gyro.radius=0.1,0.6,0.2", "initial.roll_deg=5:20:4"]
 
 
@@ -35,7 +36,7 @@ def base():
 
 @pytest.fixture(scope="module")
 def definition(base):
-    return make_definition(base, VARY)
+    return make_definition(base, VARY, check=False)
 
 
 @pytest.fixture(scope="module")
@@ -49,7 +50,8 @@ def strip(table) -> list[dict]:
 
 
 def with_options(definition, **options):
-    return make_definition(definition.base, VARY, options={**definition.options, **options})
+    return make_definition(definition.base, VARY, options={**definition.options, **options},
+                           check=False)
 
 
 def test_reference_has_failed_rows(reference):
@@ -325,9 +327,16 @@ def test_points_lost_with_an_older_versions_cluster_are_pending(definition):
 
 
 # ----------------------------------------------------------------------- exit status
-def test_cli_exit_status_says_whether_every_point_succeeded(tmp_path, capsys):
+def test_cli_exit_status_says_whether_every_point_succeeded(tmp_path, capsys, monkeypatch):
     args = ["sweep", "--set", "simulation.duration=0.5", "--set", "controller.gains=none",
             "--workers", "1", "--quiet"]
+    # The up-front check refuses gyro.radius = 0.6 (exit 2); without it the point fails when
+    # it runs, which is what this test needs.
+    assert main(args + ["--vary", "gyro.radius=0.1,0.6,0.2"]) == 2
+    assert "--vary gyro.radius = 0.6" in capsys.readouterr().err
+    import gyrostab.studies.sweep as sweep_module
+
+    monkeypatch.setattr(sweep_module, "validate", lambda definition: None)
     assert main(args + ["--vary", "gyro.radius=0.1,0.6,0.2"]) == 3
     assert "point 1 failed: gyro.radius" in capsys.readouterr().out
     assert main(args + ["--vary", "gyro.radius=0.1,0.2", "--worker-timeout", "5"]) == 2

@@ -62,9 +62,11 @@ def test_validation_checks_first_and_last_values_only(base):
         make_definition(base, ["vessel.width=0.3,1.0"])
     with pytest.raises(ParameterError, match="a number"):
         make_definition(base, ["gyro.mass=heavy,light"])
-    # A bad value inside the list is not pre-rejected: it becomes a failed row.
-    d = make_definition(base, ["gyro.radius=0.1,0.6,0.2"])
-    assert [p.values["gyro.radius"] for p in d.points()] == [0.1, 0.6, 0.2]
+    # Every value is checked before the first point, a bad middle one too, naming key and value.
+    with pytest.raises(ParameterError, match=r"--vary gyro.radius = 0.6 is invalid"):
+        make_definition(base, ["gyro.radius=0.1,0.6,0.2"])
+    d = make_definition(base, ["gyro.radius=0.1,0.3,0.2"])
+    assert [p.values["gyro.radius"] for p in d.points()] == [0.1, 0.3, 0.2]
     with pytest.raises(ParameterError, match="repeated"):
         make_definition(base, ["gyro.mass=1,2", "gyro.mass=3"])
     with pytest.raises(ParameterError, match="--sample"):
@@ -151,7 +153,7 @@ def test_gz_point(base):
 
 # ----------------------------------------------------------------------- table, CLI
 def test_failed_row_and_table(base, tmp_path):
-    d = make_definition(base, ["gyro.radius=0.1,0.6,0.2"])
+    d = make_definition(base, ["gyro.radius=0.1,0.6,0.2"], check=False)  # fails when run
     table = run_study(d, SerialExecutor(), quiet=True)
     assert [r["status"] for r in table.rows] == ["ok", "failed", "ok"]
     bad = table.rows[1]
