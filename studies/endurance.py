@@ -149,7 +149,7 @@ def mass_endurance_front(scenario: Scenario, masses, controllers=DEFAULT_CONTROL
     "endurance"``) run by ``executor`` (local processes by default); a mass that fails is a
     row with its error."""
     from gyrostab.studies.executors import LocalExecutor, open_study_dir, run_study
-    from gyrostab.studies.sweep import Axis, StudyDefinition
+    from gyrostab.studies.sweep import Axis, StudyDefinition, validate
 
     kinds = tuple(controllers)
     if not kinds:
@@ -161,6 +161,7 @@ def mass_endurance_front(scenario: Scenario, masses, controllers=DEFAULT_CONTROL
     definition = StudyDefinition(base=scenario.to_dict(), axes=(axis,), what="endurance",
                                  options={"controllers": list(kinds), "duration": duration},
                                  scenario=scenario.name)
+    validate(definition)  # every mass's scenario and the hull file, before the first point
     store = open_study_dir(out, definition) if out else None
     own = executor is None
     executor = executor or LocalExecutor()

@@ -42,7 +42,8 @@ def parse_controllers(text: str) -> tuple[str, ...]:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run ``gyrostab pareto``; returns the exit status."""
+    """Run ``gyrostab pareto``. Exit 0 when every mass succeeded, 3 when some failed (the
+    table's error column says which), 2 for bad input."""
     from gyrostab.studies.endurance import mass_endurance_front, parse_mass_range  # lazy
     from gyrostab.studies.executors import LocalExecutor  # lazy: start-up
 
@@ -61,13 +62,14 @@ def run(args: argparse.Namespace) -> int:
         from gyrostab.studies.plots_pareto import plot_endurance_front  # lazy: matplotlib
 
         plot_endurance_front(front, args.plot)
+    status = 3 if any(r.get("status") != "ok" for r in front.rows) else 0
     if args.json:
         print_json(front.to_dict())
-        return 0
+        return status
     cols = ["mass_kg", "angular_momentum_Nms", "radius_m", "spin_rad_s"]
     for c in kinds:
         cols += [f"{c}.endurance_s", f"{c}.on_front"]
     print(f"scenario {front.scenario}: endurance capped at {front.duration_s:g} s")
     print_table(front.table_rows(), cols + ["error"])
     note_written(args, args.csv, args.plot)
-    return 0
+    return status

@@ -1,4 +1,6 @@
 """Mass against endurance: the front is non-dominated, the physics behind it holds."""
+import json
+
 import numpy as np
 import pytest
 
@@ -79,6 +81,19 @@ def test_pareto_command_rejects_bad_input_before_running(capsys):
     assert "--controllers" in capsys.readouterr().err
     assert main(["pareto", "--mass-range", "40:2"]) == 2
     assert main(["pareto", "--set", "gyro.colour=1"]) == 2
+
+
+def test_pareto_exits_3_when_a_mass_failed(capsys):
+    """A 5000 kg flywheel cannot be built (heavier than the largest disk, 1498 kg): its row
+    holds the error and the command exits 3, as a sweep does."""
+    from gyrostab.studies.cli import main
+
+    rc = main(["pareto", "--controllers", "pole", "--mass-range", "5000:6000", "--points", "2",
+               "--duration", "1", "--workers", "1", "--quiet", "--json"])
+    assert rc == 3
+    rows = json.loads(capsys.readouterr().out)["rows"]
+    assert [r["status"] for r in rows] == ["failed", "failed"]
+    assert "thickness_max" in rows[0]["error"]
 
 
 def test_endurance_csv(tmp_path):
