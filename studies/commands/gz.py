@@ -180,8 +180,12 @@ def _families(args, fam: dict[str, list[float]], angles) -> list[dict]:
     keys = list(fam)
     base = {"mass": args.mass, "kg": args.kg, "lcg": args.lcg, "length": args.length,
             "beam": args.beam, "depth": args.depth}
+    combos = list(itertools.product(*(fam[k] for k in keys)))
+    for combo in combos:  # every member's hull (and its dimensions) checked before any curve
+        p = dict(base, **dict(zip(keys, combo)))
+        load_hull_or_table(args.hull, p["length"], p["beam"], p["depth"])
     members = []
-    for combo in itertools.product(*(fam[k] for k in keys)):
+    for combo in combos:
         p = dict(base, **dict(zip(keys, combo)))
         res = analyse(args.hull, p["mass"], p["kg"], p["lcg"], p["length"], p["beam"], p["depth"],
                       args.criteria, angles, not args.fixed_trim, args.gz_added)
