@@ -301,8 +301,6 @@ def validate(definition: StudyDefinition) -> None:
     the value; then every point's scenario is built (not run), naming the point's overrides;
     and every file the points refer to (``vessel.hull``, the sizing ``gz_table``) is read
     once, so a missing or bad file names itself."""
-    from gyrostab.studies.points import point_scenario  # lazy: start-up
-
     for axis in definition.axes:
         values = axis.values
         if axis.is_range and definition.sample is not None:
@@ -320,7 +318,8 @@ def validate(definition: StudyDefinition) -> None:
     files = set()
     for p in definition.points():
         try:
-            scenario = point_scenario(definition.base, p.overrides)
+            scenario = scenario_from_dict(apply_overrides(definition.base, p.overrides),
+                                          "--vary")
         except ParameterError as exc:
             raise ParameterError("--vary", ", ".join(p.overrides), exc.allowed,
                                  reason=f"point {p.index} makes {exc.key} = {exc.value!r} "

@@ -95,6 +95,8 @@ CASES = _output_cases() + [
     (["gz", "--hull", "big_gz.csv"], "big_gz.csv, line 3"),
     (["gz", "--hull", "nul_gz.csv"], "nul_gz.csv, line 3"),
     (["sweep", "--set", "vessel.hull=nan.bri", "--vary", "gyro.mass=5,10"], "nan.bri, line 3"),
+    (["size", "--gz-table", "latin1_gz.csv"], "latin1_gz.csv, line 3"),
+    (["size", "--gz-table", "nogz.csv"], "nogz.csv"),
     # sweep and front grids: a bad middle value, a missing referenced file
     (["sweep", "--vary", "gyro.mass=5,abc,10"], "--vary gyro.mass = 'abc'"),
     (["sweep", "--vary", "gyro.mass=5,-3,10"], "--vary gyro.mass = -3"),
