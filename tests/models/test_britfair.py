@@ -73,6 +73,10 @@ def test_tangency_values_are_skipped(tmp_path):
     (lambda s: s.replace("2 0.0 -999\n1.500 0.000", "2 0.0 -999\n1.400 0.000", 1), 7, "knuckle"),
     (lambda s: s.replace("2 10.0 10.0", "2 -1.0 -1.0"), 11, "aft to fore"),
     (lambda s: s + "5 5\n", 20, "after the end record"),
+    (lambda s: s.replace("2 10.0 10.0", "nan 10.0 10.0"), 11, "finite number"),
+    (lambda s: s.replace("2 10.0 10.0", "inf 10.0 10.0"), 11, "finite number"),
+    (lambda s: s.replace("2 10.0 10.0", "1e400 10.0 10.0"), 11, "finite number"),
+    (lambda s: s.replace("1.500 1.500", "1.500 nan", 1), 9, "z of point 2 of 2 .a finite"),
 ])
 def test_malformed_files_name_the_line(tmp_path, edit, line, word):
     with pytest.raises(InputFileError, match=f"line {line}: .*{word}"):
@@ -83,3 +87,14 @@ def test_invalid_sections_in_a_file(tmp_path):
     text = SAMPLE.replace("2 10.0 10.0\n0.000 0.000", "2 10.0 10.0\n0.200 0.000")
     with pytest.raises(InputFileError, match="open"):
         read_britfair(_write(tmp_path, text))
+
+
+@pytest.mark.parametrize("data, line", [
+    (b"BOX\n1\n2 0.0 0.0\x00\n", 3),
+    ("B\xd6X\n1\n0 0 0\n".encode("latin-1"), 1),
+])
+def test_binary_or_latin1_file_names_the_line(tmp_path, data, line):
+    p = tmp_path / "bad.bri"
+    p.write_bytes(data)
+    with pytest.raises(InputFileError, match=f"bad.bri, line {line}: a Britfair hull file"):
+        read_britfair(p)

@@ -101,3 +101,12 @@ def test_gz_table_csv(tmp_path):
 def test_unknown_hull_spec():
     with pytest.raises(ParameterError, match="hull"):
         load_hull("hull.stl")
+
+
+@pytest.mark.parametrize("dims, key", [({"beam": 0.0}, "beam"), ({"length": -2.5}, "length"),
+                                       ({"depth": 0.0}, "depth")])
+def test_box_dimensions_must_be_positive_not_defaulted(dims, key):
+    """0 is a given dimension, not "use NEWT's" (only None takes the thesis value)."""
+    with pytest.raises(ParameterError, match=f"{key} = "):
+        load_hull("box", **dims)
+    assert load_hull("box", beam=None).beam_m == pytest.approx(1.0, rel=1e-12)
