@@ -182,7 +182,7 @@ def _families(args, fam: dict[str, list[float]], angles) -> list[dict]:
             "beam": args.beam, "depth": args.depth}
     combos = list(itertools.product(*(fam[k] for k in keys)))
     for combo in combos:  # every member's hull (and its dimensions) checked before any curve
-        p = dict(base, **dict(zip(keys, combo)))
+        p = dict(base, **dict(zip(keys, combo, strict=True)))
         load_hull_or_table(args.hull, p["length"], p["beam"], p["depth"])
     members = []
     for combo in combos:
