@@ -56,7 +56,12 @@ def parse_fixed(items) -> tuple[tuple[str, float], ...]:
         if key not in _FIX_ALIASES:
             raise ParameterError("--fix", key, "gyro.mass, gyro.radius, gyro.spin or gyro.spin_rpm")
         check_number(f"--fix {key}", value, 0.0, lo_open=True)
-        out[_FIX_ALIASES[key]] = float(value)
+        v = float(value)
+        name = _FIX_ALIASES[key]
+        if name in out and not math.isclose(out[name], v, rel_tol=1e-12):
+            raise ParameterError(f"--fix gyro.{name}", (out[name], v), "one value per key",
+                                 reason="repeated with different values")
+        out[name] = v
     return tuple(sorted(out.items()))
 
 

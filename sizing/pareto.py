@@ -11,12 +11,14 @@ One :class:`sizing.static.StaticProblem` is built and solved repeatedly (warm-st
 from __future__ import annotations
 
 import csv
+import io
 import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from gyrostab.models.jsonout import to_json
+from gyrostab.models.atomic import write_text_atomic
 from gyrostab.models.params import Scenario
 from gyrostab.models.validation import check_integer
 from gyrostab.sizing.options import SizingOptions
@@ -57,15 +59,17 @@ class ParetoFront:
                 "designs": [p.to_dict() for p in self.points]}
 
     def write_csv(self, path) -> None:
-        with open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(CSV_COLUMNS)
-            for row in self.rows():
-                w.writerow(["" if row[c] is None else row[c] for c in CSV_COLUMNS])
+        """The rows as CSV at ``path``, written atomically (whole or absent)."""
+        buf = io.StringIO()
+        w = csv.writer(buf)
+        w.writerow(CSV_COLUMNS)
+        for row in self.rows():
+            w.writerow(["" if row[c] is None else row[c] for c in CSV_COLUMNS])
+        write_text_atomic(path, buf.getvalue())
 
     def write_json(self, path) -> None:
-        with open(path, "w") as fh:
-            fh.write(to_json(self.to_dict()) + "\n")
+        """The front as JSON at ``path``, written atomically (whole or absent)."""
+        write_text_atomic(path, to_json(self.to_dict()) + "\n")
 
 
 def pareto_front(scenario: Scenario, options: SizingOptions | None = None,

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from gyrostab.models.atomic import savefig_atomic
+
 
 def _figure(rows: int = 1, height: float = 4.5):
     # lazy: matplotlib is heavy and only the plotting commands need it
@@ -49,7 +51,7 @@ def plot_gz(result, path) -> None:
     if ax.get_legend_handles_labels()[0]:
         ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    savefig_atomic(fig, path, dpi=120)
     plt.close(fig)
 
 
@@ -65,7 +67,7 @@ def plot_front(front, path) -> None:
     ax.set_title("Pareto front, epsilon-constraint")
     ax.grid(alpha=0.3, which="both")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    savefig_atomic(fig, path, dpi=120)
     plt.close(fig)
 
 
@@ -86,5 +88,5 @@ def plot_orbit(result, path) -> None:
     for a in ax:
         a.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    savefig_atomic(fig, path, dpi=120)
     plt.close(fig)

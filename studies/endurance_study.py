@@ -13,7 +13,7 @@ from gyrostab.models.limits import check_run_length
 from gyrostab.models.params import Scenario
 from gyrostab.studies.endurance import DEFAULT_CONTROLLERS, EnduranceFront
 from gyrostab.studies.executors import LocalExecutor, open_study_dir, run_study
-from gyrostab.studies.sweep import Axis, StudyDefinition
+from gyrostab.studies.sweep import Axis, StudyDefinition, validate
 
 
 def mass_endurance_front(scenario: Scenario, masses, controllers=DEFAULT_CONTROLLERS,
@@ -33,6 +33,7 @@ def mass_endurance_front(scenario: Scenario, masses, controllers=DEFAULT_CONTROL
     definition = StudyDefinition(base=scenario.to_dict(), axes=(axis,), what="endurance",
                                  options={"controllers": list(kinds), "duration": duration},
                                  scenario=scenario.name)
+    validate(definition)  # every mass's scenario and the hull file, before the first point
     store = open_study_dir(out, definition) if out else None
     own = executor is None
     executor = executor or LocalExecutor()

@@ -4,6 +4,8 @@ as thesis Figures 4.2.2-4.2.4. Inputs are the dicts of
 """
 from __future__ import annotations
 
+from gyrostab.models.atomic import savefig_atomic
+
 
 def plot_single(res: dict, path: str) -> None:
     import matplotlib
@@ -23,7 +25,7 @@ def plot_single(res: dict, path: str) -> None:
     ax.grid(True, alpha=0.3)
     ax.legend()
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    savefig_atomic(fig, path, dpi=110)
     plt.close(fig)
 
 
@@ -60,5 +62,5 @@ def plot_families(members: list[dict], keys: list[str], path: str) -> None:
                 ax.set_ylabel("GZ (m)")
     axes[0][0].legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    savefig_atomic(fig, path, dpi=100)
     plt.close(fig)

@@ -15,8 +15,10 @@ import numpy as np
 
 from gyrostab.models.criteria import CRITERIA_SETS
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.hull import load_hull_or_table
+from gyrostab.models.repeats import check_repeats
 from gyrostab.models.stability import DEFAULT_LOADING, analyse_loading
-from gyrostab.studies.common import print_json, print_table
+from gyrostab.studies.common import check_outputs, print_json, print_table
 from gyrostab.studies.plots_gz import plot_families, plot_single
 
 FAMILY_KEYS = ("mass", "kg", "beam", "lcg", "length", "depth")
@@ -65,7 +67,7 @@ def _angles(args) -> np.ndarray:
 
 def _parse_families(specs: list[str]) -> dict[str, list[float]]:
     fam: dict[str, list[float]] = {}
-    for spec in specs:
+    for spec in check_repeats("--family", specs):
         key, sep, vals = spec.partition("=")
         key = key.strip().lower()
         if not sep or key not in FAMILY_KEYS:
@@ -127,8 +129,12 @@ def _families(args, fam: dict[str, list[float]], angles) -> list[dict]:
     keys = list(fam)
     base = {"mass": args.mass, "kg": args.kg, "lcg": args.lcg, "length": args.length,
             "beam": args.beam, "depth": args.depth}
+    combos = list(itertools.product(*(fam[k] for k in keys)))
+    for combo in combos:  # every member's hull (and its dimensions) checked before any curve
+        p = dict(base, **dict(zip(keys, combo, strict=True)))
+        load_hull_or_table(args.hull, p["length"], p["beam"], p["depth"])
     members = []
-    for combo in itertools.product(*(fam[k] for k in keys)):
+    for combo in combos:
         p = dict(base, **dict(zip(keys, combo)))
         res = analyse(args.hull, p["mass"], p["kg"], p["lcg"], p["length"], p["beam"], p["depth"],
                       args.criteria, angles, not args.fixed_trim, args.gz_added)
@@ -152,8 +158,9 @@ def _family_rows(members: list[dict], keys: list[str]) -> list[dict]:
 
 def run(args: argparse.Namespace) -> int:
     angles = _angles(args)
+    fam = _parse_families(args.family) if args.family else {}
+    check_outputs(args)  # --plot: before any curve, and without creating the file
     if args.family:
-        fam = _parse_families(args.family)
         members = _families(args, fam, angles)
         keys = list(fam)
         if args.json:

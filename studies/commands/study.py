@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from gyrostab.studies.common import add_scenario_args, print_json, scenario_from_args
+from gyrostab.studies.common import (add_scenario_args, check_outputs, print_json,
+                                     scenario_from_args)
 from gyrostab.studies.study_parts import DEFAULT_SCENARIO, QUICK
 
 
@@ -36,6 +37,7 @@ def run(args: argparse.Namespace) -> int:
     from gyrostab.studies.study import POINTS_DIR, run_study  # the executors only when run
 
     scenario = scenario_from_args(args)
+    check_outputs(args, files=())  # --out: before any task, and without creating it
     try:
         report = run_study(scenario, args.out, args.workers, quiet=args.quiet or args.json,
                            config=QUICK if args.quick else None, scheduler=args.scheduler,
