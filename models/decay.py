@@ -22,6 +22,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import least_squares
 
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.hull import _read_csv_numbers
@@ -38,10 +40,10 @@ class DecayAnalysis:
     """Result of :func:`analyse_decay`. Times in s, angles in rad.
 
     ``decrements``: rows (phi_m, Delta phi) per half cycle. ``extinction``: (a, b) of
-    ``Delta phi = a phi_m + b phi_m^2`` (a dimensionless, b in 1/rad). ``extinction_linear`` (N m s/rad)
-    and ``extinction_quadratic`` (N m s^2/rad^2) convert (a, b) to first order; ``linear`` and
-    ``quadratic`` are the decay-equation fit started from them (:func:`fit_decay_equation`). All
-    four are None unless inertia and stiffness were given.
+    ``Delta phi = a phi_m + b phi_m^2`` (a dimensionless, b in 1/rad). ``extinction_linear``
+    (N m s/rad) and ``extinction_quadratic`` (N m s^2/rad^2) convert (a, b) to first order;
+    ``linear`` and ``quadratic`` are the decay-equation fit started from them
+    (:func:`fit_decay_equation`). All four are None unless inertia and stiffness were given.
     """
 
     source: str
@@ -86,7 +88,7 @@ def find_peaks(t, phi, threshold_rad: float) -> tuple[np.ndarray, np.ndarray]:
     change = np.flatnonzero(np.diff(state) != 0) + 1
     bounds = np.concatenate([[0], change, [len(phi)]])
     k = []
-    for lo, hi in zip(bounds[:-1], bounds[1:]):
+    for lo, hi in zip(bounds[:-1], bounds[1:], strict=True):
         sign = state[lo]
         if sign == 0:
             continue
@@ -190,7 +192,7 @@ def analyse_decay(t, phi, inertia_kg_m2: float | None = None,
         source=source, peak_times_s=tuple(tp.tolist()), peaks_rad=tuple(pp.tolist()),
         natural_period_s=period, undamped_period_s=period * math.sqrt(1 - damping_ratio ** 2),
         damping_ratio=damping_ratio, log_decrements=tuple(delta.tolist()),
-        decrements=tuple(zip(mean_amp.tolist(), half.tolist())), extinction=(a, b),
+        decrements=tuple(zip(mean_amp.tolist(), half.tolist(), strict=True)), extinction=(a, b),
         linear=linear, quadratic=quadratic, extinction_linear=ext_linear,
         extinction_quadratic=ext_quadratic)
 
@@ -198,8 +200,6 @@ def analyse_decay(t, phi, inertia_kg_m2: float | None = None,
 def _simulated_peaks(b1, b2, phi0, inertia, stiffness, n):
     """|phi| at the first ``n`` turning points after release from rest at ``phi0`` of
     ``I phi'' + B1 phi' + B2 phi' |phi'| + C phi = 0`` (turning points as events phi' = 0)."""
-    from scipy.integrate import solve_ivp
-
     w = math.sqrt(stiffness / inertia)
 
     def rhs(_, y):
@@ -222,8 +222,6 @@ def fit_decay_equation(amp, inertia_kg_m2, stiffness_n_m_rad, b1_start, b2_start
     (rad, in order; least squares over B1, B2 and the release angle, started from the extinction
     estimate). The equation fit of ITTC 7.5-02-07-04.5 section 3.3; it removes the first-order
     error of the extinction-curve conversion when the decrements are large."""
-    from scipy.optimize import least_squares
-
     amp = np.asarray(amp, dtype=float)
     scale_b1 = max(abs(b1_start), 1e-3 * 2 * math.sqrt(inertia_kg_m2 * stiffness_n_m_rad))
     scale_b2 = max(abs(b2_start), 1e-3 * inertia_kg_m2)

@@ -123,7 +123,8 @@ def kato_friction(wetted_surface_m2, roll_radius_m, phi_a_rad, omega_rad_s, rho_
                   turbulence: bool = True) -> float:
     """Kato's friction damping B_F (N m s/rad).
 
-    ``B_F = 4/(3 pi) rho S r_f^3 phi_a omega C_f``, ``C_f = 1.328 (3.22 r_f^2 phi_a^2 / (T nu))^-1/2``,
+    ``B_F = 4/(3 pi) rho S r_f^3 phi_a omega C_f``,
+    ``C_f = 1.328 (3.22 r_f^2 phi_a^2 / (T nu))^-1/2``,
     T = 2 pi / omega the roll period (Kato 1958, as in Himeno 1981). With ``turbulence`` Ikeda's
     factor ``1 + 0.00814 (r_f^2 phi_a^2 omega / nu)^0.386`` (Himeno 1981; Falzarano et al. 2015)
     multiplies it.
@@ -179,7 +180,8 @@ def eddy_coefficient(h0, sigma, og_over_d, r_over_d) -> np.ndarray:
          + ((6 - 3 * a1) * a3 ** 2 + (a1 ** 2 - 3 * a1) * a3 + a1 ** 2) * np.cos(psi))
     B = (-2 * a3 * np.sin(5 * psi) + a1 * (1 - a3) * np.sin(3 * psi)
          + ((6 + 3 * a1) * a3 ** 2 + (3 * a1 + a1 ** 2) * a3 + a1 ** 2) * np.sin(psi))
-    H = 1 + a1 ** 2 + 9 * a3 ** 2 + 2 * a1 * (1 - 3 * a3) * np.cos(2 * psi) - 6 * a3 * np.cos(4 * psi)
+    H = (1 + a1 ** 2 + 9 * a3 ** 2 + 2 * a1 * (1 - 3 * a3) * np.cos(2 * psi)
+         - 6 * a3 * np.cos(4 * psi))
     f1 = 0.5 * (1 + np.tanh(20 * (s - 0.7)))
     f2 = 0.5 * (1 - np.cos(np.pi * s)) - 1.5 * (1 - np.exp(-5 * (1 - s))) * np.sin(np.pi * s) ** 2
     f3 = 1 + 4 * np.exp(-1.65e5 * (1 - s) ** 2)
@@ -212,8 +214,7 @@ def bilge_keel_per_length(h0, sigma, og_over_d, r_over_d, draught_m, width_m, ph
     phi_a f^2 (-A C_p- + B C_p+)`` with ``C_p+ = 1.2``, ``C_p- = -22.5 b/(pi r phi_a f) - 1.2``,
     the negative pressure over ``S0 = 0.3 pi f r phi_a + 1.95 b`` of girth each side of the keel and
     the positive one falling linearly to the keel line and the waterline; A and B are Ikeda's lever
-    integrals (Ikeda et al. 1977 as in Himeno 1981 and ITTC 7.5-02-07-04.5 section 2.2.5.1; the first term of B is ``m4^3 / (3 (H0 - 0.215 m1))``, the bottom's lever integral).
-    Zero where the width is 0.
+    integrals (:func:`bilge_keel_lever_integrals`). Zero where the width is 0.
     """
     h0 = np.asarray(h0, dtype=float)
     s = np.asarray(sigma, dtype=float)
@@ -231,25 +232,44 @@ def bilge_keel_per_length(h0, sigma, og_over_d, r_over_d, draught_m, width_m, ph
     kc = 22.5 * b / (np.pi * r * phi * f)
     normal = 8 / (3 * np.pi) * rho_kg_m3 * r ** 3 * b * w * phi * f ** 2 * (kc + 2.4)
     s0 = 0.3 * np.pi * f * r * phi + 1.95 * b
-    R = m1 * d
+    a_int, b_int = bilge_keel_lever_integrals(h0, m1, m2, s0 / d)
+    cp_minus = -kc - 1.2
+    pressure = (4 / (3 * np.pi) * rho_kg_m3 * r ** 2 * d ** 2 * w * phi * f ** 2
+                * (-a_int * cp_minus + b_int * 1.2))
+    return normal, np.maximum(pressure, 0.0)
+
+
+def bilge_keel_lever_integrals(h0, m1, m2, s0_over_d) -> tuple[np.ndarray, np.ndarray]:
+    """Ikeda's lever integrals (A, B) of the bilge-keel hull pressure, over d^2 (dimensionless).
+
+    ``m1 = R/d``, ``m2 = OG/d``, ``m3 = 1 - m1 - m2``, ``m4 = H0 - m1``; A integrates the lever
+    about G over the girth ``S0`` each side of a keel at the middle of the bilge, B the lever
+    weighted by the positive pressure falling linearly from the keel to the keel line and to the
+    waterline
+    (Ikeda et al. 1977 as in Himeno 1981; ITTC 7.5-02-07-04.5 section 2.2.5.1). The first term
+    of B is the bottom's ``m4^3 / (3 (H0 - 0.215 m1))`` (a direct integration of that pressure;
+    some restatements print ``m2^2`` there) and the arc term of A for ``S0 < pi R / 4`` is
+    ``sqrt(2) m1 (1 - cos(S0/R))``, continuous with ``(sqrt(2) - 1) m1`` at ``S0 = pi R / 4``.
+    """
+    h0 = np.asarray(h0, dtype=float)
+    m1 = np.asarray(m1, dtype=float)
+    m2 = np.asarray(m2, dtype=float)
+    s0 = np.asarray(s0_over_d, dtype=float)
     m3 = 1 - m1 - m2
     m4 = h0 - m1
     q = 1 - math.pi / 4  # 0.215: girth from the bilge tangent to the keel is pi R / 4
     den = (h0 - q * m1) * (1 - q * m1)
     m5 = (0.414 * h0 + 0.0651 * m1 ** 2 - (0.382 * h0 + 0.0106) * m1) / den
     m6 = (0.414 * h0 + 0.0651 * m1 ** 2 - (0.382 + 0.0106 * h0) * m1) / den
-    beyond = s0 > 0.25 * np.pi * R
-    m7 = np.where(beyond, s0 / d - 0.25 * np.pi * m1, 0.0)
-    ratio = np.divide(s0, R, out=np.zeros_like(R), where=R > 0)
+    beyond = s0 > 0.25 * np.pi * m1
+    m7 = np.where(beyond, s0 - 0.25 * np.pi * m1, 0.0)
+    arc = np.divide(s0, m1, out=np.zeros_like(m1 * s0), where=m1 > 0)
     m8 = np.where(beyond, m7 + (math.sqrt(2) - 1) * m1,
-                  m7 + math.sqrt(2) * m1 * (1 - np.cos(ratio)))
+                  m7 + math.sqrt(2) * m1 * (1 - np.cos(arc)))
     a_int = (m3 + m4) * m8 - m7 ** 2
     b_int = (m4 ** 3 / (3 * (h0 - q * m1)) + (1 - m1) ** 2 * (2 * m3 - m2) / (6 * (1 - q * m1))
              + m1 * (m3 * m5 + m4 * m6))
-    cp_minus = -kc - 1.2
-    pressure = (4 / (3 * np.pi) * rho_kg_m3 * r ** 2 * d ** 2 * w * phi * f ** 2
-                * (-a_int * cp_minus + b_int * 1.2))
-    return normal, np.maximum(pressure, 0.0)
+    return a_int, b_int
 
 
 def _over_length(x, values, x_lo, x_hi) -> float:

@@ -10,7 +10,8 @@ their last point, which adds zero-length edges).
 Lewis forms (F. M. Lewis, "The inertia of the water surrounding a vibrating ship", SNAME Trans.
 37, 1929; restated by Journee and Massie, *Offshore Hydromechanics*, TU Delft 2001):
 ``a1 = (1 + a3)(H0 - 1)/(H0 + 1)``, ``a3 = (-C1 + 3 + sqrt(9 - 2 C1))/C1`` with
-``C1 = (3 + 4 sigma/pi) + (1 - 4 sigma/pi)((H0 - 1)/(H0 + 1))^2``, scale ``M = B/(2 (1 + a1 + a3))``.
+``C1 = (3 + 4 sigma/pi) + (1 - 4 sigma/pi)((H0 - 1)/(H0 + 1))^2``, scale
+``M = B/(2 (1 + a1 + a3))``.
 They exist without loops for ``3 pi/32 (2 - 1/H) <= sigma <= pi/32 (10 + H + 1/H)``, H = max(H0,
 1/H0) (same reference).
 
