@@ -144,6 +144,15 @@ def analyse_decay(t, phi, inertia_kg_m2: float | None = None,
     ``source`` names the series (file name) in errors. Raises :class:`ParameterError` for
     non-increasing time, fewer than :data:`MIN_PEAKS` peaks, or a series that does not decay.
     """
+    inertia = stiff = None
+    if inertia_kg_m2 is not None and stiffness_n_m_rad is not None:
+        inertia = float(inertia_kg_m2)
+        stiff = float(stiffness_n_m_rad)
+        if not (inertia > 0 and math.isfinite(inertia)):
+            raise ParameterError("inertia_kg_m2", inertia_kg_m2, "a positive inertia in kg m^2")
+        if not (stiff > 0 and math.isfinite(stiff)):
+            raise ParameterError("stiffness_n_m_rad", stiffness_n_m_rad,
+                                 "a positive restoring stiffness in N m/rad")
     t, phi = _validate_series(t, phi, source)
     big = float(np.max(np.abs(phi)))
     if big == 0:
@@ -176,14 +185,7 @@ def analyse_decay(t, phi, inertia_kg_m2: float | None = None,
     M = np.column_stack([mean_amp, mean_amp ** 2])
     a, b = (float(v) for v in np.linalg.lstsq(M, half, rcond=None)[0])
     linear = quadratic = ext_linear = ext_quadratic = None
-    if inertia_kg_m2 is not None and stiffness_n_m_rad is not None:
-        inertia = float(inertia_kg_m2)
-        stiff = float(stiffness_n_m_rad)
-        if not (inertia > 0 and math.isfinite(inertia)):
-            raise ParameterError("inertia_kg_m2", inertia_kg_m2, "a positive inertia in kg m^2")
-        if not (stiff > 0 and math.isfinite(stiff)):
-            raise ParameterError("stiffness_n_m_rad", stiffness_n_m_rad,
-                                 "a positive restoring stiffness in N m/rad")
+    if inertia is not None:
         w = math.sqrt(stiff / inertia)
         ext_linear = 2 * stiff * a / (math.pi * w)
         ext_quadratic = 3 * stiff * b / (4 * w ** 2)
