@@ -28,6 +28,8 @@ import numpy as np
 
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.hull import Hull
+from gyrostab.models.ikeda_kmi import (KMI_RANGE, hat_to_dimensional, kmi_bilge_keel_hat,
+                                       kmi_eddy_hat, kmi_outside)
 from gyrostab.models.sections import (WettedSections, bilge_radius_from_sigma,
                                       lewis_coefficients, lewis_sigma_range, wetted_sections)
 from gyrostab.models.water import GRAVITY_M_S2, Water, water as _water
@@ -36,18 +38,24 @@ from gyrostab.models.water import GRAVITY_M_S2, Water, water as _water
 FRICTION_METHOD = "Kato 1958 friction (Ikeda's form with turbulence factor, Himeno 1981)"
 EDDY_METHOD = "Ikeda eddy-making (Himeno 1981 form)"
 BILGE_KEEL_METHOD = "Ikeda bilge keel: normal force + hull pressure (Ikeda 1977, Himeno 1981)"
+EDDY_METHOD_KMI = "Kawahara-Maekawa-Ikeda 2009 eddy regression"
+BILGE_KEEL_METHOD_KMI = "Kawahara-Maekawa-Ikeda 2009 bilge-keel regression"
 WAVE_METHOD = "not estimated: wave damping comes from the BEM"
 
-#: Validity ranges of the component method as used here: (low, high, what).
-#: Bilge keel width and length ranges, B/d, OG/d and the frequency are those of the ships
-#: behind Ikeda's method as stated by Kawahara, Maekawa and Ikeda (2009, J. Shipping and Ocean
-#: Engineering); the Lewis range is the loop-free range of the mapping (models/sections.py).
+#: Ways to estimate eddy and bilge-keel damping: "auto" (the regression inside its range, else
+#: the sections), "sections" (Himeno 1981 per-section forms), "kmi" (the regression anyway).
+METHODS = ("auto", "sections", "kmi")
+
+#: Validity ranges (low, high, what): the range of the ships behind Ikeda's method and its
+#: regression as stated by Kawahara, Maekawa and Ikeda (2009) (models/ikeda_kmi.py).
 VALIDITY = {
-    "B/d": (2.5, 4.5, "beam to draught ratio of the midship section"),
-    "OG/d": (-1.5, 0.2, "waterline above G over draught"),
-    "omega_hat": (0.0, 1.0, "omega sqrt(B / 2g)"),
-    "bBK/B": (0.01, 0.06, "bilge keel width over beam (if fitted)"),
-    "lBK/L": (0.05, 0.4, "bilge keel length over waterline length (if fitted)"),
+    "C_B": KMI_RANGE["C_B"] + ("block coefficient",),
+    "C_m": KMI_RANGE["C_m"] + ("midship section coefficient",),
+    "B/d": KMI_RANGE["B/d"] + ("beam to draught ratio of the midship section",),
+    "OG/d": KMI_RANGE["OG/d"] + ("waterline above G over draught",),
+    "omega_hat": KMI_RANGE["omega_hat"] + ("omega sqrt(B / 2g)",),
+    "bBK/B": KMI_RANGE["bBK/B"] + ("bilge keel width over beam (if fitted)",),
+    "lBK/L": KMI_RANGE["lBK/L"] + ("bilge keel length over waterline length (if fitted)",),
 }
 
 
@@ -56,16 +64,18 @@ class IkedaDamping:
     """Equivalent linear roll damping (N m s/rad) per component at ``phi_a_rad``, ``omega_rad_s``.
 
     ``*_hat`` are B44 / (rho V B^2) sqrt(B / (2 g)) (V displaced volume m^3, B beam m).
-    ``methods`` labels each component; ``validity`` maps a parameter to (value, low, high);
-    ``warnings`` lists the parameters outside the method's range.
+    ``bilge_keel_normal`` and ``bilge_keel_pressure`` split ``bilge_keel`` (None when the
+    regression gives only the total). ``methods`` labels each component; ``validity`` maps a
+    parameter to (value, low, high); ``warnings`` lists the parameters outside the range.
     """
 
     phi_a_rad: float
     omega_rad_s: float
     friction: float
     eddy: float
-    bilge_keel_normal: float
-    bilge_keel_pressure: float
+    bilge_keel: float
+    bilge_keel_normal: float | None
+    bilge_keel_pressure: float | None
     volume_m3: float
     beam_m: float
     draught_m: float
@@ -77,10 +87,6 @@ class IkedaDamping:
     methods: dict = field(default_factory=dict)
     validity: dict = field(default_factory=dict)
     warnings: tuple = ()
-
-    @property
-    def bilge_keel(self) -> float:
-        return self.bilge_keel_normal + self.bilge_keel_pressure
 
     @property
     def total(self) -> float:
@@ -112,7 +118,7 @@ class IkedaDamping:
         d = dict(self.__dict__)
         d["warnings"] = list(self.warnings)
         d["validity"] = {k: list(v) for k, v in self.validity.items()}
-        d.update(bilge_keel=self.bilge_keel, total=self.total, friction_hat=self.friction_hat,
+        d.update(total=self.total, friction_hat=self.friction_hat,
                  eddy_hat=self.eddy_hat, bilge_keel_hat=self.bilge_keel_hat,
                  total_hat=self.total_hat)
         return d
@@ -292,12 +298,16 @@ def _check(key, value, low, high, text):
 def ikeda_damping(hull: Hull, draught_m: float, kg_m: float, phi_a_rad: float,
                   omega_rad_s: float, bilge_keel_length_m: float = 0.0,
                   bilge_keel_width_m: float = 0.0, water: Water | str = "sea",
-                  turbulence: bool = True) -> IkedaDamping:
+                  turbulence: bool = True, method: str = "auto") -> IkedaDamping:
     """Friction, eddy and bilge-keel roll damping of ``hull`` floating upright at ``draught_m``
     (m above the baseline) with G at ``kg_m`` (m), rolling at amplitude ``phi_a_rad`` and frequency
     ``omega_rad_s``. Bilge keels (a pair, width ``bilge_keel_width_m`` m, length
     ``bilge_keel_length_m`` m centred at mid-waterline). ``water``: "sea", "fresh" or a Water.
+    ``method`` (:data:`METHODS`) chooses the eddy and bilge-keel estimate; friction is always
+    Kato's, from the hull's own wetted surface.
     """
+    if method not in METHODS:
+        raise ParameterError("method", method, ", ".join(METHODS))
     phi = _check("phi_a_rad", phi_a_rad, 0.0, math.pi / 2, "0 < phi_a < pi/2 rad")
     w = _check("omega_rad_s", omega_rad_s, 0.0, math.inf, "a positive frequency in rad/s")
     lbk = _check("bilge_keel_length_m", bilge_keel_length_m, -1e-300, math.inf,
@@ -317,9 +327,7 @@ def ikeda_damping(hull: Hull, draught_m: float, kg_m: float, phi_a_rad: float,
     if lbk > L * (1 + 1e-12):
         raise ParameterError("bilge_keel_length_m", lbk, f"0..{L:.4g} m (the waterline length)")
     wet = sec.wet
-    x = sec.x
-    Bs, ds = sec.beam_m, sec.draught_m
-    sigma, h0 = sec.sigma, sec.h0
+    Bs, ds, sigma = sec.beam_m, sec.draught_m, sec.sigma
     volume = sec.volume_m3()
     S = sec.wetted_surface_m2()
     beam = float(Bs.max())
@@ -327,13 +335,52 @@ def ikeda_damping(hull: Hull, draught_m: float, kg_m: float, phi_a_rad: float,
     cb = volume / (L * beam * dmax)
     r_f = kato_roll_radius(S, L, cb, og)
     warnings: list[str] = []
-    validity: dict = {}
     if r_f <= 0:
         raise ParameterError("kg_m", kg_m, f"< {T - (0.887 + 0.145 * cb) * S / L / 2:.4g} m",
                              "Ikeda's friction radius r_f would be <= 0")
     friction = kato_friction(S, r_f, phi, w, wat.rho_kg_m3, wat.nu_m2_s, turbulence)
 
-    # per-section quantities (dry stations give zero)
+    i_mid = int(np.argmax(np.where(wet, sec.area_m2, -1.0)))
+    params = {"C_B": cb, "C_m": float(sigma[i_mid]), "B/d": float(Bs[i_mid] / ds[i_mid]),
+              "OG/d": float(og / ds[i_mid]), "omega_hat": w * math.sqrt(beam / (2 * GRAVITY_M_S2))}
+    keels = bbk > 0 and lbk > 0
+    if keels:
+        params.update({"bBK/B": bbk / beam, "lBK/L": lbk / L})
+    use_kmi = method == "kmi" or (method == "auto" and not kmi_outside(params))
+    if use_kmi:
+        args = (cb, params["C_m"], params["OG/d"], params["B/d"], params["omega_hat"], phi)
+        eddy = hat_to_dimensional(kmi_eddy_hat(*args), wat.rho_kg_m3, volume, beam, GRAVITY_M_S2)
+        bk = hat_to_dimensional(kmi_bilge_keel_hat(*args, bbk / beam, lbk / L) if keels else 0.0,
+                                wat.rho_kg_m3, volume, beam, GRAVITY_M_S2)
+        normal = pressure = None
+        eddy_label, bk_label = EDDY_METHOD_KMI, BILGE_KEEL_METHOD_KMI
+    else:
+        eddy, normal, pressure = _sections_estimate(sec, og, phi, w, bbk, lbk, wat.rho_kg_m3,
+                                                    warnings)
+        bk = normal + pressure
+        eddy_label, bk_label = EDDY_METHOD, BILGE_KEEL_METHOD
+    validity = {k: (float(v),) + VALIDITY[k][:2] for k, v in params.items()}
+    for key, (value, low, high) in validity.items():
+        if not (low <= value <= high):
+            warnings.append(f"{key} = {value:.4g} is outside {low:g}..{high:g} "
+                            f"({VALIDITY[key][2]}), the range the method was checked on")
+    methods = {"friction": FRICTION_METHOD if turbulence else
+               "Kato 1958 friction (laminar, Himeno 1981)",
+               "eddy": eddy_label, "bilge_keel": bk_label if keels else "no bilge keels",
+               "wave": WAVE_METHOD}
+    return IkedaDamping(phi_a_rad=phi, omega_rad_s=w, friction=friction, eddy=eddy,
+                        bilge_keel=bk, bilge_keel_normal=normal, bilge_keel_pressure=pressure,
+                        volume_m3=volume, beam_m=beam, draught_m=dmax, og_m=og,
+                        wetted_surface_m2=S, roll_radius_m=r_f, water=wat.name,
+                        rho_kg_m3=wat.rho_kg_m3, methods=methods, validity=validity,
+                        warnings=tuple(warnings))
+
+
+def _sections_estimate(sec: WettedSections, og, phi, w, bbk, lbk, rho, warnings: list):
+    """(eddy, keel normal, keel pressure) in N m s/rad from the per-section forms, integrated
+    along x; appends to ``warnings`` where a section is outside the forms' range."""
+    wet, x = sec.wet, sec.x
+    Bs, ds, sigma, h0 = sec.beam_m, sec.draught_m, sec.sigma, sec.h0
     safe_d = np.where(wet, ds, 1.0)
     og_d = og / safe_d
     R = np.where(wet, bilge_radius_from_sigma(Bs, ds, sigma), 0.0)
@@ -344,9 +391,10 @@ def ikeda_damping(hull: Hull, draught_m: float, kg_m: float, phi_a_rad: float,
                         "(1 - OG/d <= 0): no eddy or bilge-keel damping counted there")
     h0_ok = np.where(ok, h0, 1.0)
     sig_ok = np.where(ok, sigma, np.pi / 4)
-    c_r = np.where(ok, eddy_coefficient(h0_ok, sig_ok, np.where(ok, og_d, 0.0),
-                                        np.where(ok, r_d, 0.0)), 0.0)
-    eddy = float(np.trapezoid(eddy_per_length(ds, c_r, phi, w, wat.rho_kg_m3), x))
+    og_ok = np.where(ok, og_d, 0.0)
+    r_ok = np.where(ok, r_d, 0.0)
+    c_r = np.where(ok, eddy_coefficient(h0_ok, sig_ok, og_ok, r_ok), 0.0)
+    eddy = float(np.trapezoid(eddy_per_length(ds, c_r, phi, w, rho), x))
     if np.any(ok & (sigma > 0.99)):
         warnings.append("sharp-cornered sections (sigma > 0.99): Ikeda's eddy formula is "
                         "extrapolated (it was fitted to round-bilge and Lewis forms)")
@@ -355,39 +403,17 @@ def ikeda_damping(hull: Hull, draught_m: float, kg_m: float, phi_a_rad: float,
     if np.any(outside):
         warnings.append(f"{int(outside.sum())} section(s) outside the loop-free Lewis range: "
                         "their eddy damping uses an invalid Lewis form")
-
-    normal = pressure = 0.0
-    if bbk > 0 and lbk > 0:
-        bn, bh = bilge_keel_per_length(h0_ok, sig_ok, np.where(ok, og_d, 0.0),
-                                       np.where(ok, r_d, 0.0), ds, bbk, phi, w, wat.rho_kg_m3)
-        bn, bh = np.where(ok, bn, 0.0), np.where(ok, bh, 0.0)
-        xw = x[wet]
-        xm = 0.5 * (xw[0] + xw[-1])
-        normal = _over_length(x, bn, xm - lbk / 2, xm + lbk / 2)
-        pressure = _over_length(x, bh, xm - lbk / 2, xm + lbk / 2)
-        if np.any(ok & (R <= 0) & (np.abs(x - xm) <= lbk / 2)):
-            warnings.append("bilge keels on sections without a round bilge (R = 0): Ikeda's "
-                            "keel formulas assume a keel at the middle of a round bilge")
-        validity["bBK/B"] = (bbk / beam,) + VALIDITY["bBK/B"][:2]
-        validity["lBK/L"] = (lbk / L,) + VALIDITY["lBK/L"][:2]
-
-    i_mid = int(np.argmax(np.where(wet, Bs * ds, -1.0)))
-    validity["B/d"] = (float(Bs[i_mid] / ds[i_mid]),) + VALIDITY["B/d"][:2]
-    validity["OG/d"] = (float(og / ds[i_mid]),) + VALIDITY["OG/d"][:2]
-    validity["omega_hat"] = (w * math.sqrt(beam / (2 * GRAVITY_M_S2)),) + VALIDITY["omega_hat"][:2]
-    for key, (value, low, high) in validity.items():
-        if not (low <= value <= high):
-            warnings.append(f"{key} = {value:.4g} is outside {low:g}..{high:g} "
-                            f"({VALIDITY[key][2]}), the range the method was checked on")
-    methods = {"friction": FRICTION_METHOD if turbulence else
-               "Kato 1958 friction (laminar, Himeno 1981)",
-               "eddy": EDDY_METHOD, "bilge_keel": BILGE_KEEL_METHOD, "wave": WAVE_METHOD}
-    return IkedaDamping(phi_a_rad=phi, omega_rad_s=w, friction=friction, eddy=eddy,
-                        bilge_keel_normal=normal, bilge_keel_pressure=pressure,
-                        volume_m3=volume, beam_m=beam, draught_m=dmax, og_m=og,
-                        wetted_surface_m2=S, roll_radius_m=r_f, water=wat.name,
-                        rho_kg_m3=wat.rho_kg_m3, methods=methods, validity=validity,
-                        warnings=tuple(warnings))
+    if not (bbk > 0 and lbk > 0):
+        return eddy, 0.0, 0.0
+    bn, bh = bilge_keel_per_length(h0_ok, sig_ok, og_ok, r_ok, ds, bbk, phi, w, rho)
+    bn, bh = np.where(ok, bn, 0.0), np.where(ok, bh, 0.0)
+    xw = x[wet]
+    xm = 0.5 * (xw[0] + xw[-1])
+    if np.any(ok & (R <= 0) & (np.abs(x - xm) <= lbk / 2)):
+        warnings.append("bilge keels on sections without a round bilge (R = 0): Ikeda's "
+                        "keel formulas assume a keel at the middle of a round bilge")
+    return (eddy, _over_length(x, bn, xm - lbk / 2, xm + lbk / 2),
+            _over_length(x, bh, xm - lbk / 2, xm + lbk / 2))
 
 
 # ------------------------------------------------------------------- linear + quadratic

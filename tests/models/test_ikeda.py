@@ -6,10 +6,12 @@ import pytest
 from scipy.integrate import quad
 
 from gyrostab.models.errors import ParameterError
-from gyrostab.models.hull import box_hull, load_hull
-from gyrostab.models.ikeda import (BILGE_KEEL_METHOD, EDDY_METHOD, bilge_keel_lever_integrals,
-                                   eddy_coefficient, ikeda_damping, ikeda_linear_quadratic,
-                                   kato_friction, kato_roll_radius, linear_quadratic)
+from gyrostab.models.hull import box_hull, load_hull, round_bilge_hull
+from gyrostab.models.ikeda import (BILGE_KEEL_METHOD, BILGE_KEEL_METHOD_KMI, EDDY_METHOD,
+                                   EDDY_METHOD_KMI, bilge_keel_lever_integrals, eddy_coefficient,
+                                   ikeda_damping, ikeda_linear_quadratic, kato_friction,
+                                   kato_roll_radius, linear_quadratic)
+from gyrostab.models.ikeda_kmi import kmi_bilge_keel_hat, kmi_eddy_hat
 from gyrostab.models.sections import (bilge_radius_from_sigma, lewis_coefficients,
                                       lewis_sigma_range, wetted_sections)
 from gyrostab.models.water import SEA_WATER_15C
@@ -160,7 +162,7 @@ def test_estimate_is_labelled_with_method_and_validity(newt):
     assert r.methods["eddy"] == EDDY_METHOD
     assert r.methods["bilge_keel"] == BILGE_KEEL_METHOD
     assert "BEM" in r.methods["wave"]
-    assert set(r.validity) == {"B/d", "OG/d", "omega_hat", "bBK/B", "lBK/L"}
+    assert set(r.validity) == {"C_B", "C_m", "B/d", "OG/d", "omega_hat", "bBK/B", "lBK/L"}
     value, lo, hi = r.validity["bBK/B"]
     assert value == pytest.approx(0.03 / r.beam_m)
     assert (lo, hi) == (0.01, 0.06)
@@ -212,3 +214,43 @@ def test_ikeda_linear_quadratic_reproduces_the_estimate(newt):
     for phi in (0.1, 0.2):
         r = ikeda_damping(newt, 0.3, 0.4, phi, 3.0, 1.0, 0.03)
         assert b1 + 8 / (3 * math.pi) * 3.0 * phi * b2 == pytest.approx(r.total, rel=1e-9)
+
+
+# ----------------------------------------------------- Kawahara-Maekawa-Ikeda regression
+def _cargo_like(taper):
+    """A round-bilge hull inside the regression's range (C_B 0.81-0.84, C_m 0.98, B/d 3.3)."""
+    radius = 0.12 if taper < 0.7 else 0.1
+    return round_bilge_hull(length=5.0, beam=1.0, depth=1.0, bilge_radius=radius,
+                            end_taper=taper, rocker=0.05)
+
+
+@pytest.mark.parametrize("taper", [0.6, 0.8])
+def test_auto_uses_the_regression_inside_its_range_and_it_agrees_on_bilge_keels(taper):
+    hull = _cargo_like(taper)
+    auto = ikeda_damping(hull, 0.3, 0.4, 0.15, 3.0, 1.5, 0.03)
+    assert auto.methods["eddy"] == EDDY_METHOD_KMI
+    assert auto.methods["bilge_keel"] == BILGE_KEEL_METHOD_KMI
+    assert auto.warnings == ()
+    assert auto.bilge_keel_normal is None and auto.bilge_keel > 0
+    sections = ikeda_damping(hull, 0.3, 0.4, 0.15, 3.0, 1.5, 0.03, method="sections")
+    assert sections.methods["eddy"] == EDDY_METHOD
+    # two independent forms of Ikeda's bilge-keel component (regression vs sections)
+    assert auto.bilge_keel == pytest.approx(sections.bilge_keel, rel=0.2)
+    assert auto.friction == sections.friction
+
+
+def test_auto_falls_back_to_sections_outside_the_range(newt):
+    r = ikeda_damping(newt, 0.3, 0.4, 0.2, 3.0, 1.0, 0.03)  # C_m 0.87 < 0.9
+    assert r.methods["eddy"] == EDDY_METHOD
+    forced = ikeda_damping(newt, 0.3, 0.4, 0.2, 3.0, 1.0, 0.03, method="kmi")
+    assert forced.methods["eddy"] == EDDY_METHOD_KMI
+    assert any(w.startswith("C_m") for w in forced.warnings)
+    with pytest.raises(ParameterError, match="method"):
+        ikeda_damping(newt, 0.3, 0.4, 0.2, 3.0, method="ikeda")
+
+
+def test_regression_bilge_keel_is_zero_without_keels():
+    assert kmi_bilge_keel_hat(0.7, 0.98, -0.3, 3.5, 0.6, 0.15, 0.0, 0.3) == 0.0
+    assert kmi_bilge_keel_hat(0.7, 0.98, -0.3, 3.5, 0.6, 0.15, 0.03, 0.3) > 0.0
+    assert kmi_eddy_hat(0.7, 0.98, -0.3, 3.5, 0.6, 0.3) == pytest.approx(
+        2 * kmi_eddy_hat(0.7, 0.98, -0.3, 3.5, 0.6, 0.15))
