@@ -61,6 +61,7 @@ class DecayAnalysis:
     extinction_quadratic: float | None = None
 
     def to_dict(self) -> dict:
+        """Plain dict for --json (tuples as lists)."""
         d = dict(self.__dict__)
         for k in ("peak_times_s", "peaks_rad", "log_decrements", "extinction"):
             d[k] = list(d[k])

@@ -100,21 +100,26 @@ class IkedaDamping:
 
     @property
     def friction_hat(self) -> float:
+        """Non-dimensional friction damping."""
         return self.hat(self.friction)
 
     @property
     def eddy_hat(self) -> float:
+        """Non-dimensional eddy-making damping."""
         return self.hat(self.eddy)
 
     @property
     def bilge_keel_hat(self) -> float:
+        """Non-dimensional bilge-keel damping."""
         return self.hat(self.bilge_keel)
 
     @property
     def total_hat(self) -> float:
+        """Non-dimensional total (wave damping excluded)."""
         return self.hat(self.total)
 
     def to_dict(self) -> dict:
+        """Plain dict for --json: fields, totals and the non-dimensional values."""
         d = dict(self.__dict__)
         d["warnings"] = list(self.warnings)
         d["validity"] = {k: list(v) for k, v in self.validity.items()}

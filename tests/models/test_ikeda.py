@@ -14,7 +14,7 @@ from gyrostab.models.ikeda import (BILGE_KEEL_METHOD, BILGE_KEEL_METHOD_KMI, EDD
 from gyrostab.models.ikeda_kmi import kmi_bilge_keel_hat, kmi_eddy_hat
 from gyrostab.models.sections import (bilge_radius_from_sigma, lewis_coefficients,
                                       lewis_sigma_range, wetted_sections)
-from gyrostab.models.water import SEA_WATER_15C
+from gyrostab.models.water import FRESH_WATER_15C, SEA_WATER_15C
 
 
 @pytest.fixture(scope="module")
@@ -254,3 +254,12 @@ def test_regression_bilge_keel_is_zero_without_keels():
     assert kmi_bilge_keel_hat(0.7, 0.98, -0.3, 3.5, 0.6, 0.15, 0.03, 0.3) > 0.0
     assert kmi_eddy_hat(0.7, 0.98, -0.3, 3.5, 0.6, 0.3) == pytest.approx(
         2 * kmi_eddy_hat(0.7, 0.98, -0.3, 3.5, 0.6, 0.15))
+
+
+def test_fresh_water_scales_laminar_friction_by_density_and_viscosity(newt):
+    F, S = FRESH_WATER_15C, SEA_WATER_15C
+    fresh = ikeda_damping(newt, 0.3, 0.4, 0.2, 3.0, water="fresh", turbulence=False)
+    sea = ikeda_damping(newt, 0.3, 0.4, 0.2, 3.0, water="sea", turbulence=False)
+    expected = F.rho_kg_m3 / S.rho_kg_m3 * math.sqrt(F.nu_m2_s / S.nu_m2_s)
+    assert fresh.friction / sea.friction == pytest.approx(expected, rel=1e-12)
+    assert "laminar" in fresh.methods["friction"]
