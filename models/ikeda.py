@@ -303,13 +303,15 @@ def _check(key, value, low, high, text):
 def ikeda_damping(hull: Hull, draught_m: float, kg_m: float, phi_a_rad: float,
                   omega_rad_s: float, bilge_keel_length_m: float = 0.0,
                   bilge_keel_width_m: float = 0.0, water: Water | str = "sea",
-                  turbulence: bool = True, method: str = "auto") -> IkedaDamping:
+                  turbulence: bool = True, method: str = "auto",
+                  bilge_radius_m: float | None = None) -> IkedaDamping:
     """Friction, eddy and bilge-keel roll damping of ``hull`` floating upright at ``draught_m``
     (m above the baseline) with G at ``kg_m`` (m), rolling at amplitude ``phi_a_rad`` and frequency
     ``omega_rad_s``. Bilge keels (a pair, width ``bilge_keel_width_m`` m, length
     ``bilge_keel_length_m`` m centred at mid-waterline). ``water``: "sea", "fresh" or a Water.
     ``method`` (:data:`METHODS`) chooses the eddy and bilge-keel estimate; friction is always
-    Kato's, from the hull's own wetted surface.
+    Kato's, from the hull's own wetted surface. ``bilge_radius_m`` (m, at most each section's d
+    and B/2) replaces the radius estimated from each section's area coefficient.
     """
     if method not in METHODS:
         raise ParameterError("method", method, ", ".join(METHODS))
@@ -318,6 +320,8 @@ def ikeda_damping(hull: Hull, draught_m: float, kg_m: float, phi_a_rad: float,
     lbk = _check("bilge_keel_length_m", bilge_keel_length_m, -1e-300, math.inf,
                  "a length >= 0 m")
     bbk = _check("bilge_keel_width_m", bilge_keel_width_m, -1e-300, math.inf, "a width >= 0 m")
+    if bilge_radius_m is not None:
+        _check("bilge_radius_m", bilge_radius_m, -1e-300, math.inf, "a radius >= 0 m")
     wat = _water(water)
     kg = float(kg_m)
     if not (hull.z_min_m < kg < hull.z_max_m):
@@ -361,7 +365,7 @@ def ikeda_damping(hull: Hull, draught_m: float, kg_m: float, phi_a_rad: float,
         eddy_label, bk_label = EDDY_METHOD_KMI, BILGE_KEEL_METHOD_KMI
     else:
         eddy, normal, pressure = _sections_estimate(sec, og, phi, w, bbk, lbk, wat.rho_kg_m3,
-                                                    warnings)
+                                                    warnings, bilge_radius_m)
         bk = normal + pressure
         eddy_label, bk_label = EDDY_METHOD, BILGE_KEEL_METHOD
     validity = {k: (float(v),) + VALIDITY[k][:2] for k, v in params.items()}
@@ -381,14 +385,18 @@ def ikeda_damping(hull: Hull, draught_m: float, kg_m: float, phi_a_rad: float,
                         warnings=tuple(warnings))
 
 
-def _sections_estimate(sec: WettedSections, og, phi, w, bbk, lbk, rho, warnings: list):
+def _sections_estimate(sec: WettedSections, og, phi, w, bbk, lbk, rho, warnings: list,
+                       bilge_radius_m=None):
     """(eddy, keel normal, keel pressure) in N m s/rad from the per-section forms, integrated
     along x; appends to ``warnings`` where a section is outside the forms' range."""
     wet, x = sec.wet, sec.x
     Bs, ds, sigma, h0 = sec.beam_m, sec.draught_m, sec.sigma, sec.h0
     safe_d = np.where(wet, ds, 1.0)
     og_d = og / safe_d
-    R = np.where(wet, bilge_radius_from_sigma(Bs, ds, sigma), 0.0)
+    if bilge_radius_m is None:
+        R = np.where(wet, bilge_radius_from_sigma(Bs, ds, sigma), 0.0)
+    else:
+        R = np.where(wet, np.minimum(float(bilge_radius_m), np.minimum(ds, Bs / 2)), 0.0)
     r_d = R / safe_d
     ok = wet & (og_d < 1.0) & ((sigma - og_d) > 0)
     if np.any(wet & ~ok):

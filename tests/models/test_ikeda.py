@@ -263,3 +263,15 @@ def test_fresh_water_scales_laminar_friction_by_density_and_viscosity(newt):
     expected = F.rho_kg_m3 / S.rho_kg_m3 * math.sqrt(F.nu_m2_s / S.nu_m2_s)
     assert fresh.friction / sea.friction == pytest.approx(expected, rel=1e-12)
     assert "laminar" in fresh.methods["friction"]
+
+
+def test_a_given_bilge_radius_replaces_the_estimate(newt):
+    est = ikeda_damping(newt, 0.45, 0.4, 0.2, 3.0, 1.0, 0.03, method="sections")
+    given = ikeda_damping(newt, 0.45, 0.4, 0.2, 3.0, 1.0, 0.03, method="sections",
+                          bilge_radius_m=0.3)  # the generator's midship radius
+    assert given.bilge_keel == pytest.approx(est.bilge_keel, rel=0.05)
+    sharp = ikeda_damping(newt, 0.45, 0.4, 0.2, 3.0, 1.0, 0.03, method="sections",
+                          bilge_radius_m=0.0)
+    assert any("without a round bilge" in w for w in sharp.warnings)
+    with pytest.raises(ParameterError, match="bilge_radius_m"):
+        ikeda_damping(newt, 0.45, 0.4, 0.2, 3.0, bilge_radius_m=-0.1)
