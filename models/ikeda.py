@@ -345,7 +345,7 @@ def ikeda_damping(hull: Hull, draught_m: float, kg_m: float, phi_a_rad: float,
     r_f = kato_roll_radius(S, L, cb, og)
     warnings: list[str] = []
     if r_f <= 0:
-        raise ParameterError("kg_m", kg_m, f"< {T - (0.887 + 0.145 * cb) * S / L / 2:.4g} m",
+        raise ParameterError("kg_m", kg_m, f"> {T - (0.887 + 0.145 * cb) * S / L / 2:.4g} m",
                              "Ikeda's friction radius r_f would be <= 0")
     friction = kato_friction(S, r_f, phi, w, wat.rho_kg_m3, wat.nu_m2_s, turbulence)
 
