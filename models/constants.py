@@ -32,3 +32,11 @@ AIR_VISCOSITY_20C_PA_S = 1.81e-5
 
 #: 20 C in kelvin, K.
 ROOM_TEMPERATURE_K = 293.15
+
+#: Water at 15 C for viscous roll damping, ITTC Recommended Procedure 7.5-02-01-03 "Fresh Water
+#: and Seawater Properties" (2011): density kg/m^3 and kinematic viscosity m^2/s (sea water of
+#: salinity 35 g/kg).
+FRESH_WATER_15C_DENSITY_KG_M3 = 999.10
+FRESH_WATER_15C_VISCOSITY_M2_S = 1.1386e-6
+SEA_WATER_15C_DENSITY_KG_M3 = 1026.02
+SEA_WATER_15C_VISCOSITY_M2_S = 1.1892e-6
