@@ -392,7 +392,8 @@ def read_gz_table_csv(path, gm0_m: float | None = None) -> GZTable:
 
 def load_hull(spec, length: float | None = None, beam: float | None = None,
               depth: float | None = None) -> Hull:
-    """A hull from ``spec``: "box", a shipped name (:data:`SHIPPED_HULLS`), a .bri or offsets .csv.
+    """A hull from ``spec``: "box", a shipped name (:data:`SHIPPED_HULLS`), a .bri or offsets .csv,
+    or a triangle mesh file (.stl, .obj, .ply, .off: a :class:`models.mesh.MeshHull`).
 
     For "box" the dimensions default to NEWT's (2.5 x 1.0 x 1.3 m); any other hull is stretched to
     the dimensions given (m), so the thesis's beam families apply to every hull.
@@ -415,9 +416,14 @@ def load_hull(spec, length: float | None = None, beam: float | None = None,
                 raise ParameterError("hull", s, "a hull geometry (offsets x, y, z)",
                                      "this CSV is a tabulated GZ curve; use load_hull_or_table")
             hull = read_offsets_csv(p)
+        elif suffix in (".stl", ".obj", ".ply", ".off"):
+            from gyrostab.models.mesh import read_mesh_file
+
+            hull = read_mesh_file(p)
         else:
             raise ParameterError("hull", s, "box, " + ", ".join(SHIPPED_HULLS)
-                                 + ", a .bri Britfair file or an offsets .csv file")
+                                 + ", a .bri Britfair file, an offsets .csv file or a mesh file "
+                                   "(.stl, .obj, .ply, .off)")
     if length is None and beam is None and depth is None:
         return hull
     return hull.scaled(length, beam, depth)

@@ -27,6 +27,11 @@ from gyrostab.models.hull import GZTable, Hull, load_hull
 RHO_SEA = 1025.0  # kg/m^3, thesis Table 4.2.1
 
 
+def _is_mesh(hull) -> bool:
+    """True for a triangle-mesh hull (models.mesh.MeshHull), handled by models.mesh_hydrostatics."""
+    return type(hull).__name__ == "MeshHull" and hasattr(hull, "faces")
+
+
 # ------------------------------------------------------------------ preparation
 class _Prepared:
     """Padded edge arrays of a hull: (S, E) starts and ends of the ring edges, weights along x."""
@@ -336,7 +341,12 @@ def upright_hydrostatics(hull: Hull, displacement_kg: float, kg_m: float, lcg_m:
 
     Draughts are measured from z = 0 (the keel/baseline of the hull file) at mid-length and at the
     end stations. physics.md section 5; BM = I_T/V is the textbook metacentric radius.
+    A mesh hull (:class:`models.mesh.MeshHull`) goes to :mod:`models.mesh_hydrostatics`.
     """
+    if _is_mesh(hull):
+        from gyrostab.models.mesh_hydrostatics import mesh_upright_hydrostatics
+
+        return mesh_upright_hydrostatics(hull, displacement_kg, kg_m, lcg_m, water_density)
     prep = _prepare(hull)
     V, kg, lcg = _check_inputs(hull, prep, displacement_kg, kg_m, lcg_m, water_density)
     s = _equilibrium(prep, np.array([0.0]), V, (lcg, 0.0, kg), True, 0.0, with_bm=True)
@@ -420,8 +430,14 @@ def gz_curve(hull: Hull | GZTable, displacement_kg: float | None = None, kg_m: f
     Heels are normally 0..180 deg (range and step are the caller's); negative heels are allowed
     (GZ is odd for a symmetric hull).
     Free trim: at each heel the trim is solved so B is under G; fixed trim: held at the upright
-    value. A :class:`GZTable` is resampled (linear) and its mass and KG are not used.
+    value. A :class:`GZTable` is resampled (linear) and its mass and KG are not used. A mesh hull
+    (:class:`models.mesh.MeshHull`) goes to :mod:`models.mesh_hydrostatics` (exact polyhedra).
     """
+    if _is_mesh(hull):
+        from gyrostab.models.mesh_hydrostatics import mesh_gz_curve
+
+        return mesh_gz_curve(hull, displacement_kg, kg_m, lcg_m, angles_deg, free_trim,
+                             water_density)
     a = _angles(angles_deg)
     if isinstance(hull, GZTable):
         gz = hull.gz_at(np.radians(a))
@@ -459,6 +475,11 @@ def cross_curves(hull: Hull, displacements_kg, angles_rad, lcg_m: float | None =
     KN is the GZ of G on the keel line (z = hull.z_min, y = 0); with free trim the trim is solved for
     that G (its small dependence on KG is neglected). physics.md section 5.
     """
+    if _is_mesh(hull):
+        from gyrostab.models.mesh_hydrostatics import mesh_cross_curves
+
+        return mesh_cross_curves(hull, displacements_kg, angles_rad, lcg_m, water_density,
+                                 free_trim)
     prep = _prepare(hull)
     phi = np.atleast_1d(np.asarray(angles_rad, dtype=float))
     out = np.empty((len(np.atleast_1d(displacements_kg)), len(phi)))

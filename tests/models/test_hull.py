@@ -100,4 +100,4 @@ def test_gz_table_csv(tmp_path):
 
 def test_unknown_hull_spec():
     with pytest.raises(ParameterError, match="hull"):
-        load_hull("hull.stl")
+        load_hull("hull.step")  # .stl is a mesh hull since issue 11
