@@ -12,7 +12,7 @@ from gyrostab.models.errors import GyrostabError
 #: ``register(subparsers)`` that adds its parser and sets ``func(args) -> int``.
 COMMAND_MODULES = (
     "scenario", "simulate", "compare", "gz", "size", "pareto", "sweep",
-    "study", "replicate", "bench",
+    "study", "replicate", "bench", "hydro",
 )
 
 

@@ -1,0 +1,1 @@
+"""Shipped BEM coefficients of the shipped hulls at their preset loadings (JSON, package data)."""

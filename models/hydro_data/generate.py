@@ -1,0 +1,46 @@
+"""Regenerate the shipped BEM coefficients (needs the ``bem`` extra):
+``python -m gyrostab.models.hydro_data.generate``.
+
+One file per shipped hull at the loading of the preset that uses it, default periods and panels:
+``box.json`` (thesis-water-a: the thesis box, 450 kg, KG 0.4 m) and ``newt-round-bilge.json``
+(newt-stockholm, the default study). Each records the Capytaine version and the mesh hash.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from gyrostab.models.hydro_coefficients import _key_fields, hydro_coefficients, to_record
+from gyrostab.models.scenario import load_scenario
+from gyrostab.models.wetted_mesh import wetted_mesh
+
+HERE = Path(__file__).resolve().parent
+#: Shipped file stem -> preset whose hull and loading it covers.
+SHIPPED = {"box": "thesis-water-a", "newt-round-bilge": "newt-stockholm"}
+
+
+def generate(stem: str, preset: str) -> Path:
+    from gyrostab.models.hull import load_hull
+    from gyrostab.models.hydro_coefficients import GRAVITY, period_grid
+
+    s = load_scenario(preset)
+    v = s.vessel
+    hull = load_hull(v.hull, v.length, v.width, v.height)
+    periods = period_grid()
+    c = hydro_coefficients(hull, s.displacement_kg, v.kg, v.lcg_m, s.wave.water_density,
+                           periods, None, GRAVITY, use_cache=False, use_shipped=False)
+    mesh = wetted_mesh(hull, s.displacement_kg, v.kg, v.lcg_m, s.wave.water_density, periods)
+    rec = to_record(c, _key_fields(mesh, periods, GRAVITY))
+    rec["preset"] = preset
+    path = HERE / f"{stem}.json"
+    path.write_text(json.dumps(rec, indent=1) + "\n")
+    return path
+
+
+def main() -> None:
+    for stem, preset in SHIPPED.items():
+        print(generate(stem, preset))
+
+
+if __name__ == "__main__":
+    main()
