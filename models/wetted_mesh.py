@@ -25,7 +25,7 @@ import numpy as np
 
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.hull import Hull
-from gyrostab.models.mesh import MeshHull, hull_mesh
+from gyrostab.models.mesh import MeshHull
 
 #: Panel counts allowed for ``panels`` (hull panels, the lid not counted).
 PANELS_RANGE = (100, 20000)
@@ -109,9 +109,10 @@ def wetted_mesh(hull, displacement_kg: float, kg_m: float, lcg_m: float | None =
                 ) -> WettedMesh:
     """The wetted panel mesh (BEM frame) of ``hull`` floating upright at its equilibrium.
 
-    ``panels``: the target number of hull panels (None: from :func:`default_panel_size` for a section
-    hull, :data:`DEFAULT_MESH_PANELS` for a mesh hull); the mesh reaches it within about 20 %
-    (a mesh hull keeps at least its own wetted triangles). Lengths m, mass kg, density kg/m^3, periods s.
+    ``panels``: the target number of hull panels (None: from :func:`default_panel_size` for a
+    section hull, :data:`DEFAULT_MESH_PANELS` for a mesh hull); the mesh reaches it within about
+    20 % (a mesh hull keeps at least its own wetted triangles). Lengths m, mass kg, density
+    kg/m^3, periods s.
     """
     if panels is not None:
         if isinstance(panels, bool) or not isinstance(panels, (int, np.integer)) \

@@ -95,9 +95,12 @@ def plot(res: dict, path: str) -> None:
 
     T = res["periods_s"]
     fig, axes = plt.subplots(3, 2, figsize=(10, 8.5), sharex=True)
-    panels = [("added_mass_sway_kg", "A22 (kg)"), ("added_inertia_roll_kgm2", "A44 about G (kg m^2)"),
-              ("damping_sway_Ns_per_m", "B22 (N s/m)"), ("damping_roll_Nms", "B44 about G (N m s)"),
-              ("excitation_sway_N_per_m", "|X2| (N/m)"), ("excitation_roll_Nm_per_m", "|X4| (N m/m)")]
+    panels = [("added_mass_sway_kg", "A22 (kg)"),
+              ("added_inertia_roll_kgm2", "A44 about G (kg m^2)"),
+              ("damping_sway_Ns_per_m", "B22 (N s/m)"),
+              ("damping_roll_Nms", "B44 about G (N m s)"),
+              ("excitation_sway_N_per_m", "|X2| (N/m)"),
+              ("excitation_roll_Nm_per_m", "|X4| (N m/m)")]
     for ax, (key, label) in zip(axes.ravel(), panels, strict=True):
         ax.plot(T, res[key], label=key)
         if key == "excitation_roll_Nm_per_m":
