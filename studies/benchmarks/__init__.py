@@ -4,4 +4,4 @@ Timings are medians over ``repeat`` runs in one process; they are never asserted
 """
 
 #: Benchmark modules, run in this order by `gyrostab bench`.
-BENCH_MODULES = ("core", "hydro", "nmpc", "sizing", "sweep", "study")
+BENCH_MODULES = ("core", "hydro", "nmpc", "sizing", "sweep", "study", "bem")

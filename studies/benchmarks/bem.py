@@ -1,0 +1,45 @@
+"""Benchmark of the BEM coefficients: the default study's hull (newt-round-bilge at the
+newt-stockholm loading), 30 periods, default panels, solved with no cache (``bem_hydro_s``,
+one run: a solve takes tens of seconds) and then read back from the disk cache
+(``bem_cached_ms``, median). Without the ``bem`` extra only the cached read of the shipped data
+is timed and ``bem_hydro_s`` is None."""
+from __future__ import annotations
+
+import os
+import statistics
+import tempfile
+import time
+
+
+def run(repeat: int = 5) -> dict:
+    """{"bem_hydro_s": s or None, "bem_cached_ms": ms, "bem_panels": hull panels}."""
+    from gyrostab.models.bem import capytaine_version
+    from gyrostab.models.hull import load_hull
+    from gyrostab.models.hydro_coefficients import hydro_coefficients, period_grid
+    from gyrostab.models.scenario import load_scenario
+
+    s = load_scenario("newt-stockholm")
+    v = s.vessel
+    args = (load_hull(v.hull, v.length, v.width, v.height), s.displacement_kg, v.kg, v.lcg_m,
+            s.wave.water_density, period_grid())
+    old = os.environ.get("GYROSTAB_CACHE")
+    with tempfile.TemporaryDirectory() as tmp:
+        os.environ["GYROSTAB_CACHE"] = tmp
+        try:
+            solve_s = None
+            if capytaine_version() is not None:
+                t0 = time.perf_counter()
+                c = hydro_coefficients(*args, use_shipped=False)
+                solve_s = time.perf_counter() - t0
+            times = []
+            for _ in range(max(1, int(repeat))):
+                t0 = time.perf_counter()
+                c = hydro_coefficients(*args)
+                times.append((time.perf_counter() - t0) * 1e3)
+        finally:
+            if old is None:
+                os.environ.pop("GYROSTAB_CACHE", None)
+            else:
+                os.environ["GYROSTAB_CACHE"] = old
+    return {"bem_hydro_s": solve_s, "bem_cached_ms": statistics.median(times),
+            "bem_panels": c.panels}
