@@ -277,10 +277,8 @@ def scenario_hydro(scenario, periods_s=None, panels: int | None = None, use_cach
     """The coefficients of a scenario's hull (``vessel.hull`` at length, width, height) and
     loading, and the locked-gyro natural roll period with the added inertia:
     ``{"natural_roll_period_s", "roll_inertia_kgm2", "restoring_gm0_m"}``. The roll inertia is
-    the model's I_rho at zero precession (physics.md section 1 form, models.dynamics); the
+    the model's I_rho at zero precession (models.dynamics, thesis imp3_func.m); the
     stiffness m_all g GM0 with GM0 = vessel.gm0 for ``restoring = 'gm0'``, else the hull's."""
-    import numpy as _np
-
     from gyrostab.models.dynamics import model_for, parameter_vector
     from gyrostab.models.hull import load_hull
 
@@ -292,7 +290,7 @@ def scenario_hydro(scenario, periods_s=None, panels: int | None = None, use_cach
                            scenario.wave.water_density, periods_s, panels, GRAVITY, use_cache,
                            use_shipped, progress)
     model = model_for(scenario)
-    inertia = float(model.roll_inertia(_np.zeros(4), parameter_vector(scenario)))
+    inertia = float(model.roll_inertia(np.zeros(4), parameter_vector(scenario)))
     gm0 = v.gm0 if v.restoring == "gm0" else c.gm0_m
     Tn = c.natural_roll_period_s(inertia, scenario.displacement_kg * GRAVITY * gm0)
     return c, {"natural_roll_period_s": Tn, "roll_inertia_kgm2": inertia, "restoring_gm0_m": gm0}

@@ -77,7 +77,8 @@ class Vessel:
     restoring: str = _f("gm0", "-", "restoring moment: 'gm0' (thesis, m g GM0 sin(roll)) or "
                                     "'gz' (large-angle GZ curve of the hull)")
     hull: str = _f("box", "-", "hull for restoring = 'gz': 'box' (length x width x height), "
-                               "a shipped hull name, or a path to a .bri or offsets .csv file")
+                               "a shipped hull name, or a path to a .bri or offsets .csv file "
+                               "or a triangle mesh (.stl, .obj, .ply, .off)")
     lcg: float = _f(-1.0, "m", "LCG from the aft end for the GZ curve; negative: mid-length")
 
     def __post_init__(self):

@@ -29,7 +29,8 @@ def register(subparsers) -> None:
                     "thesis chapter 4 for a box, a Britfair file, an offsets CSV (x, y, z) or a "
                     "tabulated GZ curve CSV (heel_deg, gz_m).")
     p.add_argument("--hull", default="box",
-                   help="box, thesis-box, newt-round-bilge, FILE.bri or FILE.csv (default box)")
+                   help="box, thesis-box, newt-round-bilge, FILE.bri, FILE.csv or a mesh "
+                        "FILE.stl/.obj/.ply/.off (default box)")
     p.add_argument("--length", type=float, help="hull length, m (box default 2.5)")
     p.add_argument("--beam", type=float, help="hull beam, m (box default 1.0)")
     p.add_argument("--depth", type=float, help="hull depth, m (box default 1.3)")

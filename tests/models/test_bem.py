@@ -146,7 +146,9 @@ def test_added_inertia_has_a_finite_long_wave_limit(wide):
 
 @pytest.mark.slow
 def test_froude_krylov_roll_long_wave_limit(wide):
-    """|FK roll moment about G| -> rho g V GM0 k zeta_a (physics.md section 3 limit)."""
+    """|FK roll moment about G| -> rho g V GM0 k zeta_a: in long waves the hull feels the wave
+    slope k zeta_a as a heel (the wave-slope roll moment, Principles of Naval Architecture
+    Vol. III, SNAME 1989, "Motions in Waves")."""
     T = wide.periods_s[-1]
     k = (2 * math.pi / T) ** 2 / G
     ref = RHO * G * wide.volume_m3 * wide.gm0_m * k
@@ -200,3 +202,21 @@ def test_shipped_data_matches_a_fresh_solve():
                                atol=1e-9)
     X = np.asarray(rec["excitation"]["real"]) + 1j * np.asarray(rec["excitation"]["imag"])
     np.testing.assert_allclose(fresh.excitation, X[idx], rtol=1e-6, atol=1e-9)
+
+
+@pytest.mark.slow
+def test_mesh_file_hull_agrees_with_its_sections(tmp_path):
+    """The box as an STL file (clipped and refined triangles) against the box's structured
+    quads: the same coefficients within the discretisation, 5 % at 900 target panels."""
+    pytest.importorskip("capytaine")
+    from gyrostab.models.mesh import write_mesh_file
+
+    path = write_mesh_file(hull_mesh(box_hull(2.5, 1.0, 1.3)), tmp_path / "box.stl")
+    per = [1.6, 2.5]
+    a = hydro_coefficients(box_hull(2.5, 1.0, 1.3), 450.0, 0.4, None, RHO, per, panels=900,
+                           use_cache=False)
+    b = hydro_coefficients(load_hull(str(path)), 450.0, 0.4, None, RHO, per, panels=900,
+                           use_cache=False)
+    np.testing.assert_allclose(b.added_mass[:, 0, 0], a.added_mass[:, 0, 0], rtol=0.05)
+    np.testing.assert_allclose(b.added_mass[:, 1, 1], a.added_mass[:, 1, 1], rtol=0.05)
+    np.testing.assert_allclose(np.abs(b.excitation[:, 0]), np.abs(a.excitation[:, 0]), rtol=0.05)
