@@ -54,8 +54,7 @@ def solve(mesh, periods_s, g: float, progress=None) -> dict:
     logging.getLogger("capytaine").setLevel(logging.ERROR)
     from capytaine.bem.airy_waves import airy_waves_velocity, froude_krylov_force
 
-    hull = cpt.Mesh(mesh.vertices, [list(f) if f[2] != f[3] else list(f[:3]) for f in mesh.faces],
-                    name=mesh.name, auto_check=False)
+    hull = cpt.Mesh(mesh.vertices, mesh.faces, name=mesh.name)  # triangles: last corner twice
     lid = hull.generate_lid(z=0.0)
     G = mesh.rotation_center
     body = cpt.FloatingBody(mesh=hull, lid_mesh=lid if lid.nb_faces else None,
@@ -77,8 +76,8 @@ def solve(mesh, periods_s, g: float, progress=None) -> dict:
         common = dict(body=body, period=float(T), rho=rho, g=float(g))
         diff = cpt.DiffractionProblem(wave_direction=np.pi / 2, **common)
         rads = [cpt.RadiationProblem(radiating_dof=d, **common) for d in DOFS]
-        d_res = solver.solve(diff, keep_details=True, _check_wavelength=False)
-        r_res = [solver.solve(p, keep_details=True, _check_wavelength=False) for p in rads]
+        d_res = solver.solve(diff, keep_details=True)
+        r_res = [solver.solve(p, keep_details=True) for p in rads]
         fk = froude_krylov_force(diff)
         dphi0_dn = np.sum(airy_waves_velocity(centers, diff) * normals, axis=1)
         for j, dof in enumerate(DOFS):

@@ -293,7 +293,8 @@ def _girth(half, zw) -> float:
 
 def _merge_quads(v: np.ndarray, f: np.ndarray, tol: float = 1e-9):
     """Merge coincident vertices; a quad with one repeated corner becomes a triangle (its last
-    index repeated), one with fewer than 3 distinct corners is dropped."""
+    index repeated), one with fewer than 3 distinct corners or zero area is dropped, and so are
+    the vertices no face uses."""
     size = max(float(np.ptp(v, axis=0).max()), 1e-300)
     key = np.round(v / (tol * size)).astype(np.int64)
     _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
@@ -310,7 +311,13 @@ def _merge_quads(v: np.ndarray, f: np.ndarray, tol: float = 1e-9):
             out.append(u)
         elif len(u) == 3:
             out.append(u + [u[-1]])
-    return v[first], np.array(out, dtype=np.int64)
+    v, f = v[first], np.array(out, dtype=np.int64).reshape(-1, 4)
+    c = v[f]
+    area = 0.5 * (np.linalg.norm(np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0]), axis=1)
+                  + np.linalg.norm(np.cross(c[:, 2] - c[:, 0], c[:, 3] - c[:, 0]), axis=1))
+    f = f[area > 1e-12 * size * size]  # collinear corners (a flat bottom's transom rows)
+    used, f = np.unique(f, return_inverse=True)
+    return v[used], f.reshape(-1, 4)
 
 
 # -------------------------------------------------------------------------- mesh hulls

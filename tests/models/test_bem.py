@@ -36,7 +36,7 @@ def test_box_wetted_mesh_displaces_the_mass_exactly():
     assert wetted_volume_m3(w) == pytest.approx(450.0 / RHO, rel=1e-6)
     assert w.vertices[:, 2].max() == 0.0  # nothing above the free surface
     assert w.rotation_center == pytest.approx([0.0, 0.0, 0.4 - 450.0 / RHO / 2.5], abs=1e-12)
-    assert 600 <= w.panels <= 1200
+    assert 500 <= w.panels <= 1200
 
 
 @pytest.mark.parametrize("source", ["sections", "mesh"])
@@ -120,7 +120,7 @@ def test_cache_returns_the_solve_fast(cache):
 
 @pytest.fixture(scope="module")
 def wide():
-    """newt-round-bilge at 450 kg, KG 0.4 m over short to long waves (default panels: 836)."""
+    """newt-round-bilge at 450 kg, KG 0.4 m over short to long waves (default panels: 760)."""
     pytest.importorskip("capytaine")
     periods = [0.6, 1.2, 1.6, 4.0, 12.0, 20.0]
     return hydro_coefficients(load_hull("newt-round-bilge"), 450.0, 0.4, None, RHO, periods,
@@ -152,7 +152,7 @@ def test_froude_krylov_roll_long_wave_limit(wide):
     T = wide.periods_s[-1]
     k = (2 * math.pi / T) ** 2 / G
     ref = RHO * G * wide.volume_m3 * wide.gm0_m * k
-    # measured 1.0 % low at 836 panels, 0.4 % at 1472 (the panels cut the bilge: V and GM lower)
+    # measured 1.0 % low at 760 panels, 0.4 % at 1342 (the panels cut the bilge: V and GM lower)
     assert abs(wide.froude_krylov[-1, 1]) == pytest.approx(ref, rel=0.02)
 
 
@@ -165,7 +165,7 @@ def test_haskind_agrees_with_diffraction(wide):
 
 @pytest.mark.slow
 def test_panel_convergence_n_to_2n():
-    """836 -> 1760 panels at 1.6 and 2.5 s: A22 1.2 %, A44 0.6 %, B44 1.3 %, |X4| 0.9 %
+    """760 -> 1596 panels at 1.6 and 2.5 s: A22 1.3 %, A44 0.6 %, B44 1.3 %, |X4| 0.9 %
     (measured; docs/hydrodynamics.md has the table)."""
     pytest.importorskip("capytaine")
     hull = load_hull("newt-round-bilge")
