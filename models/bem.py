@@ -20,7 +20,10 @@ from gyrostab.models.errors import GyrostabError
 #: The pip requirement that brings the solver.
 BEM_EXTRA = "pip install 'gyrostab[bem]'"
 
+#: The dofs solved: sway and roll always (in this order, indices 0 and 1), heave as index 2 when
+#: the hull is not port-starboard symmetric (only then does it couple with them).
 DOFS = ("Sway", "Roll")
+DOFS_WITH_HEAVE = ("Sway", "Roll", "Heave")
 
 
 def _capytaine():
@@ -42,11 +45,12 @@ def capytaine_version() -> str | None:
         return None
 
 
-def solve(mesh, periods_s, g: float, progress=None) -> dict:
+def solve(mesh, periods_s, g: float, progress=None, dofs=DOFS) -> dict:
     """Radiation and diffraction of ``mesh`` (:class:`models.wetted_mesh.WettedMesh`) at the
-    wave periods (s). Returns complex and real arrays over the periods, SI units, roll about G:
-    ``added_mass`` / ``damping`` (P, 2, 2) over (Sway, Roll) (kg, kg m, kg m^2; N s/m, N s,
-    N m s), ``excitation``, ``froude_krylov``, ``haskind`` (P, 2) per metre of wave amplitude
+    wave periods (s) for ``dofs`` (:data:`DOFS` or :data:`DOFS_WITH_HEAVE`). Returns arrays over
+    the periods, SI units, roll about G: ``added_mass`` / ``damping`` (P, n, n) over the dofs
+    (kg, kg m, kg m^2; N s/m, N s, N m s; entry [i, j] the force in dof i due to motion j),
+    ``excitation``, ``froude_krylov``, ``haskind`` (P, n) complex per metre of wave amplitude
     (N/m, N m/m), ``lid_panels``. ``progress(done, total)`` is called after each period."""
     cpt = _capytaine()
     import logging
@@ -58,15 +62,16 @@ def solve(mesh, periods_s, g: float, progress=None) -> dict:
     lid = hull.generate_lid(z=0.0)
     G = mesh.rotation_center
     body = cpt.FloatingBody(mesh=hull, lid_mesh=lid if lid.nb_faces else None,
-                            dofs=cpt.rigid_body_dofs(only=DOFS, rotation_center=G),
+                            dofs=cpt.rigid_body_dofs(only=list(dofs), rotation_center=G),
                             center_of_mass=G, name=mesh.name)
     solver = cpt.BEMSolver()
     P = len(periods_s)
-    A = np.zeros((P, 2, 2))
-    B = np.zeros((P, 2, 2))
-    X = np.zeros((P, 2), complex)
-    FK = np.zeros((P, 2), complex)
-    HK = np.zeros((P, 2), complex)
+    n = len(dofs)
+    A = np.zeros((P, n, n))
+    B = np.zeros((P, n, n))
+    X = np.zeros((P, n), complex)
+    FK = np.zeros((P, n), complex)
+    HK = np.zeros((P, n), complex)
     rho = mesh.water_density
     normals = body.mesh.faces_normals
     areas = body.mesh.faces_areas
@@ -75,13 +80,13 @@ def solve(mesh, periods_s, g: float, progress=None) -> dict:
     for i, T in enumerate(periods_s):
         common = dict(body=body, period=float(T), rho=rho, g=float(g))
         diff = cpt.DiffractionProblem(wave_direction=np.pi / 2, **common)
-        rads = [cpt.RadiationProblem(radiating_dof=d, **common) for d in DOFS]
+        rads = [cpt.RadiationProblem(radiating_dof=d, **common) for d in dofs]
         d_res = solver.solve(diff, keep_details=True)
         r_res = [solver.solve(p, keep_details=True) for p in rads]
         fk = froude_krylov_force(diff)
         dphi0_dn = np.sum(airy_waves_velocity(centers, diff) * normals, axis=1)
-        for j, dof in enumerate(DOFS):
-            for k, other in enumerate(DOFS):
+        for j, dof in enumerate(dofs):
+            for k, other in enumerate(dofs):
                 A[i, k, j] = r_res[j].added_mass[other]
                 B[i, k, j] = r_res[j].radiation_damping[other]
             FK[i, j] = fk[dof]

@@ -74,11 +74,11 @@ class HydroCoefficients:
     trim_deg: float
     volume_m3: float
     gm0_m: float
-    added_mass: np.ndarray          # (P, 2, 2) over (sway, roll): kg, kg m, kg m^2
-    damping: np.ndarray             # (P, 2, 2): N s/m, N s, N m s
-    excitation: np.ndarray          # (P, 2) complex, N/m and N m/m
-    froude_krylov: np.ndarray       # (P, 2) complex
-    haskind: np.ndarray             # (P, 2) complex, from the radiation potentials
+    added_mass: np.ndarray          # (P, n, n) over (sway, roll[, heave]): kg, kg m, kg m^2
+    damping: np.ndarray             # (P, n, n): N s/m, N s, N m s
+    excitation: np.ndarray          # (P, n) complex, N/m and N m/m
+    froude_krylov: np.ndarray       # (P, n) complex
+    haskind: np.ndarray             # (P, n) complex, from the radiation potentials
     mesh_sha256: str
     capytaine_version: str | None
     source: str = "solve"           # "solve", "cache" or "shipped"
@@ -131,15 +131,33 @@ class HydroCoefficients:
             "froude_krylov_roll_Nm_per_m": np.abs(FK[:, 1]),
             "froude_krylov_roll_phase_deg": phase(FK[:, 1]),
             "haskind_roll_Nm_per_m": np.abs(self.haskind[:, 1]),
+            "dofs": ["sway", "roll"] + (["heave"] if self.added_mass.shape[1] > 2 else []),
+            **self._heave(),
             **self.extra,
             "mesh_sha256": self.mesh_sha256, "capytaine_version": self.capytaine_version,
             "source": self.source, "cached": self.cached,
         }
 
 
+    def _heave(self) -> dict:
+        """Heave terms (only for a hull that is not port-starboard symmetric)."""
+        if self.added_mass.shape[1] < 3:
+            return {}
+        A, B, X = self.added_mass, self.damping, self.excitation
+        return {"added_mass_heave_kg": A[:, 2, 2],
+                "added_mass_sway_heave_kg": 0.5 * (A[:, 0, 2] + A[:, 2, 0]),
+                "added_mass_heave_roll_kgm": 0.5 * (A[:, 1, 2] + A[:, 2, 1]),
+                "damping_heave_Ns_per_m": B[:, 2, 2],
+                "damping_sway_heave_Ns_per_m": 0.5 * (B[:, 0, 2] + B[:, 2, 0]),
+                "damping_heave_roll_Ns": 0.5 * (B[:, 1, 2] + B[:, 2, 1]),
+                "excitation_heave_N_per_m": np.abs(X[:, 2]),
+                "excitation_heave_phase_deg": -np.degrees(np.angle(X[:, 2]))}
+
+
 # ------------------------------------------------------------------------ keys and files
 def _key_fields(mesh, periods, g) -> dict:
     return {"schema": SCHEMA, "mesh_sha256": mesh.sha256(), "panels": mesh.panels,
+            "heave": not mesh.symmetric,
             "displacement_kg": round(mesh.displacement_kg, 9), "kg_m": round(mesh.kg_m, 9),
             "lcg_m": round(mesh.lcg_m, 9), "water_density": round(mesh.water_density, 9),
             "g": round(float(g), 9), "periods_s": [round(float(t), 9) for t in periods]}
@@ -249,7 +267,8 @@ def hydro_coefficients(hull, displacement_kg: float, kg_m: float, lcg_m: float |
         rec = _shipped_match(fields_)
         if rec is not None:
             return _named(from_record(rec, "shipped"), hull)
-    res = bem.solve(mesh, periods, g, progress)
+    res = bem.solve(mesh, periods, g, progress,
+                    bem.DOFS if mesh.symmetric else bem.DOFS_WITH_HEAVE)
     c = HydroCoefficients(
         hull=hull.name, periods_s=periods, panels=mesh.panels, lid_panels=res["lid_panels"],
         displacement_kg=mesh.displacement_kg, kg_m=mesh.kg_m, lcg_m=mesh.lcg_m,

@@ -52,6 +52,7 @@ class WettedMesh:
     draught_m: float
     trim_deg: float
     panel_size_m: float
+    symmetric: bool = True
 
     @property
     def panels(self) -> int:
@@ -128,9 +129,21 @@ def wetted_mesh(hull, displacement_kg: float, kg_m: float, lcg_m: float | None =
     v = np.round(_to_bem(v, th, c, G), ROUND_DECIMALS) + 0.0
     f = _reversed(f)  # Y = -y mirrors: keep the normals pointing out of the hull
     v[:, 2] = np.minimum(v[:, 2], 0.0)  # waterline points exactly on the free surface
+    symmetric = not isinstance(hull, MeshHull) or is_port_starboard_symmetric(hull.vertices)
     return WettedMesh(hull.name, v, f, float(displacement_kg), float(kg_m), float(up.lcg_m),
                       float(water_density), up.volume_m3, up.gm0_m, up.draught_m, up.trim_deg,
-                      size)
+                      size, symmetric)
+
+
+def is_port_starboard_symmetric(vertices: np.ndarray, tol: float = 1e-6) -> bool:
+    """True if the vertex set mirrored in y (about y = 0) is the vertex set itself, to ``tol``
+    relative to the mesh size (section hulls are symmetric by construction)."""
+    size = max(float(np.ptp(vertices, axis=0).max()), 1e-300)
+    key = np.round(vertices / (tol * size)).astype(np.int64)
+    mirror = key * np.array([1, -1, 1])
+    a = key[np.lexsort(key.T[::-1])]
+    b = mirror[np.lexsort(mirror.T[::-1])]
+    return bool(np.array_equal(a, b))
 
 
 def _reversed(f: np.ndarray) -> np.ndarray:

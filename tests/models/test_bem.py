@@ -220,3 +220,33 @@ def test_mesh_file_hull_agrees_with_its_sections(tmp_path):
     np.testing.assert_allclose(b.added_mass[:, 0, 0], a.added_mass[:, 0, 0], rtol=0.05)
     np.testing.assert_allclose(b.added_mass[:, 1, 1], a.added_mass[:, 1, 1], rtol=0.05)
     np.testing.assert_allclose(np.abs(b.excitation[:, 0]), np.abs(a.excitation[:, 0]), rtol=0.05)
+
+
+def _lopsided_box(tmp_path):
+    """The box with its starboard bilge moved inboard by 0.15 m: not port-starboard symmetric."""
+    from gyrostab.models.mesh import MeshHull, write_mesh_file
+
+    m = hull_mesh(box_hull(2.5, 1.0, 1.3))
+    v = m.vertices.copy()
+    v[(np.abs(v[:, 1] - 0.5) < 1e-12) & (np.abs(v[:, 2]) < 1e-12), 1] = 0.35
+    return load_hull(str(write_mesh_file(MeshHull("lopsided", v, m.faces), tmp_path / "l.stl")))
+
+
+def test_symmetry_decides_the_heave_dof(tmp_path):
+    sym = wetted_mesh(load_hull("newt-round-bilge"), 450.0, 0.4, None, RHO, period_grid())
+    box_stl = wetted_mesh(hull_mesh(box_hull()), 450.0, 0.4, None, RHO, period_grid())
+    lop = wetted_mesh(_lopsided_box(tmp_path), 400.0, 0.4, None, RHO, period_grid())
+    assert sym.symmetric and box_stl.symmetric and not lop.symmetric
+
+
+@pytest.mark.slow
+def test_asymmetric_hull_gets_heave_coupling(tmp_path):
+    pytest.importorskip("capytaine")
+    c = hydro_coefficients(_lopsided_box(tmp_path), 400.0, 0.4, None, RHO, [1.6, 2.5],
+                           panels=300, use_cache=False)
+    d = c.to_dict()
+    assert d["dofs"] == ["sway", "roll", "heave"]
+    assert c.added_mass.shape == (2, 3, 3)
+    assert np.all(d["added_mass_heave_kg"] > 0) and np.all(d["damping_heave_Ns_per_m"] > 0)
+    # the lopsided bottom couples heave with roll: not small against the symmetric terms
+    assert np.abs(d["added_mass_heave_roll_kgm"]).min() > 1.0
