@@ -2,7 +2,8 @@
 newt-stockholm loading), 30 periods, default panels, solved with no cache (``bem_hydro_s``,
 one run: a solve takes tens of seconds) and then read back from the disk cache
 (``bem_cached_ms``, median). Without the ``bem`` extra only the cached read of the shipped data
-is timed and ``bem_hydro_s`` is None."""
+is timed and ``bem_hydro_s`` is None. ``bem_hydro_cpu_s`` is the solve's process CPU time (all
+threads), which shows how much of the wall time a loaded machine took away."""
 from __future__ import annotations
 
 import os
@@ -12,7 +13,7 @@ import time
 
 
 def run(repeat: int = 5) -> dict:
-    """{"bem_hydro_s": s or None, "bem_cached_ms": ms, "bem_panels": hull panels}."""
+    """{"bem_hydro_s", "bem_hydro_cpu_s": s or None, "bem_cached_ms": ms, "bem_panels"}."""
     from gyrostab.models.bem import capytaine_version
     from gyrostab.models.hull import load_hull
     from gyrostab.models.hydro_coefficients import hydro_coefficients, period_grid
@@ -26,11 +27,11 @@ def run(repeat: int = 5) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         os.environ["GYROSTAB_CACHE"] = tmp
         try:
-            solve_s = None
+            solve_s = cpu_s = None
             if capytaine_version() is not None:
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 c = hydro_coefficients(*args, use_shipped=False)
-                solve_s = time.perf_counter() - t0
+                solve_s, cpu_s = time.perf_counter() - t0, time.process_time() - c0
             times = []
             for _ in range(max(1, int(repeat))):
                 t0 = time.perf_counter()
@@ -41,5 +42,5 @@ def run(repeat: int = 5) -> dict:
                 os.environ.pop("GYROSTAB_CACHE", None)
             else:
                 os.environ["GYROSTAB_CACHE"] = old
-    return {"bem_hydro_s": solve_s, "bem_cached_ms": statistics.median(times),
-            "bem_panels": c.panels}
+    return {"bem_hydro_s": solve_s, "bem_hydro_cpu_s": cpu_s,
+            "bem_cached_ms": statistics.median(times), "bem_panels": c.panels}
