@@ -16,7 +16,7 @@ import json
 import math
 import os
 import tempfile
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
@@ -82,7 +82,6 @@ class HydroCoefficients:
     mesh_sha256: str
     capytaine_version: str | None
     source: str = "solve"           # "solve", "cache" or "shipped"
-    extra: dict = field(default_factory=dict)
 
     @property
     def cached(self) -> bool:
@@ -133,7 +132,6 @@ class HydroCoefficients:
             "haskind_roll_Nm_per_m": np.abs(self.haskind[:, 1]),
             "dofs": ["sway", "roll"] + (["heave"] if self.added_mass.shape[1] > 2 else []),
             **self._heave(),
-            **self.extra,
             "mesh_sha256": self.mesh_sha256, "capytaine_version": self.capytaine_version,
             "source": self.source, "cached": self.cached,
         }
