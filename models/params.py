@@ -63,7 +63,8 @@ class Vessel:
     restoring: str = _f("gm0", "-", "restoring moment: 'gm0' (thesis, m g GM0 sin(roll)) or "
                                     "'gz' (large-angle GZ curve of the hull)")
     hull: str = _f("box", "-", "hull for restoring = 'gz': 'box' (length x width x height), "
-                               "a shipped hull name, or a path to a .bri or offsets .csv file")
+                               "a shipped hull name, or a path to a .bri or offsets .csv file "
+                               "or a triangle mesh (.stl, .obj, .ply, .off)")
     lcg: float = _f(-1.0, "m", "LCG from the aft end for the GZ curve; negative: mid-length")
     water_density: float = _f(SEA_WATER_DENSITY_KG_M3, "kg/m^3", "density of the water the hull "
                               "floats in: its draught and GZ curve and the wave moment (sea "

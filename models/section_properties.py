@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from gyrostab.models.errors import ParameterError
-from gyrostab.models.hull import Hull
+from gyrostab.models.sections import Hull
 
 
 @dataclass(frozen=True, eq=False)

@@ -100,7 +100,7 @@ def test_gz_table_csv(tmp_path):
 
 def test_unknown_hull_spec():
     with pytest.raises(ParameterError, match="hull"):
-        load_hull("hull.stl")
+        load_hull("hull.step")  # .stl is a mesh hull since issue 11
 
 
 @pytest.mark.parametrize("dims, key", [({"beam": 0.0}, "beam"), ({"length": -2.5}, "length"),
