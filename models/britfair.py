@@ -1,8 +1,10 @@
-"""Britfair (.bri) hull files, KTH flavour: read and write (physics.md section 5, notes/hydro.md section 1).
+"""Britfair (.bri) hull files, KTH flavour: read and write (physics.md section 5,
+notes/hydro.md section 1).
 
-Line 1 a name; line 2 the type code (1 = sections); then a blank-separated number stream: per curve a
-header ``n CI X`` (n points, curve id, section x in m; ``X = -999`` continues the previous section
-across a knuckle and its first point repeats the knuckle point), n pairs ``y z`` (starboard half,
+Line 1 a name; line 2 the type code (1 = sections); then a blank-separated number stream: per
+curve a header ``n CI X`` (n points, curve id, section x in m; ``X = -999`` continues the
+previous section across a knuckle and its first point repeats the knuckle point), n pairs
+``y z`` (starboard half,
 keel first, m), a tangency code (0 none; non-zero is followed by two tangent values, which the KTH
 reader skips), and finally ``0 0 0``.
 """
@@ -52,7 +54,8 @@ def read_britfair(path) -> Hull:
     except OSError as exc:
         raise InputFileError(path, None, f"a readable Britfair file ({exc.strerror})") from None
     if len(lines) < 3:
-        raise InputFileError(path, len(lines) or 1, "a name line, a type-code line and section data")
+        raise InputFileError(path, len(lines) or 1,
+                             "a name line, a type-code line and section data")
     name = lines[0].strip() or Path(path).stem
     code = lines[1].split()
     if not code or code[0] not in ("1", "1.0"):
@@ -92,7 +95,8 @@ def read_britfair(path) -> Hull:
             halves[-1] = np.vstack([prev, pts[1:]])
         else:
             if xs and x <= xs[-1]:
-                raise InputFileError(path, line, f"section X > {xs[-1]:g} (sections run aft to fore)")
+                raise InputFileError(path, line,
+                                     f"section X > {xs[-1]:g} (sections run aft to fore)")
             xs.append(x)
             halves.append(pts)
             knuckles.append([])
@@ -110,9 +114,9 @@ def read_britfair(path) -> Hull:
 def write_britfair(hull: Hull, path) -> Path:
     """Write ``hull`` as a KTH-flavour Britfair file (x in both header slots, tangency 0)."""
     out = [hull.name.replace(" ", "_")[:32] or "HULL", "1"]
-    for x, half, kn in zip(hull.x.tolist(), hull.halves, hull.knuckles):
+    for x, half, kn in zip(hull.x.tolist(), hull.halves, hull.knuckles, strict=True):
         cuts = [0, *kn, len(half) - 1]
-        for j, (a, b) in enumerate(zip(cuts[:-1], cuts[1:])):
+        for j, (a, b) in enumerate(zip(cuts[:-1], cuts[1:], strict=True)):
             piece = half[a:b + 1]
             if j == 0:
                 out.append(f"{len(piece)} {x!r} {x!r}")

@@ -117,6 +117,7 @@ def artifact_stem(key: dict) -> str:
 
 # -- verification -------------------------------------------------------------------------
 def file_sha256(path: Path) -> str:
+    """SHA-256 of the file at ``path`` as hex, read in 1 MiB blocks."""
     h = hashlib.sha256()
     with open(path, "rb") as fh:
         for block in iter(lambda: fh.read(1 << 20), b""):
@@ -242,6 +243,7 @@ def is_stale_temporary(path: Path) -> bool:
 
 
 def remove_path(path: Path) -> None:
+    """Remove a file or folder tree at ``path``; a missing one is no error."""
     if path.is_dir() and not path.is_symlink():
         shutil.rmtree(path, ignore_errors=True)
     else:
@@ -407,6 +409,7 @@ class ArtifactInfo:
     state: str
 
     def to_dict(self) -> dict:
+        """The fields as a JSON-ready dict (``size_bytes`` in bytes)."""
         return {"name": self.name, "size_bytes": self.size_bytes, "state": self.state}
 
 

@@ -71,6 +71,7 @@ class CriterionResult:
     passed: bool
 
     def to_dict(self) -> dict:
+        """The fields as a JSON-ready dict (``passed`` as ``pass``), in the criterion's unit."""
         return {"name": self.name, "value": self.value, "required": self.required,
                 "unit": self.unit, "margin": self.margin, "pass": self.passed}
 
@@ -85,6 +86,7 @@ class CriteriaReport:
     passes: bool
 
     def to_dict(self) -> dict:
+        """The report as a JSON-ready dict: set name, GZ_added (m), each criterion, ``passes``."""
         return {"set": self.set_name, "gz_added_m": self.gz_added_m,
                 "criteria": [c.to_dict() for c in self.criteria], "passes": self.passes}
 
@@ -103,7 +105,8 @@ def area_under(angles_rad, gz_m, lo_rad: float, hi_rad: float) -> float:
     g = np.asarray(gz_m, dtype=float)
     if lo_rad < a[0] - 1e-12 or hi_rad > a[-1] + 1e-12:
         raise ParameterError("angles_deg", [math.degrees(a[0]), math.degrees(a[-1])],
-                             f"a curve covering {math.degrees(lo_rad):g}..{math.degrees(hi_rad):g} deg")
+                             f"a curve covering {math.degrees(lo_rad):g}.."
+                             f"{math.degrees(hi_rad):g} deg")
     inside = (a > lo_rad) & (a < hi_rad)
     x = np.concatenate([[lo_rad], a[inside], [hi_rad]])
     y = np.interp(x, a, g)
@@ -135,7 +138,8 @@ def _values(angles_rad, gz_m, gm0_m, crits) -> list[float]:
 def criterion_values(angles_rad, gz_m, gm0_m: float, set_name: str) -> dict[str, float]:
     """Name -> value of every criterion of the set on the curve (no added lever)."""
     crits = criteria_set(set_name)
-    return dict(zip([c.name for c in crits], _values(angles_rad, gz_m, gm0_m, crits)))
+    return dict(zip([c.name for c in crits], _values(angles_rad, gz_m, gm0_m, crits),
+                    strict=True))
 
 
 def evaluate_criteria(angles_rad, gz_m, gm0_m: float, set_name: str,
@@ -145,15 +149,17 @@ def evaluate_criteria(angles_rad, gz_m, gm0_m: float, set_name: str,
     g = np.asarray(gz_m, dtype=float) + float(gz_added_m)
     vals = _values(angles_rad, g, gm0_m, crits)
     res = tuple(CriterionResult(c.name, v, c.required, c.unit, v - c.required,
-                                bool(v >= c.required - 1e-12)) for c, v in zip(crits, vals))
+                                bool(v >= c.required - 1e-12))
+                for c, v in zip(crits, vals, strict=True))
     return CriteriaReport(set_name, float(gz_added_m), res, all(r.passed for r in res))
 
 
 def required_lever_from_values(values: dict[str, float], set_name: str) -> float | None:
     """Least constant GZ_added (m) for criterion values (as :func:`criterion_values`); exact.
 
-    Each area or GZ criterion needs GZ_added >= (required - value) / coefficient; the heel of maximum
-    GZ and GM0 do not move with a constant lever, so if either fails no lever helps (None).
+    Each area or GZ criterion needs GZ_added >= (required - value) / coefficient; the heel of
+    maximum GZ and GM0 do not move with a constant lever, so if either fails no lever helps
+    (None).
     """
     need = 0.0
     for c in criteria_set(set_name):

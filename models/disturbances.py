@@ -119,13 +119,14 @@ class Disturbance:
 
     @property
     def is_zero(self) -> bool:
+        """True when every steady and harmonic amplitude is 0 (no disturbance at all)."""
         return (self.wave_steady == 0 and not any(self.wave_amp) and self.wind_steady == 0
                 and self.wind_amp == 0)
 
     @property
     def longest_period(self) -> float:
         """The longest period among the harmonic parts, s (0 when all are steady)."""
-        freqs = [w for w, a in zip(self.wave_freq, self.wave_amp) if a and w > 0]
+        freqs = [w for w, a in zip(self.wave_freq, self.wave_amp, strict=True) if a and w > 0]
         if self.wind_amp and self.wind_freq > 0:
             freqs.append(self.wind_freq)
         return 2 * math.pi / min(freqs) if freqs else 0.0

@@ -77,7 +77,7 @@ def inertias(p: ca.SX) -> Inertias:
     axis theorem for the wheel's plane plus its axial extent), which for ``k = 1/2`` is the
     thesis's ``mG (3 rG^2 + tG^2) / 12`` exactly.
     """
-    P = dict(zip(PARAM_NAMES, ca.vertsplit(p)))
+    P = dict(zip(PARAM_NAMES, ca.vertsplit(p), strict=True))
     mG, rG, tG = P["gyro_mass"], P["gyro_radius"], P["gyro_thickness"]
     IG33 = P["gyro_shape_factor"] * mG * rG ** 2
     IG11 = IG33 / 2 + mG * tG ** 2 / 12
@@ -107,7 +107,7 @@ class GyroRollModel:
         u = ca.SX.sym("u")
         d = ca.SX.sym("d", ND)
         p = ca.SX.sym("p", NP)
-        P = dict(zip(PARAM_NAMES, ca.vertsplit(p)))
+        P = dict(zip(PARAM_NAMES, ca.vertsplit(p), strict=True))
         theta, theta_dot, rho, rho_dot = ca.vertsplit(x)
         c, s = ca.cos(theta), ca.sin(theta)
         J = inertias(p)

@@ -1,4 +1,5 @@
-"""Errors that gyrostab reports to people: they name the parameter, its value and what is allowed."""
+"""Errors that gyrostab reports to people: they name the parameter, its value and what is
+allowed."""
 from __future__ import annotations
 
 
@@ -24,7 +25,8 @@ class DeprecatedKeyWarning(DeprecationWarning):
 
 
 class InputFileError(GyrostabError, ValueError):
-    """A file (TOML, Britfair, CSV) cannot be read: names the file, the line and what was expected."""
+    """A file (TOML, Britfair, CSV) cannot be read: names the file, the line and what was
+    expected."""
 
     def __init__(self, path, line: int | None, expected: str):
         self.path, self.line, self.expected = str(path), line, expected

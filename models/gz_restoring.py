@@ -1,4 +1,5 @@
-"""The hull's GZ curve as a smooth CasADi restoring lever for the dynamics (``vessel.restoring = "gz"``).
+"""The hull's GZ curve as a smooth CasADi restoring lever for the dynamics
+(``vessel.restoring = "gz"``).
 
 physics.md section 2: ``M_restore = -m_all g GZ(rho)`` and the energy ``E = ... + V(rho)`` with
 ``dV/drho = -M_restore``, so ``V = m_all g P(rho)`` where P(rho) = int_0^rho GZ (m rad) is the
@@ -27,7 +28,8 @@ def _wrap(rho):
 
 
 class GZRestoring:
-    """GZ(rho) in m and potential P(rho) = int_0^rho GZ in m rad, as CasADi expressions of rho (rad)."""
+    """GZ(rho) in m and potential P(rho) = int_0^rho GZ in m rad, as CasADi expressions of rho
+    (rad)."""
 
     def __init__(self, angles_rad, gz_m):
         a = np.asarray(angles_rad, dtype=float).ravel()
@@ -36,7 +38,8 @@ class GZRestoring:
             raise ParameterError("gz_curve", len(a), "increasing heels with one GZ each (>= 3)")
         if abs(a[0]) > 1e-9 or a[-1] < math.pi - 1e-6:
             raise ParameterError("gz_curve", [math.degrees(a[0]), math.degrees(a[-1])],
-                                 "a curve from 0 to 180 deg", "the restoring lever needs the whole range")
+                                 "a curve from 0 to 180 deg",
+                                 "the restoring lever needs the whole range")
         if abs(g[0]) > 1e-6 or abs(g[-1]) > 5e-3:
             raise ParameterError("gz_curve", [g[0], g[-1]], "GZ = 0 at 0 and 180 deg",
                                  "an odd, 2 pi periodic lever vanishes there")
@@ -68,7 +71,8 @@ class GZRestoring:
         return self._potential_f(rho)
 
     def gz(self, rho):
-        """GZ(rho) in m, odd, the exact derivative of :meth:`potential` (CasADi AD of the spline)."""
+        """GZ(rho) in m, odd, the exact derivative of :meth:`potential` (CasADi AD of the
+        spline)."""
         return self._gz_f(rho)
 
     def casadi_function(self) -> ca.Function:

@@ -55,8 +55,9 @@ def round_bilge_hull(length: float = NEWT_LENGTH_M, beam: float = NEWT_BEAM_M,
     """A slender round-bilge hull of NEWT's main dimensions (thesis Table 4.2.1), reproducible.
 
     Each section: flat bottom from the keel, a quarter-circle bilge of radius r, a vertical side to
-    the sheer at z = depth. Towards the ends the half-breadth shrinks by ``1 - end_taper xi^4`` and the
-    keel rises by ``rocker xi^4`` (m), xi = 2x/L - 1 in [-1, 1]; the bilge radius is scaled with the
+    the sheer at z = depth. Towards the ends the half-breadth shrinks by ``1 - end_taper xi^4``
+    and the keel rises by ``rocker xi^4`` (m), xi = 2x/L - 1 in [-1, 1]; the bilge radius is
+    scaled with the
     half-breadth. Lengths in m. Used to generate ``models/hulls/newt_round_bilge.bri``.
     """
     xs = np.linspace(0.0, length, n_sections)
@@ -228,7 +229,8 @@ def load_hull(spec, length: float | None = None, beam: float | None = None,
 
 
 def load_hull_or_table(spec, length=None, beam=None, depth=None) -> Hull | GZTable:
-    """Like :func:`load_hull`, but a 2-column CSV is read as a tabulated GZ curve (:class:`GZTable`)."""
+    """Like :func:`load_hull`, but a 2-column CSV is read as a tabulated GZ curve
+    (:class:`GZTable`)."""
     s = str(spec)
     if s.lower().endswith(".csv") and Path(s).exists() and csv_columns(s) == 2:
         return read_gz_table_csv(s)

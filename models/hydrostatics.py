@@ -2,9 +2,10 @@
 
 Method (physics.md section 5, notes/hydro.md section 3). At heel phi every section is cut by the
 half-plane ``-y sin(phi) + z cos(phi) <= c_s``; with trim theta (positive bow down) the water normal
-in body axes is n = (-sin theta, -sin phi cos theta, cos phi cos theta), so section s at x_s is cut at
-``c_s = (c + x_s sin theta) / cos theta``. In the heeled section frame (Y, Z) = (y cos phi + z sin phi,
--y sin phi + z cos phi) the clipped area and first moments follow from Green's theorem written with
+in body axes is n = (-sin theta, -sin phi cos theta, cos phi cos theta), so section s at x_s is
+cut at ``c_s = (c + x_s sin theta) / cos theta``. In the heeled section frame
+(Y, Z) = (y cos phi + z sin phi, -y sin phi + z cos phi) the clipped area and first moments
+follow from Green's theorem written with
 dZ only (A = oint Y dZ, int Y dA = oint Y^2/2 dZ, int Z dA = oint Y Z dZ): the cut line Z = c_s adds
 nothing, so each edge is simply clipped to Z <= c_s, all sections and heels at once (numpy).
 Integration along x is the trapezoid rule. The sinkage c is found by safeguarded Newton with the
@@ -206,14 +207,14 @@ def _solve_c(prep, rot, theta, V_target, c0, tol=1e-11, maxit=60):
         s = _evaluate(prep, sub, c[active], theta[active])
         err = s.V - V_target
         ok = np.abs(err) <= tol * V_target
-        l, h = lo[active], hi[active]
-        l = np.where(err < 0, s.c, l)
-        h = np.where(err > 0, s.c, h)
+        lo_a, hi_a = lo[active], hi[active]
+        lo_a = np.where(err < 0, s.c, lo_a)
+        hi_a = np.where(err > 0, s.c, hi_a)
         with np.errstate(divide="ignore", invalid="ignore"):
             cn = s.c - err / s.Vc
-        bad = ~np.isfinite(cn) | (cn <= l) | (cn >= h)
-        cn = np.where(bad, 0.5 * (l + h), cn)
-        lo[active], hi[active] = l, h
+        bad = ~np.isfinite(cn) | (cn <= lo_a) | (cn >= hi_a)
+        cn = np.where(bad, 0.5 * (lo_a + hi_a), cn)
+        lo[active], hi[active] = lo_a, hi_a
         c[active] = np.where(ok, s.c, cn)
         active = active[~ok]
         if len(active) == 0:
@@ -330,10 +331,12 @@ class UprightHydrostatics:
     lcg_m: float
 
     def to_dict(self) -> dict:
+        """The fields as a dict (units as in the field names; trim in deg)."""
         return dict(self.__dict__)
 
 
-def upright_hydrostatics(hull: Hull, displacement_kg: float, kg_m: float, lcg_m: float | None = None,
+def upright_hydrostatics(hull: Hull, displacement_kg: float, kg_m: float,
+                         lcg_m: float | None = None,
                          water_density: float = RHO_SEA) -> UprightHydrostatics:
     """Draught, trim (solved so LCB = LCG), KB, BM = I_T / V, GM0 = KB + BM - KG, A_wp, LCB.
 
@@ -388,6 +391,7 @@ class GZCurve:
     bilge_angle_deg: float | None = None
 
     def to_dict(self) -> dict:
+        """The fields as a dict (arrays kept as numpy; angles in deg and rad, GZ in m)."""
         return dict(self.__dict__)
 
 
@@ -459,15 +463,16 @@ def cross_curves(hull: Hull, displacements_kg, angles_rad, lcg_m: float | None =
                  water_density: float = RHO_SEA, free_trim: bool = True) -> np.ndarray:
     """KN (m), shape (len(displacements_kg), len(angles_rad)): GZ = KN - KG sin(phi).
 
-    KN is the GZ of G on the keel line (z = hull.z_min, y = 0); with free trim the trim is solved for
-    that G (its small dependence on KG is neglected). physics.md section 5.
+    KN is the GZ of G on the keel line (z = hull.z_min, y = 0); with free trim the trim is solved
+    for that G (its small dependence on KG is neglected). physics.md section 5.
     """
     prep = _prepare(hull)
     phi = np.atleast_1d(np.asarray(angles_rad, dtype=float))
     out = np.empty((len(np.atleast_1d(displacements_kg)), len(phi)))
     zk = prep.zmin
     for i, m in enumerate(np.atleast_1d(displacements_kg)):
-        V, _, lcg = _check_inputs(hull, prep, m, 0.5 * (prep.zmin + prep.zmax), lcg_m, water_density)
+        V, _, lcg = _check_inputs(hull, prep, m, 0.5 * (prep.zmin + prep.zmax), lcg_m,
+                                  water_density)
         s0 = _equilibrium(prep, np.array([0.0]), V, (lcg, 0.0, zk), True, 0.0)
         s = _equilibrium(prep, phi, V, (lcg, 0.0, zk), free_trim, float(s0.theta[0]),
                          _guess_c(phi, float(s0.c[0]), prep.zmax, prep.zmin))

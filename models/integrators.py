@@ -1,8 +1,9 @@
 """Integrators of the model: the RK4 plant over one control period and the closed loops.
 
 The plant step is the classic fourth-order Runge-Kutta method (Kutta 1901; Hairer, Norsett and
-Wanner, "Solving Ordinary Differential Equations I", section II.1) at a fixed step, applied to :attr:`models.dynamics.GyroRollModel.f` with the torque
-held over the period, as the thesis's ``ode45`` restarted at every control period (Appendix D,
+Wanner, "Solving Ordinary Differential Equations I", section II.1) at a fixed step, applied to
+:attr:`models.dynamics.GyroRollModel.f` with the torque held over the period, as the thesis's
+``ode45`` restarted at every control period (Appendix D,
 ``imp3.m``). The closed loops ``u = sat(-K x)`` are that step under a state feedback, one period
 mapped over a run (``mapaccum``) or over many runs at once. The equations of motion themselves
 are in :mod:`models.dynamics`.

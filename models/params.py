@@ -78,12 +78,14 @@ class Vessel:
         check_bool(f"{s}.point_mass_in_inertia", self.point_mass_in_inertia)
         _choice(s, self, "restoring", ("gm0", "gz"))
         if not (0.0 < self.kg < self.height):
-            raise ParameterError(f"{s}.kg", self.kg, f"a height inside the hull, (0, {self.height}) m")
+            raise ParameterError(f"{s}.kg", self.kg,
+                                 f"a height inside the hull, (0, {self.height}) m")
         if self.draught >= self.height:
             raise ParameterError(f"{s}.draught", self.draught,
                                  f"less than vessel.height = {self.height} m")
         if not isinstance(self.hull, str) or not self.hull:
-            raise ParameterError(f"{s}.hull", self.hull, "'box', a shipped hull name or a file path")
+            raise ParameterError(f"{s}.hull", self.hull,
+                                 "'box', a shipped hull name or a file path")
         if self.lcg > self.length:
             raise ParameterError(f"{s}.lcg", self.lcg, f"at most vessel.length = {self.length} m")
 
@@ -301,10 +303,12 @@ class Simulation:
         s = "simulation"
         _positive(s, self, "duration", "dt")
         if self.dt > self.duration:
-            raise ParameterError(f"{s}.dt", self.dt, f"at most simulation.duration = {self.duration} s")
+            raise ParameterError(f"{s}.dt", self.dt,
+                                 f"at most simulation.duration = {self.duration} s")
         if self.duration / self.dt > 2e6:
             raise ParameterError(f"{s}.duration", self.duration,
-                                 f"at most 2e6 control periods ({2e6 * self.dt:g} s at dt = {self.dt})")
+                                 f"at most 2e6 control periods ({2e6 * self.dt:g} s "
+                                 f"at dt = {self.dt})")
         check_integer(f"{s}.substeps", self.substeps, 1, 1000)
         _in_range(s, self, "roll_limit_deg", 0.0, 180.0, lo_open=True)
         limits.check_run_length(f"{s}.duration", self.duration, self.dt, self.substeps)
@@ -360,6 +364,7 @@ class Scenario:
         return self.vessel.body_mass + self.vessel.point_mass + self.gyro.mass
 
     def to_dict(self) -> dict:
+        """The scenario as a nested dict of sections (tuples as lists), as a preset holds it."""
         out = {"name": self.name, "description": self.description, "mode": self.mode}
         for section in SECTIONS:
             obj = getattr(self, section)

@@ -86,6 +86,7 @@ class RadiationFit:
         return _impulse_response(self.Ar, self.Br, self.Cr, t)
 
     def to_dict(self) -> dict:
+        """The fit as a JSON-ready dict (matrices as nested lists, band in rad/s)."""
         return {
             "order": self.order, "band_rad_s": list(self.band_rad_s),
             "a_inf": np.asarray(self.a_inf).tolist(), "a_inf_estimated": self.a_inf_estimated,

@@ -42,6 +42,7 @@ class Hull:
     # ----------------------------------------------------------------- geometry
     @property
     def n_sections(self) -> int:
+        """Number of sections."""
         return len(self.halves)
 
     def ring(self, i: int) -> np.ndarray:
@@ -49,26 +50,32 @@ class Hull:
         return half_to_ring(self.halves[i])
 
     def rings(self) -> list[np.ndarray]:
+        """Closed CCW rings of every section (see :meth:`ring`), m."""
         return [self.ring(i) for i in range(self.n_sections)]
 
     @property
     def length_m(self) -> float:
+        """Length between the end sections, m."""
         return float(self.x[-1] - self.x[0])
 
     @property
     def beam_m(self) -> float:
+        """Largest full breadth of any section, m."""
         return 2.0 * max(float(h[:, 0].max()) for h in self.halves)
 
     @property
     def z_min_m(self) -> float:
+        """Lowest z of any section point (keel), m."""
         return min(float(h[:, 1].min()) for h in self.halves)
 
     @property
     def z_max_m(self) -> float:
+        """Highest z of any section point (sheer), m."""
         return max(float(h[:, 1].max()) for h in self.halves)
 
     @property
     def depth_m(self) -> float:
+        """Depth from keel to sheer, m."""
         return self.z_max_m - self.z_min_m
 
     def section_areas(self) -> np.ndarray:
@@ -120,6 +127,7 @@ class GZTable:
 
     @property
     def angles_deg(self) -> np.ndarray:
+        """The heel angles in degrees."""
         return np.degrees(self.angles_rad)
 
     def gz_at(self, angles_rad) -> np.ndarray:
@@ -147,7 +155,8 @@ def _shoelace(ring: np.ndarray) -> tuple[float, float, float]:
     a = 0.5 * cross.sum()
     if a == 0:
         return 0.0, 0.0, 0.0
-    return float(a), float(((y + y1) * cross).sum() / (6 * a)), float(((z + z1) * cross).sum() / (6 * a))
+    return (float(a), float(((y + y1) * cross).sum() / (6 * a)),
+            float(((z + z1) * cross).sum() / (6 * a)))
 
 
 def half_to_ring(half: np.ndarray) -> np.ndarray:
@@ -194,7 +203,7 @@ def validate_sections(x: np.ndarray, halves, where: str = "hull") -> None:
     if not np.all(np.isfinite(x)) or np.any(np.diff(x) <= 0):
         raise ParameterError("stations", x.tolist(), "strictly increasing x (aft to fore)",
                              f"{where}: non-monotone stations")
-    for i, (xi, h) in enumerate(zip(x, halves)):
+    for i, (xi, h) in enumerate(zip(x, halves, strict=True)):
         tag = f"{where}: section {i} at x = {xi:g} m"
         if h.shape[0] < 2 or not np.all(np.isfinite(h)):
             raise ParameterError("section", i, "at least 2 finite (y, z) points", tag)

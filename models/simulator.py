@@ -4,8 +4,8 @@ The thesis restarts ``ode45`` at every control period (Appendix D, ``imp3.m``); 
 is integrated by the model's fixed-step RK4 inside each period (``simulation.substeps`` steps),
 with the supplied work integrated alongside so that the energy identity of physics.md
 section 2 can be checked. A run ends at its duration, or when ``|theta|`` reaches the
-gyro's loss angle (``gyro.loss_angle_deg``) or ``|rho|`` the roll limit, whichever comes first, or when the numbers
-break (``stop_reason = "diverged"``, below).
+gyro's loss angle (``gyro.loss_angle_deg``) or ``|rho|`` the roll limit, whichever comes
+first, or when the numbers break (``stop_reason = "diverged"``, below).
 
 Divergence: a control period is *unresolved* when the state at either of its ends is not
 finite, or when the fastest local mode there, the spectral radius ``|lambda|`` of the plant's
@@ -103,6 +103,8 @@ class SimulationResult:
     divergence_hint: str | None = None
 
     def to_dict(self, series: bool = False) -> dict:
+        """Summary as a dict: scenario, controller, gains, duration and dt (s), the metrics, the
+        controller's stats; with ``series`` also the time series (:meth:`series`)."""
         out = {"scenario": self.scenario, "controller": self.controller, "gains": self.gains,
                "duration_s": self.duration, "dt_s": self.dt, **self.metrics}
         if self.controller_stats:
@@ -149,7 +151,8 @@ def stop_of(t, theta, rho, theta_limit, rho_limit):
     k_rho, t_rho = first_crossings(t, rho, rho_limit)
     n_last = np.atleast_2d(theta).shape[1] - 1
     theta_first = (k_th >= 0) & ((k_rho < 0) | (t_th <= np.where(k_rho >= 0, t_rho, np.inf)))
-    reason = np.where(theta_first, "precession_limit", np.where(k_rho >= 0, "roll_limit", "duration"))
+    reason = np.where(theta_first, "precession_limit",
+                      np.where(k_rho >= 0, "roll_limit", "duration"))
     endurance = np.where(theta_first, t_th, np.where(k_rho >= 0, t_rho, np.nan))
     k_end = np.where(theta_first, k_th, np.where(k_rho >= 0, k_rho, n_last))
     return reason, endurance, k_end
@@ -341,6 +344,8 @@ class Simulator:
 
     @property
     def plant(self) -> Plant:
+        """The :class:`Plant` a controller is set up for: scenario, model, parameters, disturbance,
+        dt (s)."""
         return Plant(self.scenario, self.model, self.p, self.disturbance, self.dt)
 
     def disturbance_samples(self, steps: int) -> np.ndarray:
@@ -440,7 +445,8 @@ class Simulator:
         metrics["wall_time_s"] = wall
         stats = controller.stats() if hasattr(controller, "stats") else {}
         return SimulationResult(
-            scenario=sc.name, controller=name or getattr(controller, "name", type(controller).__name__),
+            scenario=sc.name,
+            controller=name or getattr(controller, "name", type(controller).__name__),
             gains=None if K is None else [float(k) for k in np.ravel(K)],
             t=t, x=X, u=U, gyro_torque=tau, energy=energy, work=work, impulse=impulse,
             disturbance=dist,

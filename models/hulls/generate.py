@@ -19,6 +19,7 @@ from gyrostab.models.hull import Hull, box_hull, round_bilge_hull  # noqa: E402
 
 
 def main() -> None:
+    """Write ``thesis_box.bri`` and ``newt_round_bilge.bri`` next to this script."""
     box = box_hull(2.5, 1.0, 1.3)
     write_britfair(Hull("NEWTBX", box.x, box.halves, box.knuckles), HERE / "thesis_box.bri")
     write_britfair(round_bilge_hull(), HERE / "newt_round_bilge.bri")
