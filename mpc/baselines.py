@@ -60,6 +60,8 @@ class LockedGyro(Controller):
         self.max_abs_theta = 0.0
 
     def setup(self, plant) -> None:
+        """Build the lock's torque law for ``plant`` (its model, parameters, disturbance and control
+        period, s)."""
         model = plant.model
         x = ca.SX.sym("x", NX)
         u = ca.SX.sym("u")
@@ -75,6 +77,7 @@ class LockedGyro(Controller):
         self.disturbance = plant.disturbance
 
     def reset(self) -> None:
+        """Forget the largest precession of the last run."""
         self.max_abs_theta = 0.0
 
     def __call__(self, t, x):
@@ -84,6 +87,7 @@ class LockedGyro(Controller):
         return float(self._fn(x, d, self.p, self.w))
 
     def stats(self) -> dict:
+        """The largest precession angle of the run, deg."""
         return {"max_abs_precession_deg": math.degrees(self.max_abs_theta)}
 
 

@@ -47,7 +47,8 @@ class SteadyHeel:
             rho += float(np.clip(step, -0.2, 0.2))
             if abs(step) < 1e-12:
                 break
-        if not (math.isfinite(rho) and abs(rho) < MAX_HEEL) or abs(float(self._fn(rho, d)[0])) > 1e-6:
+        if (not (math.isfinite(rho) and abs(rho) < MAX_HEEL)
+                or abs(float(self._fn(rho, d)[0])) > 1e-6):
             return 0.0
         return rho
 

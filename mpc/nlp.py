@@ -62,14 +62,14 @@ class IpoptSolver:
             r_in = inner(Zs[0], Vs[0], D[:, :3], p)
             ni = r_in.shape[0]
             g_inner = [ca.vertcat(r_in - Ss[0][1], r_in + Ss[0][1])]
-        g = ca.vertcat(g_dyn, g_init, *[ca.vertcat(a, b) for a, b in zip(up, lo)], g_torque,
-                       *g_inner)
+        g = ca.vertcat(g_dyn, g_init, *[ca.vertcat(a, b) for a, b in zip(up, lo, strict=True)],
+                       g_torque, *g_inner)
         self.ng = g.shape[0]
         inf = np.inf
         bnd = np.asarray(c.bound, float)
         lbg = [np.zeros(NX * N + NX)]
         ubg = [np.zeros(NX * N + NX)]
-        for k in range(N):
+        for _ in range(N):
             for i in range(NS):
                 lbg.append([-inf, -bnd[i]])
                 ubg.append([bnd[i], inf])
@@ -94,11 +94,13 @@ class IpoptSolver:
         self._dyn = slice(0, NX * N)
 
     def reset(self, z0=None):
+        """Zero the iterate (or start every node at ``z0``, scaled) and the multipliers."""
         self.it.reset(z0)
         self._lam_g[:] = 0.0
         self._lam_x[:] = 0.0
 
     def shift(self, s: float):
+        """Advance the iterate and the constraint multipliers by ``s`` seconds (warm start)."""
         self.it.shift(s)
         N = self.N
         _, stages, slacks = self.it.shifts(s)
@@ -111,9 +113,12 @@ class IpoptSolver:
 
     @property
     def first_input(self) -> float:
+        """Scaled feed-forward input of the first stage of the current iterate."""
         return float(self.it.w[self.L.v(0)])
 
     def solve(self, z0, D, p, zref) -> SolveOutcome:
+        """Solve the NLP from scaled state ``z0`` with disturbance samples ``D``, parameters ``p``
+        and reference ``zref`` to convergence; on success the iterate and multipliers are kept."""
         par = np.concatenate([z0, np.asarray(D).ravel(order="F"), p, zref])
         w0 = self.it.w.copy()
         w0[self.L.z(0)] = z0

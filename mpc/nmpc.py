@@ -112,6 +112,8 @@ class NMPC(Controller):
 
     # -- building ------------------------------------------------------------------------
     def setup(self, plant) -> None:
+        """Build the solver, the heel estimate and the configured observer once per plant
+        (model, parameters, disturbance, dt in s), then :meth:`reset`."""
         plant_key = (id(plant.model), tuple(plant.p), plant.disturbance, plant.dt)
         if self._built_for == plant_key:
             return
@@ -182,6 +184,7 @@ class NMPC(Controller):
 
     # -- running -------------------------------------------------------------------------
     def reset(self) -> None:
+        """Start a new run: forget the previous input, the failure count and the solve log."""
         self._first = True
         self._fail_run = 0
         self._u_prev = None

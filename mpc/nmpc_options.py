@@ -70,6 +70,7 @@ class NMPCOptions:
     u_scale: float                 # N m: v = u / u_scale
 
     def to_dict(self) -> dict:
+        """The resolved options as a dict (units as in the field comments)."""
         return dataclasses.asdict(self)
 
     @classmethod

@@ -70,6 +70,8 @@ class DisturbanceObserver:
 
     # ------------------------------------------------------------------------------------
     def reset(self):
+        """Back to the initial estimate: zero disturbance states, initial covariance, nominal
+        frequencies (rad/s)."""
         n = 1 + 2 * self.nh
         self.theta = np.zeros(n)
         self.P = np.diag(np.full(n, INITIAL_STD ** 2))

@@ -19,7 +19,8 @@ on the grid; Rawlings, Mayne & Diehl 2017, "Model Predictive Control", ch. 1-2):
 feed-forward ``v`` plus a precession-rate damping sampled every control period).
 ``P`` solves the discrete algebraic Riccati equation of the scaled prediction stage
 linearised at upright with the same weights (so without active constraints the first move
-is the discrete LQR law of the prediction model; Rawlings et al. sec. 2.5). Hard bound:
+is the discrete LQR law of the prediction model
+Rawlings et al. sec. 2.5). Hard bound:
 ``|v_k - g z_k,1| <= 1`` (the torque limit).
 Soft constraints (exact-penalty method, Kerrigan & Maciejowski 2000, "Soft constraints and
 exact penalty functions in MPC"): ``|z_k,i| <= b_i + s_k,i``, ``s >= 0`` for ``k >= 1``;
@@ -97,7 +98,8 @@ def scaled_step(model: GyroRollModel, integrator: str, dt: float, intervals: int
     ``z_1`` sampled at the period's start, exactly as the controller applies it to the
     plant. Without it a torque held over a stage longer than the nutation period (about
     60 ms here) cannot be predicted to be useful and the receding-horizon loop went
-    unstable, with IPOPT as with RTI (measured; see the tests).
+    unstable, with IPOPT as with RTI (measured
+    see the tests).
 
     ``D`` (2 x 3) samples the disturbance [M_wave, F_w dW] (N m) at the stage's start,
     middle and end. Schemes: classic RK4, explicit midpoint (RK2), explicit Euler (Hairer,
@@ -115,7 +117,8 @@ def scaled_inner_rates(model: GyroRollModel, integrator: str, dt: float, interva
     inside one prediction stage: ``(z, v, D, p) -> r`` (``intervals - 1`` values), or None
     when a stage is one control period.
 
-    The soft rate bound of the stage nodes says nothing about these samples; after a large
+    The soft rate bound of the stage nodes says nothing about these samples
+    after a large
     initial roll (or a jump of the estimated disturbance) the first plan's rate overshot the
     limit there by up to 15 rad/s (thesis-disturbed-constant, measured), and it is the plant's
     very next sample. The NMPC bounds them for the first stage (:class:`QPStructure`
@@ -241,7 +244,8 @@ def stage_derivatives(step: ca.Function) -> ca.Function:
 
 def qp_data_function(step: ca.Function, N: int, inner: ca.Function | None = None) -> ca.Function:
     """All stages in one call: ``(W, Zn, Lam, D, p) -> (J, defect, H)`` with ``W`` (5 x N),
-    ``Zn`` and ``Lam`` (4 x N), ``D`` (2 x 3N), ``p`` (NP x 1, repeated); outputs
+    ``Zn`` and ``Lam`` (4 x N), ``D`` (2 x 3N), ``p`` (NP x 1, repeated)
+    outputs
     horizontally stacked per stage. The stage function is compiled to C where a compiler
     works (:func:`models.compile_cache.compiled`) and mapped, so the build time does not grow
     with ``N``."""
@@ -275,6 +279,7 @@ class Layout:
 
     @property
     def nw(self) -> int:
+        """Length of the decision vector ``w``."""
         return NZ * self.N + NX + NS * self.N
 
     def z(self, k: int) -> slice:
@@ -301,6 +306,7 @@ class Layout:
 
     @functools.cached_property
     def v_all(self) -> np.ndarray:
+        """(N,) indices of the scaled inputs."""
         return NZ * np.arange(self.N) + NX
 
     @functools.cached_property
@@ -327,10 +333,13 @@ class QPStructure:
     With ``inner_rates`` (``intervals - 1``), rows bounding the first stage's precession rate
     at its inner control periods are appended last (:func:`scaled_inner_rates`).
     Hessian values come as ``flat = [H_0.ravel(), ..., H_{N-1}.ravel(), P.ravel(), slack
-    diagonal]``; constraint Jacobian values as the (4 x 5N) stacked ``[J_0 .. J_{N-1}]``
+    diagonal]``
+    constraint Jacobian values as the (4 x 5N) stacked ``[J_0 .. J_{N-1}]``
     flattened column-major (CasADi's order of a dense matrix's nonzeros).
     Constraint rows: dynamics (4N), initial state (4), soft bounds (2 per slack: upper then
-    lower; 4N), applied torque ``v_k - g z_k,1`` (N; ``g = damping``, scaled), and with
+    lower
+    4N), applied torque ``v_k - g z_k,1`` (N
+    ``g = damping``, scaled), and with
     ``bound_rows`` the slack bounds as identity rows (OSQP has no separate variable bounds).
     """
 
@@ -347,17 +356,23 @@ class QPStructure:
                 for b in range(NZ):
                     if upper_only and a > b:
                         continue
-                    rows.append(blk[k, a]); cols.append(blk[k, b]); src.append(k * 25 + a * NZ + b)
+                    rows.append(blk[k, a])
+                    cols.append(blk[k, b])
+                    src.append(k * 25 + a * NZ + b)
         base = 25 * N
         zN = L.z_all[N]
         for a in range(NX):
             for b in range(NX):
                 if upper_only and a > b:
                     continue
-                rows.append(zN[a]); cols.append(zN[b]); src.append(base + a * NX + b)
+                rows.append(zN[a])
+                cols.append(zN[b])
+                src.append(base + a * NX + b)
         base += 16
         for j, idx in enumerate(L.s_all.ravel()):
-            rows.append(idx); cols.append(idx); src.append(base + j)
+            rows.append(idx)
+            cols.append(idx)
+            src.append(base + j)
         self.n_hess_values = base + NS * N
         self.P_indices, self.P_indptr, self.P_src = _csc_with_sources(
             rows, cols, src, (self.nw, self.nw))
@@ -370,13 +385,19 @@ class QPStructure:
         for k in range(N):
             for i in range(NX):
                 for j in range(NZ):
-                    rows.append(r + i); cols.append(blk[k, j]); src.append((NZ * k + j) * NX + i)
-                rows.append(r + i); cols.append(L.z_all[k + 1][i]); src.append(nJ + len(const))
+                    rows.append(r + i)
+                    cols.append(blk[k, j])
+                    src.append((NZ * k + j) * NX + i)
+                rows.append(r + i)
+                cols.append(L.z_all[k + 1][i])
+                src.append(nJ + len(const))
                 const.append(-1.0)
             r += NX
         self.init_rows = np.arange(r, r + NX)
         for i in range(NX):
-            rows.append(r + i); cols.append(L.z_all[0][i]); src.append(nJ + len(const))
+            rows.append(r + i)
+            cols.append(L.z_all[0][i])
+            src.append(nJ + len(const))
             const.append(1.0)
         r += NX
         # soft rows: for stage k=1..N and i in (theta, theta_dot): z - s <= b, z + s >= -b
@@ -385,23 +406,37 @@ class QPStructure:
             for i in range(NS):
                 zi, si = L.z_all[k][i], L.s(k, i)
                 for sign, lst in ((-1.0, soft_up), (1.0, soft_lo)):
-                    rows.append(r); cols.append(zi); src.append(nJ + len(const)); const.append(1.0)
-                    rows.append(r); cols.append(si); src.append(nJ + len(const)); const.append(sign)
+                    rows.append(r)
+                    cols.append(zi)
+                    src.append(nJ + len(const))
+                    const.append(1.0)
+                    rows.append(r)
+                    cols.append(si)
+                    src.append(nJ + len(const))
+                    const.append(sign)
                     lst.append(r)
                     r += 1
         self.soft_up_rows, self.soft_lo_rows = np.array(soft_up), np.array(soft_lo)
         # applied-torque rows, stage k = 0..N-1: |v_k - g z_k,1| <= 1 (mpc.ocp.scaled_step)
         self.torque_rows = np.arange(r, r + N)
         for k in range(N):
-            rows.append(r); cols.append(L.v(k)); src.append(nJ + len(const)); const.append(1.0)
-            rows.append(r); cols.append(L.z_all[k][1]); src.append(nJ + len(const))
+            rows.append(r)
+            cols.append(L.v(k))
+            src.append(nJ + len(const))
+            const.append(1.0)
+            rows.append(r)
+            cols.append(L.z_all[k][1])
+            src.append(nJ + len(const))
             const.append(-damping)
             r += 1
         self.bound_rows = bound_rows
         if bound_rows:
             self.s_rows = np.arange(r, r + NS * N)
             for idx in L.s_all.ravel():
-                rows.append(r); cols.append(idx); src.append(nJ + len(const)); const.append(1.0)
+                rows.append(r)
+                cols.append(idx)
+                src.append(nJ + len(const))
+                const.append(1.0)
                 r += 1
         # inner-rate rows of the first stage (mpc.ocp.scaled_inner_rates), stage 1's rate
         # slack: r_i - s <= b, r_i + s >= -b; Jacobian values column-major after the stages'
@@ -410,8 +445,13 @@ class QPStructure:
         for i in range(self.n_inner):
             for sign, lst in ((-1.0, inner_up), (1.0, inner_lo)):
                 for j in range(NZ):
-                    rows.append(r); cols.append(blk[0, j]); src.append(20 * N + j * self.n_inner + i)
-                rows.append(r); cols.append(s_rate); src.append(nJ + len(const)); const.append(sign)
+                    rows.append(r)
+                    cols.append(blk[0, j])
+                    src.append(20 * N + j * self.n_inner + i)
+                rows.append(r)
+                cols.append(s_rate)
+                src.append(nJ + len(const))
+                const.append(sign)
                 lst.append(r)
                 r += 1
         self.inner_up_rows, self.inner_lo_rows = np.array(inner_up, int), np.array(inner_lo, int)
@@ -425,22 +465,28 @@ class QPStructure:
         self.A_base[~self.A_is_jac] = self._A_const[A_src[~self.A_is_jac] - nJ]
 
     def P_values(self, flat: np.ndarray) -> np.ndarray:
+        """The Hessian's nonzeros in CSC order from the flat Hessian data."""
         return flat[self.P_src]
 
     def A_values(self, Jflat: np.ndarray) -> np.ndarray:
+        """The constraint matrix's nonzeros in CSC order: constants, and Jacobian values from
+        ``Jflat``."""
         Ax = self.A_base.copy()
         Ax[self.A_is_jac] = Jflat[self.A_jac_src]
         return Ax
 
     def P_matrix(self, flat) -> sp.csc_matrix:
+        """The QP Hessian as a SciPy CSC matrix (nw x nw)."""
         return sp.csc_matrix((self.P_values(flat), self.P_indices, self.P_indptr),
                              shape=(self.nw, self.nw))
 
     def A_matrix(self, Jflat) -> sp.csc_matrix:
+        """The QP constraint matrix as a SciPy CSC matrix (m x nw)."""
         return sp.csc_matrix((self.A_values(Jflat), self.A_indices, self.A_indptr),
                              shape=(self.m, self.nw))
 
     def casadi_sparsity(self, which: str) -> ca.Sparsity:
+        """The CasADi sparsity of ``"P"`` (Hessian) or else of the constraint matrix."""
         if which == "P":
             return ca.Sparsity(self.nw, self.nw, self.P_indptr.tolist(), self.P_indices.tolist())
         return ca.Sparsity(self.m, self.nw, self.A_indptr.tolist(), self.A_indices.tolist())

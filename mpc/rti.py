@@ -93,6 +93,7 @@ class Iterate:
         self._shifts: dict = {}
 
     def reset(self, z0: np.ndarray | None = None):
+        """Zero the iterate and multipliers; with ``z0`` every node starts at that scaled state."""
         self.w[:] = 0.0
         if z0 is not None:
             self.w[self.L.z_all.ravel()] = np.tile(z0, self.L.N + 1)
@@ -117,14 +118,17 @@ class Iterate:
 
     @property
     def Z(self) -> np.ndarray:
+        """(N+1, 4) scaled states of the iterate."""
         return self.w[self.L.z_all]
 
     @property
     def V(self) -> np.ndarray:
+        """(N,) scaled inputs of the iterate."""
         return self.w[self.L.v_all]
 
     @property
     def S(self) -> np.ndarray:
+        """(N, 2) slacks of the iterate."""
         return self.w[self.L.s_all]
 
 
@@ -170,6 +174,7 @@ class RTISolver:
 
     # -- iterate management ----------------------------------------------------------------
     def reset(self, z0=None):
+        """Reset the iterate (see :meth:`Iterate.reset`) and drop the QP's dual warm start."""
         self.it.reset(z0)
         self._y = None
 
