@@ -46,8 +46,9 @@ from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import Scenario
 from gyrostab.models.scenario import replace
 from gyrostab.models.simulator import Simulator
-from gyrostab.sizing.flywheel import (annulus_mass, bearing_friction_torque, design_parameter_vector,
-                             flywheel_design, flywheel_quantities, rim_speed_limit)
+from gyrostab.sizing.flywheel import (annulus_mass, bearing_friction_torque,
+                                      design_parameter_vector, flywheel_design,
+                                      flywheel_quantities, rim_speed_limit)
 from gyrostab.sizing.options import DynamicOptions, SizingOptions
 from gyrostab.sizing.static import (M_REF, M_S, P_REF, R_S, VAR_NAMES, W_S, build_context,
                            limit_rows, objective_weights)
@@ -83,6 +84,8 @@ class DynamicSizingResult:
     u_Nm: np.ndarray | None = None
 
     def to_dict(self, series: bool = False) -> dict:
+        """The result as a dict (SI units as named; angles in deg); with ``series`` the orbit's time
+        series too."""
         keys = ("status", "reason", "objective", "flywheel", "power_W", "spin_up_time_s",
                 "period_s", "intervals", "roll_amplitude_deg", "roll_centre_deg",
                 "max_abs_roll_deg", "max_abs_precession_deg", "max_motor_torque_Nm",
@@ -99,12 +102,14 @@ class DynamicSizingResult:
 
     @property
     def mass_kg(self) -> float | None:
+        """The flywheel's mass, kg (None without a design)."""
         return None if self.flywheel is None else self.flywheel["mass_kg"]
 
 
 def _check_scenario(scenario: Scenario, dyn: DynamicOptions):
     if scenario.mode != "water":
-        raise ParameterError("mode", scenario.mode, "'water' (the co-design holds the boat in a wave)")
+        raise ParameterError("mode", scenario.mode,
+                             "'water' (the co-design holds the boat in a wave)")
     if scenario.wave.kind != "regular" or scenario.wave.height <= 0:
         raise ParameterError("wave.kind", scenario.wave.kind,
                              "'regular' with wave.height > 0 (the co-design is over one period "
@@ -227,7 +232,7 @@ class _Transcription:
         b = ctx.bounds
         lbx = np.full(self.nw, -np.inf)
         ubx = np.full(self.nw, np.inf)
-        for i, (n, sc) in enumerate(zip(VAR_NAMES, (M_S, R_S, W_S))):
+        for i, (n, sc) in enumerate(zip(VAR_NAMES, (M_S, R_S, W_S), strict=True)):
             lbx[i], ubx[i] = b[n][0] / sc, b[n][1] / sc
         nU = 3 + NX * N
         lbx[nU:nU + N], ubx[nU:nU + N] = -1.0, 1.0
@@ -274,7 +279,8 @@ def solve_dynamic(scenario: Scenario, options: SizingOptions | None = None,
         status = "infeasible" if status_raw in ("Infeasible_Problem_Detected",
                                                 "Restoration_Failed") else status_raw
         excess = np.maximum(tr.lbg - g, 0) + np.maximum(g - tr.ubg, 0)
-        violated = list(dict.fromkeys(k for k, e in zip(tr.kinds, excess) if e > 1e-6))
+        violated = list(dict.fromkeys(k for k, e in zip(tr.kinds, excess, strict=True)
+                                      if e > 1e-6))
         at_bounds = [lo if abs(w[i] - tr.lbx[i]) <= 1e-6 * max(1, abs(tr.lbx[i])) else hi
                      for i, (lo, hi) in enumerate(tr.bound_names)
                      if abs(w[i] - tr.lbx[i]) <= 1e-6 * max(1, abs(tr.lbx[i]))
@@ -344,6 +350,7 @@ class PeriodicTorqueController(Controller):
         self.reset()
 
     def reset(self) -> None:
+        """Forget the held torque and its interval (a new run)."""
         self._interval, self._held = None, 0.0
 
     def __call__(self, t: float, x: np.ndarray) -> float:

@@ -99,7 +99,8 @@ def annulus_mass(radius, thickness, density, shape_factor):
 
 
 def disk_thickness(mass, radius, density):
-    """Thickness of a solid disk, m: ``t = m / (rho pi r^2)`` (solid cylinder, physics.md sec. 1)."""
+    """Thickness of a solid disk, m: ``t = m / (rho pi r^2)`` (solid cylinder, physics.md
+    sec. 1)."""
     return mass / (density * math.pi * radius ** 2)
 
 
@@ -210,7 +211,8 @@ def windage_power(gas_density_kg_m3, spin, radius, gap_m, viscosity_Pa_s):
 def bearing_load(mass, gyro_moment_Nm=0.0, span_m=0.15, g=GRAVITY_M_S2):
     """Total load on the two spin bearings, N: the flywheel's weight ``m g`` (axial, spin axis
     vertical) plus the gyroscopic reaction moment carried as a couple, ``M / span`` on each
-    bearing (notes/gyro.md section 3: "model it as mu (|K_g phi_dot cos alpha| / span) d/2 omega")."""
+    bearing (notes/gyro.md section 3: "model it as mu (|K_g phi_dot cos alpha| / span) d/2
+    omega")."""
     return mass * g + 2.0 * gyro_moment_Nm / span_m
 
 
@@ -245,8 +247,8 @@ def flywheel_quantities(mass, radius, spin, p_base, options, displacement_kg) ->
 
     Keys: thickness_m, shape_factor, inner_radius_m, H_Nms (models.dynamics.inertias with the
     wheel's shape factor), IG33_kgm2, rim_speed_m_s, rim_stress_Pa (the wheel's largest stress:
-    disk centre or annulus bore), gyro_torque_Nm (``H theta_dot_max cos(theta_design)``, thesis eq. 4.1),
-    gz_added_m (``gyro_torque / (displacement g)``, thesis eq. 4.4), windage_W, bearing_W,
+    disk centre or annulus bore), gyro_torque_Nm (``H theta_dot_max cos(theta_design)``, thesis
+    eq. 4.1), gz_added_m (``gyro_torque / (displacement g)``, thesis eq. 4.4), windage_W, bearing_W,
     power_W, spin_up_energy_J, spin_up_time_s, bearing_load_N, windage_reynolds.
     """
     mat = options.material_data
@@ -255,7 +257,8 @@ def flywheel_quantities(mass, radius, spin, p_base, options, displacement_kg) ->
     p = design_parameter_vector(p_base, mass, radius, thickness, spin, k)
     J = inertias(p)
     g = p[_IDX["g"]]
-    torque = J.H * options.precession_rate_max_rad_s * math.cos(math.radians(options.theta_design_deg))
+    torque = (J.H * options.precession_rate_max_rad_s
+              * math.cos(math.radians(options.theta_design_deg)))
     rho_gas = options.gas_density_kg_m3
     windage = windage_power(rho_gas, spin, radius, options.gap_m, options.gas_viscosity_Pa_s)
     load = bearing_load(mass, torque if options.bearing_gyro_load else 0.0,
@@ -264,7 +267,8 @@ def flywheel_quantities(mass, radius, spin, p_base, options, displacement_kg) ->
     energy = spin_up_energy(J.IG33, spin)
     return {
         "thickness_m": thickness, "shape_factor": k + 0 * mass,
-        "inner_radius_m": annulus_inner_radius(radius, k), "H_Nms": J.H, "IG33_kgm2": J.IG33, "IG11_kgm2": J.IG11,
+        "inner_radius_m": annulus_inner_radius(radius, k), "H_Nms": J.H, "IG33_kgm2": J.IG33,
+        "IG11_kgm2": J.IG11,
         "rim_speed_m_s": rim_speed(radius, spin),
         "rim_stress_Pa": wheel_stress(mat.density_kg_m3, radius, spin, mat.poisson_ratio, wheel,
                                       k),
@@ -296,9 +300,11 @@ class FlywheelDesign:
 
     @property
     def spin_rpm(self) -> float:
+        """Spin speed, rpm."""
         return self.spin_rad_s * 30.0 / math.pi
 
     def to_dict(self) -> dict:
+        """The design as a JSON-ready dict (SI; rpm and MPa where named)."""
         return {"mass_kg": self.mass_kg, "radius_m": self.radius_m,
                 "thickness_m": self.thickness_m, "spin_rad_s": self.spin_rad_s,
                 "spin_rpm": self.spin_rpm, "angular_momentum_Nms": self.angular_momentum_Nms,

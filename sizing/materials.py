@@ -38,9 +38,11 @@ class Material:
 
     @property
     def allowable_stress_MPa(self) -> float:
+        """Allowable stress, MPa."""
         return self.allowable_stress_Pa / 1e6
 
     def to_dict(self) -> dict:
+        """The fields as a dict, with the allowable stress also in MPa."""
         out = asdict(self)
         out["allowable_stress_MPa"] = self.allowable_stress_MPa
         return out

@@ -92,12 +92,14 @@ class SizingOptions:
     motor_power_W: float = _f(500.0, "W", "spin motor power (spin-up time = energy / power)")
     spin_up_time_max_s: float = _f(1800.0, "s", "longest acceptable spin-up time")
     # -- windage (Daily and Nece 1960) ----------------------------------------------------
-    enclosure_pressure_Pa: float = _f(STANDARD_PRESSURE_PA, "Pa", "gas pressure in the flywheel enclosure "
-                                                      "(Seakeeper services its vacuum at 20 torr "
-                                                      "= 2666 Pa)")
+    enclosure_pressure_Pa: float = _f(STANDARD_PRESSURE_PA, "Pa",
+                                      "gas pressure in the flywheel enclosure "
+                                      "(Seakeeper services its vacuum at 20 torr = 2666 Pa)")
     gas_temperature_K: float = _f(ROOM_TEMPERATURE_K, "K", "enclosure gas temperature")
-    gas_constant_J_kgK: float = _f(AIR_GAS_CONSTANT_J_KGK, "J/(kg K)", "specific gas constant (air)")
-    gas_viscosity_Pa_s: float = _f(AIR_VISCOSITY_20C_PA_S, "Pa s", "dynamic viscosity of the gas (air, 20 C)")
+    gas_constant_J_kgK: float = _f(AIR_GAS_CONSTANT_J_KGK, "J/(kg K)",
+                                   "specific gas constant (air)")
+    gas_viscosity_Pa_s: float = _f(AIR_VISCOSITY_20C_PA_S, "Pa s",
+                                   "dynamic viscosity of the gas (air, 20 C)")
     gap_m: float = _f(0.01, "m", "axial gap s between each disk face and the enclosure")
     # -- bearings ------------------------------------------------------------------------
     bearing_mu: float = _f(0.0015, "-", "bearing friction coefficient (SKF deep groove 0.0015)")
@@ -161,7 +163,8 @@ class SizingOptions:
             if b is not None and a > b:
                 raise ParameterError(f"sizing.{hi}", b, f">= sizing.{lo} = {a:g}")
         if self.objective not in OBJECTIVES:
-            raise ParameterError("sizing.objective", self.objective, "one of " + ", ".join(OBJECTIVES))
+            raise ParameterError("sizing.objective", self.objective,
+                                 "one of " + ", ".join(OBJECTIVES))
         for key in ("count_gyro_mass", "bearing_gyro_load"):
             check_bool(f"sizing.{key}", getattr(self, key))
         if self.required_gz_added_m is None:
@@ -186,9 +189,9 @@ class SizingOptions:
     @property
     def material_data(self) -> Material:
         """The material with the overrides applied."""
-        return material(self.material, self.density_kg_m3,
-                        None if self.allowable_stress_MPa is None else self.allowable_stress_MPa * 1e6,
-                        self.poisson_ratio)
+        stress_Pa = (None if self.allowable_stress_MPa is None
+                     else self.allowable_stress_MPa * 1e6)
+        return material(self.material, self.density_kg_m3, stress_Pa, self.poisson_ratio)
 
     @property
     def wheel_shape_factor(self) -> float:
@@ -197,6 +200,7 @@ class SizingOptions:
 
     @property
     def fixed_dict(self) -> dict[str, float]:
+        """The fixed decision variables as name -> value (SI: kg, m, rad/s)."""
         return dict(self.fixed)
 
     @property
@@ -205,9 +209,11 @@ class SizingOptions:
         return self.enclosure_pressure_Pa / (self.gas_constant_J_kgK * self.gas_temperature_K)
 
     def replace(self, **changes) -> "SizingOptions":
+        """A copy with ``changes`` applied (validated again)."""
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict:
+        """The options as a dict (``fixed`` as name -> value)."""
         out = {f.name: getattr(self, f.name) for f in fields(self)}
         out["fixed"] = {k: v for k, v in self.fixed}
         return out
@@ -269,7 +275,9 @@ class DynamicOptions:
         return cls(**data)
 
     def replace(self, **changes) -> "DynamicOptions":
+        """A copy with ``changes`` applied (validated again)."""
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict:
+        """The options as a dict."""
         return {f.name: getattr(self, f.name) for f in fields(self)}

@@ -36,6 +36,7 @@ class ParetoFront:
     wall_s: float
 
     def rows(self) -> list[dict]:
+        """One CSV row per point (:data:`CSV_COLUMNS` and ``reason``; SI units as named)."""
         out = []
         for i, r in enumerate(self.points):
             fw = r.flywheel or {}
@@ -52,11 +53,13 @@ class ParetoFront:
         return out
 
     def to_dict(self) -> dict:
+        """The front as a dict: method, rows, wall time (s) and every design."""
         return {"method": "epsilon-constraint (min mass s.t. power <= eps)",
                 "points": self.rows(), "wall_s": self.wall_s,
                 "designs": [p.to_dict() for p in self.points]}
 
     def write_csv(self, path) -> None:
+        """Write :meth:`rows` as CSV (columns :data:`CSV_COLUMNS`) to ``path``."""
         with open(path, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(CSV_COLUMNS)
@@ -64,6 +67,7 @@ class ParetoFront:
                 w.writerow(["" if row[c] is None else row[c] for c in CSV_COLUMNS])
 
     def write_json(self, path) -> None:
+        """Write :meth:`to_dict` as JSON to ``path``."""
         with open(path, "w") as fh:
             fh.write(to_json(self.to_dict()) + "\n")
 

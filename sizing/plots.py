@@ -15,7 +15,7 @@ def _figure(rows: int = 1, height: float = 4.5):
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # lazy: as above, and only after the backend is chosen
 
     fig, ax = plt.subplots(rows, 1, figsize=(7.5, height), squeeze=False)
     return plt, fig, ax[:, 0]

@@ -3,17 +3,17 @@
 Decision variables: flywheel mass m (kg), radius r (m), spin Omega (rad/s); the thickness of the
 solid disk follows, ``t = m / (rho pi r^2)`` (or, for the rim-weighted wheel of
 ``SizingOptions.wheel = "rim"``, that of the annulus with the shape factor k,
-``t = m / (rho pi r^2 (1 - (r_i/r)^2))``, :mod:`sizing.flywheel`). Minimise the mass, the spin-loss power, or
-``m + w P`` subject to (issue 5):
+``t = m / (rho pi r^2 (1 - (r_i/r)^2))``, :mod:`sizing.flywheel`). Minimise the mass, the
+spin-loss power, or ``m + w P`` subject to (issue 5):
 
 - the criteria set on ``GZ_hull(phi) + GZ_added`` with ``GZ_added = H theta_dot_max
   cos(theta_design) / (Delta g)`` (thesis eq. 4.1-4.5), ``H`` from :func:`models.dynamics.inertias`;
   ``GZ_hull`` for the displacement and KG that include the flywheel at its height
   (``count_gyro_mass``), from cross curves computed once (see "criteria rows" below), or a
   tabulated curve, or a given least lever;
-- the wheel's largest stress (disk centre, or annulus bore) ``<=`` allowable / safety factor; ``r <=`` beam / 2 - clearance; thickness, mass and
-  spin bounds (the spin bound is the bearing speed limit); spin-up time ``<=`` its limit;
-  optionally total spin-loss power ``<=`` a cap.
+- the wheel's largest stress (disk centre, or annulus bore) ``<=`` allowable / safety factor;
+  ``r <=`` beam / 2 - clearance; thickness, mass and spin bounds (the spin bound is the bearing
+  speed limit); spin-up time ``<=`` its limit; optionally total spin-loss power ``<=`` a cap.
 
 Criteria rows. The criteria are :mod:`models.criteria` (not re-implemented). With a constant added
 lever every area or GZ criterion is ``value_c + k_c GZ_added >= required_c``
@@ -55,8 +55,8 @@ from gyrostab.models.hydrostatics import cross_curves, gz_curve, upright_hydrost
 from gyrostab.models.params import Scenario
 from gyrostab.models.scenario import load_scenario
 from gyrostab.models.validation import check_number
-from gyrostab.sizing.flywheel import (annulus_mass, flywheel_design, flywheel_quantities, rim_speed_limit,
-                             wheel_stress)
+from gyrostab.sizing.flywheel import (annulus_mass, flywheel_design, flywheel_quantities,
+                                      rim_speed_limit, wheel_stress)
 from gyrostab.sizing.options import SizingOptions
 
 ANGLES_DEG = np.arange(0.0, 181.0, 1.0)  # the heel grid of `gyrostab gz` and of the model's GZ
@@ -372,8 +372,10 @@ class StaticProblem:
         self.solver = ca.nlpsol("sizing", "ipopt", {"x": w, "p": par, "f": f, "g": g}, ipopt)
         b = ctx.bounds
         scale = (M_S, R_S, W_S)
-        self.lbx0 = np.array([b[n][0] / sc for n, sc in zip(VAR_NAMES, scale)] + [0.0])
-        self.ubx0 = np.array([b[n][1] / sc for n, sc in zip(VAR_NAMES, scale)] + [0.0])
+        self.lbx0 = np.array([b[n][0] / sc for n, sc in zip(VAR_NAMES, scale, strict=True)]
+                             + [0.0])
+        self.ubx0 = np.array([b[n][1] / sc for n, sc in zip(VAR_NAMES, scale, strict=True)]
+                             + [0.0])
         self.bound_names = [(b[n][2], b[n][3]) for n in VAR_NAMES]
 
     # --------------------------------------------------------------------------------
@@ -420,8 +422,10 @@ class StaticProblem:
                            lbx, ubx, lbg, ubg)
 
     def quantities(self, x) -> dict:
+        """The derived flywheel quantities (:func:`sizing.flywheel.flywheel_quantities`, SI) at the
+        scaled decision vector ``x``."""
         vals = self.q_fun(np.asarray(x, float))
-        return {k: float(v) for k, v in zip(self.q_names, vals)}
+        return {k: float(v) for k, v in zip(self.q_names, vals, strict=True)}
 
     def violation(self, raw: "RawSolution") -> float:
         """Largest bound or row violation (scaled units)."""
@@ -442,7 +446,7 @@ class StaticProblem:
                 out.append({"name": name, "side": side, "value": float(raw.g[i]),
                             "bound": float(bound), "active": bool(act),
                             "multiplier": float(raw.lam_g[i])})
-        for i, var in enumerate(VAR_NAMES):
+        for i in range(len(VAR_NAMES)):
             lo_name, hi_name = self.bound_names[i]
             if raw.lbx[i] == raw.ubx[i]:
                 out.append({"name": lo_name, "side": "fixed", "value": float(raw.x[i]),
@@ -462,6 +466,9 @@ class StaticProblem:
 
 @dataclass
 class RawSolution:
+    """One IPOPT solve: scaled variables, rows and multipliers, objective, status, iterations, wall
+    time (s) and the bounds it was solved with."""
+
     x: np.ndarray
     g: np.ndarray
     lam_g: np.ndarray
@@ -513,6 +520,7 @@ class StaticSizingResult:
     curve_gz_m: np.ndarray | None = None
 
     def to_dict(self) -> dict:
+        """The result as a dict (the issue 5 ``--json`` fields; SI units as named)."""
         out = {k: getattr(self, k) for k in (
             "status", "reason", "objective", "flywheel", "gz_added_m", "required_gz_added_m",
             "max_gyro_torque_Nm", "power_W", "spin_up_time_s", "spin_up_energy_J",
@@ -522,10 +530,12 @@ class StaticSizingResult:
 
     @property
     def mass_kg(self) -> float | None:
+        """The flywheel's mass, kg (None without a design)."""
         return None if self.flywheel is None else self.flywheel["mass_kg"]
 
     @property
     def total_power_W(self) -> float | None:
+        """Total spin-loss power (windage and bearings), W (None without a design)."""
         return None if self.power_W is None else self.power_W["total"]
 
 
