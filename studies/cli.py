@@ -18,6 +18,7 @@ COMMAND_MODULES = (
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``gyrostab`` parser with one sub-command per module of :data:`COMMAND_MODULES`."""
     parser = argparse.ArgumentParser(
         prog="gyrostab",
         description="Active gyroscopic roll stabilisation of small, slender craft: "
@@ -43,6 +44,8 @@ def _show_note(message, category, filename, lineno, file=None, line=None):
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line ``argv`` (default ``sys.argv[1:]``); the exit status: the command's, 2
+    for a reported error, 130 when interrupted."""
     parser = build_parser()
     args = parser.parse_args(argv)
     warnings.simplefilter("default", DeprecatedKeyWarning)  # renamed keys: tell the user

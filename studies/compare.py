@@ -20,6 +20,7 @@ from gyrostab.models.params import Scenario
 from gyrostab.models.simulator import SimulationResult, Simulator
 from gyrostab.mpc.factory import CONTROLLERS, build_controller, controller_entry  # noqa: F401
 from gyrostab.mpc.factory import parse_controllers as parse_controller_names
+from gyrostab.mpc.nmpc import closed_loop_cost
 
 DEFAULT_CONTROLLERS = ("pole", "lqr", "nmpc", "nmpc-estimated", "nmpc-ipopt", "locked")
 #: Columns of the comparison table, in order.
@@ -67,16 +68,17 @@ class ComparisonResult:
     runs: dict = field(default_factory=dict, repr=False, compare=False)
 
     def to_dict(self) -> dict:
+        """The comparison as a JSON-ready dict (without the runs; duration in s, bound in deg)."""
         return {"scenario": self.scenario, "duration_s": self.duration_s,
                 "precession_bound_deg": self.precession_bound_deg,
                 "controllers": self.controllers}
 
     def rows(self) -> list[dict]:
+        """One table row per controller: its name and metrics."""
         return [{"controller": n, **m} for n, m in self.controllers.items()]
 
 
 def _metrics(scenario: Scenario, run: SimulationResult, limit_rad: float) -> dict:
-    from gyrostab.mpc.nmpc import closed_loop_cost
 
     m = dict(run.metrics)
     st = run.controller_stats or {}
@@ -96,7 +98,8 @@ def _metrics(scenario: Scenario, run: SimulationResult, limit_rad: float) -> dic
     return m
 
 
-def compare(scenario: Scenario, controllers=None, duration: float | None = None) -> ComparisonResult:
+def compare(scenario: Scenario, controllers=None,
+            duration: float | None = None) -> ComparisonResult:
     """Run ``controllers`` (names of :data:`CONTROLLERS`; default
     :func:`default_controllers`) on ``scenario`` for ``duration`` s (default the scenario's)
     and collect their metrics. The locked gyro always runs, as the roll-reduction reference:
@@ -116,9 +119,10 @@ def compare(scenario: Scenario, controllers=None, duration: float | None = None)
         runs[n] = run
         metrics[n] = _metrics(scenario, run, limit)
     ref = None if metrics["locked"]["diverged"] else metrics["locked"]["rms_roll_deg"]
-    for n, m in metrics.items():
+    for m in metrics.values():
         rms = None if m["diverged"] else m["rms_roll_deg"]
-        m["roll_reduction_pct"] = (100.0 * (1.0 - rms / ref)) if (ref and rms is not None) else None
+        m["roll_reduction_pct"] = ((100.0 * (1.0 - rms / ref)) if (ref and rms is not None)
+                                   else None)
     if "locked" not in names:
         metrics.pop("locked")
         runs = {n: r for n, r in runs.items() if n in names} | {"locked": runs["locked"]}

@@ -19,7 +19,11 @@ The record file and the study directory's lock are in :mod:`gyrostab.studies.rec
 """
 from __future__ import annotations
 
+import asyncio
+import concurrent.futures
+import ctypes
 import json
+import logging
 import math
 import multiprocessing
 import os
@@ -34,6 +38,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from gyrostab.models.errors import GyrostabError, ParameterError
+from gyrostab.studies.points import run_point, warm_up
 from gyrostab.studies.progress import Progress
 from gyrostab.studies.records import (  # noqa: F401 - re-exported: the study's store
     HELD_LOCKS, POINTS_FILE, STUDY_FILE, PointStore, RecordFileWarning, open_study_dir)
@@ -66,8 +71,6 @@ def error_text(exc: BaseException) -> str:
 
 def run_tasks(tasks, what: str, base: dict, options: dict) -> list[dict]:
     """Run points one after the other; a record per point (``status`` ok or failed)."""
-    from gyrostab.studies.points import run_point
-
     out = []
     for t in tasks:
         start = time.perf_counter()
@@ -101,8 +104,6 @@ def _worker_init(what: str, base: dict, options: dict, parent: int | None = None
         except OSError:
             pass
     HELD_LOCKS.clear()
-    from gyrostab.studies.points import warm_up
-
     warm_up(what, base, options)
 
 
@@ -116,8 +117,6 @@ def die_with_parent(parent: int) -> None:
     thread that exits the process once its parent pid is no longer ``parent``."""
     if sys.platform.startswith("linux"):
         try:
-            import ctypes
-
             libc = ctypes.CDLL(None, use_errno=True)
             libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
         except (OSError, AttributeError):
@@ -137,11 +136,14 @@ class SerialExecutor:
     """Points one after the other in this process (the reference the parallel runs match)."""
 
     def run(self, what: str, base: dict, options: dict, tasks, on_record) -> None:
+        """Run ``tasks`` of command ``what`` on ``base`` with ``options`` one at a time, passing
+        each record to ``on_record``."""
         for task in tasks:
             for rec in run_tasks([task], what, base, options):
                 on_record(rec)
 
     def close(self) -> None:
+        """Nothing to release (no processes)."""
         pass
 
 
@@ -179,6 +181,8 @@ class LocalExecutor:
         self.close()
 
     def close(self, wait_for: bool = True) -> None:
+        """Shut the process pool down (waiting for its workers when ``wait_for``), cancelling queued
+        points."""
         if self._pool is not None:
             self._pool.shutdown(wait=wait_for, cancel_futures=True)
             self._pool = None
@@ -190,8 +194,6 @@ class LocalExecutor:
         self.close()
         ctx = _mp_context()
         if ctx.get_start_method() == "fork":
-            from gyrostab.studies.points import warm_up
-
             warm_up(what, base, options)  # compiled once here, inherited by every worker
         self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_worker_init,
                                          initargs=(what, base, options, os.getpid()))
@@ -290,7 +292,7 @@ DASK_MISSING = ("the 'distributed' package: pip install 'gyrostab[cluster]' "
 
 def _import_distributed():
     try:
-        import distributed
+        import distributed  # optional: the 'cluster' extra
     except ImportError:
         raise ParameterError("--scheduler", "distributed", DASK_MISSING,
                              reason="not installed") from None
@@ -313,15 +315,13 @@ def is_infrastructure_error(exc: BaseException) -> bool:
     """True for an error of the machinery, not of a point: a lost scheduler connection
     (cancelled futures, ``CommClosedError``), a worker killed on every try (``KilledWorker``),
     a connect timeout or other ``OSError``, a broken process pool."""
-    import asyncio
-    import concurrent.futures
-
     if isinstance(exc, (asyncio.CancelledError, concurrent.futures.CancelledError, OSError,
                         BrokenProcessPool, TimeoutError, asyncio.TimeoutError)):
         return True
     try:
+        # optional: distributed (the 'cluster' extra); without it no error is Dask's
         from distributed import KilledWorker
-        from distributed.comm.core import CommClosedError
+        from distributed.comm.core import CommClosedError  # optional: as above
     except ImportError:
         return False
     return isinstance(exc, (KilledWorker, CommClosedError))
@@ -357,8 +357,6 @@ class DaskExecutor:
         self.client = None
         self.reconnects = 0  # new clients made after a lost scheduler
         self.lost_rounds = 0  # rounds that lost points to the infrastructure
-        import logging
-
         try:
             if address == "local":
                 self.cluster = distributed.LocalCluster(
@@ -408,6 +406,7 @@ class DaskExecutor:
             self.reconnects += 1
 
     def close(self) -> None:
+        """Close the client, then the local cluster if this executor started one."""
         try:
             if self.client is not None:
                 self.client.close()
@@ -422,6 +421,7 @@ class DaskExecutor:
         self.close()
 
     def n_workers(self) -> int:
+        """Number of workers the scheduler knows now (at least 1; 1 when it cannot be asked)."""
         try:
             return max(1, len(self.client.scheduler_info()["workers"]))
         except Exception:  # noqa: BLE001
@@ -438,8 +438,6 @@ class DaskExecutor:
                                  "can import gyrostab (install it on every worker)",
                                  reason=error_text(exc)) from None
         try:
-            from gyrostab.studies.points import warm_up
-
             self.client.run(warm_up, what, base, options)  # CasADi objects once per worker
         except Exception:  # noqa: BLE001 - warming is best effort
             pass
@@ -538,6 +536,7 @@ class DaskExecutor:
 
 def _import_points() -> bool:
     """Run on every Dask worker before a study: gyrostab must be importable there."""
+    # lazy: run on the worker, the import is the check
     import gyrostab.studies.points  # noqa: F401
 
     return True

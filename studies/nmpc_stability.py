@@ -16,6 +16,7 @@ import math
 
 from gyrostab.models.scenario import load_scenario, preset_names
 from gyrostab.models.simulator import SimulationResult, Simulator
+from gyrostab.mpc.nmpc import NMPC
 
 #: Columns of :func:`stability_table`, in order.
 COLUMNS = ("preset", "hessian", "solver", "duration_s", "stop_reason", "solver_failures",
@@ -48,7 +49,6 @@ def run_preset(preset: str, hessian: str = "projected", duration: float = DEFAUL
                solver: str = "osqp-rti", overrides=()) -> tuple[dict, SimulationResult]:
     """The NMPC (``solver``, ``hessian``, the preset's other ``[controller]`` keys as the
     NMPC's defaults) on ``preset`` for ``duration`` s: ``(row, result)``."""
-    from gyrostab.mpc.nmpc import NMPC
 
     sc = load_scenario(preset, list(overrides))
     controller = NMPC.from_scenario(sc, solver=solver, hessian=hessian)

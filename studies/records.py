@@ -21,6 +21,7 @@ import warnings
 from pathlib import Path
 
 from gyrostab.models.errors import ParameterError
+from gyrostab.studies.common import _clean
 
 POINTS_FILE, STUDY_FILE = "points.jsonl", "study.json"
 #: The key of a line's checksum.
@@ -46,8 +47,6 @@ def checksum(record: dict) -> str:
 
 def record_line(record: dict) -> str:
     """One line of the record file (with newline): the JSON-safe record and its checksum."""
-    from gyrostab.studies.common import _clean
-
     clean = _clean(record)
     if SHA_KEY in clean:
         raise ValueError(f"a point record may not have a {SHA_KEY!r} key")
@@ -89,7 +88,7 @@ class DirLock:
     def __init__(self, out):
         self.out, self.fd = Path(out), None
         try:
-            import fcntl
+            import fcntl  # optional: POSIX only; elsewhere no lock
         except ImportError:  # not on POSIX: no lock
             return
         fd = os.open(self.out, os.O_RDONLY)
@@ -103,6 +102,7 @@ class DirLock:
         HELD_LOCKS.add(fd)
 
     def release(self) -> None:
+        """Drop the lock (closing its descriptor); a second call does nothing."""
         if self.fd is not None:
             HELD_LOCKS.discard(self.fd)
             os.close(self.fd)
@@ -168,11 +168,11 @@ class PointStore:
         return records
 
     def records(self) -> list[dict]:
+        """A copy of the list of records read and appended so far."""
         return list(self._records)
 
     def append(self, record: dict) -> None:
-        from gyrostab.studies.common import _clean
-
+        """Add ``record``: to memory and, for a file store, as one checksummed line, flushed."""
         line = record_line(record)
         self._records.append(_clean(record))
         if self._fh is not None:
@@ -180,6 +180,7 @@ class PointStore:
             self._fh.flush()
 
     def close(self) -> None:
+        """Close the record file and release the directory lock (a second call does nothing)."""
         if self._fh is not None:
             self._fh.close()
             self._fh = None
@@ -204,8 +205,6 @@ def open_study_dir(out, definition) -> PointStore:
     """The store of study directory ``out`` for ``definition`` (a
     :class:`~gyrostab.studies.sweep.StudyDefinition`): locked first; created with
     ``study.json`` on the first run; on a resume the stored definition must equal this one."""
-    from gyrostab.studies.common import _clean
-
     out = Path(out)
     try:
         out.mkdir(parents=True, exist_ok=True)

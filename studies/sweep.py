@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import hashlib
+import io
 import itertools
 import json
 import math
@@ -23,6 +24,7 @@ from gyrostab.models.params import SECTIONS
 from gyrostab.models.overrides import read_value, split_item
 from gyrostab.models.scenario import (TOP_KEYS, apply_overrides, key_type, renamed_key,
                                       scenario_from_dict)
+from gyrostab.studies.common import to_json, write_text_atomic
 
 WHAT = ("simulate", "size", "compare", "gz")
 #: Columns every result row has, before the varied keys and the metrics.
@@ -111,9 +113,11 @@ class Axis:
 
     @property
     def is_range(self) -> bool:
+        """True for a START:STOP:COUNT axis, False for a list of values."""
         return self.start is not None
 
     def to_dict(self) -> dict:
+        """The axis as a dict (with start, stop and count for a range)."""
         out = {"key": self.key, "values": list(self.values)}
         if self.is_range:
             out.update(start=self.start, stop=self.stop, count=len(self.values))
@@ -189,11 +193,12 @@ class Point:
 
     @property
     def id(self) -> str:
+        """The point's id: :func:`point_id` of its overrides."""
         return point_id(self.overrides)
 
 
 def _point(index: int, keys, values) -> Point:
-    vals = dict(zip(keys, values))
+    vals = dict(zip(keys, values, strict=True))
     return Point(index, vals, tuple(f"{k}={toml_value(v)}" for k, v in vals.items()))
 
 
@@ -207,14 +212,14 @@ def grid_points(axes: typing.Sequence[Axis]) -> list[Point]:
 def lhs_points(axes: typing.Sequence[Axis], n: int, seed: int = 0) -> list[Point]:
     """``n`` Latin-hypercube points (``scipy.stats.qmc``): a range key is sampled between its
     START and STOP (whole numbers for an integer key), a list key picks one of its values."""
-    from scipy.stats import qmc
+    from scipy.stats import qmc  # lazy: scipy.stats is slow to import, only --sample needs it
 
     u = qmc.LatinHypercube(d=len(axes), seed=seed).random(n)
     keys = [a.key for a in axes]
     points = []
     for i, row in enumerate(u):
         vals = []
-        for a, ui in zip(axes, row):
+        for a, ui in zip(axes, row, strict=True):
             if a.is_range:
                 v = a.start + ui * (a.stop - a.start)
                 vals.append(int(round(v)) if a.integer else float(v))
@@ -241,14 +246,17 @@ class StudyDefinition:
 
     @property
     def keys(self) -> list[str]:
+        """The varied keys, in axis order."""
         return [a.key for a in self.axes]
 
     def points(self) -> list[Point]:
+        """The study's points: the full grid, or ``sample`` Latin-hypercube points."""
         if self.sample is not None:
             return lhs_points(self.axes, self.sample, self.seed)
         return grid_points(self.axes)
 
     def to_dict(self) -> dict:
+        """The definition as a dict (what :meth:`fingerprint` hashes and ``study.json`` holds)."""
         return {"scenario": self.scenario, "what": self.what, "options": dict(self.options),
                 "axes": [a.to_dict() for a in self.axes], "sample": self.sample,
                 "seed": self.seed, "base": self.base}
@@ -313,10 +321,12 @@ class ResultTable:
 
     @property
     def columns(self) -> list[str]:
+        """The table's columns, in order."""
         return list(ROW_HEAD) + list(self.keys) + list(ROW_TAIL) + list(self.metrics)
 
     @property
     def failed(self) -> int:
+        """Number of points whose status is ``failed``."""
         return sum(1 for r in self.rows if r["status"] == "failed")
 
     @property
@@ -325,15 +335,14 @@ class ResultTable:
         return sum(1 for r in self.rows if r["status"] == DIVERGED)
 
     def to_dict(self) -> dict:
+        """The table as a dict: keys, metrics, columns, rows and the point, failed and diverged
+        counts."""
         return {"keys": list(self.keys), "metrics": list(self.metrics),
                 "columns": self.columns, "rows": [dict(r) for r in self.rows],
                 "points": len(self.rows), "failed": self.failed, "diverged": self.diverged}
 
     def write_csv(self, path) -> None:
-        import io
-
-        from gyrostab.studies.common import write_text_atomic
-
+        """Write the table as CSV to ``path`` (atomically; floats exact, non-finite ones empty)."""
         cols = self.columns
         buf = io.StringIO()
         w = csv.writer(buf)
@@ -343,8 +352,7 @@ class ResultTable:
         write_text_atomic(path, buf.getvalue())
 
     def write_json(self, path) -> None:
-        from gyrostab.studies.common import to_json, write_text_atomic
-
+        """Write :meth:`to_dict` as JSON to ``path`` (atomically)."""
         write_text_atomic(path, to_json(self.to_dict()) + "\n")
 
 

@@ -9,10 +9,13 @@ from __future__ import annotations
 
 import argparse
 
+from gyrostab.models import compile_cache as cc
 from gyrostab.studies.common import format_value, print_json, print_table
 
 
 def register(sub) -> None:
+    """Add the ``cache`` parser (actions ``info`` and ``clear``) to the sub-command parsers ``sub``.
+    """
     p = sub.add_parser("cache", help="show or clear the cache of compiled functions",
                        description="The cache of CasADi functions compiled to C: show its "
                                    "folder and artifacts (each checked against its manifest), "
@@ -30,7 +33,6 @@ def register(sub) -> None:
 
 def cache_summary() -> dict:
     """The cache folder, its artifacts (name, size in bytes, state) and temporaries."""
-    from gyrostab.models import compile_cache as cc
 
     folder = cc.cache_dir()
     arts = cc.artifacts(folder)
@@ -47,6 +49,8 @@ def cache_summary() -> dict:
 
 
 def run_info(args: argparse.Namespace) -> int:
+    """``gyrostab cache info``: print the cache folder, its artifacts (size in kB, state) and
+    temporaries, or them as JSON; exit status 0."""
     s = cache_summary()
     if args.json:
         print_json(s)
@@ -65,8 +69,9 @@ def run_info(args: argparse.Namespace) -> int:
 
 
 def run_clear(args: argparse.Namespace) -> int:
-    from gyrostab.models import compile_cache as cc
 
+    """``gyrostab cache clear``: remove what :func:`models.compile_cache.clear` may and list it (or
+    as JSON); exit status 0."""
     folder = cc.cache_dir()
     removed = cc.clear(folder)
     if args.json:

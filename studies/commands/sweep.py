@@ -6,6 +6,7 @@ import sys
 import warnings
 
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.limits import check_run_length
 from gyrostab.mpc.factory import controllers_help
 from gyrostab.mpc.factory import parse_controllers as parse_controller_names
 from gyrostab.studies.common import (add_csv_arg, add_scenario_args, check_outputs, note_written,
@@ -92,8 +93,6 @@ def definition_from_args(args: argparse.Namespace):
         if kinds:
             options["controllers"] = kinds
         if args.duration is not None:
-            from gyrostab.models.limits import check_run_length
-
             sim = base.simulation  # refused up front, not in every point
             check_run_length("--duration", args.duration, sim.dt, sim.substeps)
             options["duration"] = args.duration

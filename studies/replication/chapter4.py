@@ -102,7 +102,7 @@ def _statements() -> list[ReplicationRow]:
     for label, spec in HULLS.items():
         case = f"section 4.2 statements on our {label}"
 
-        def a40(mass=450.0, kg=0.4, beam=1.0, lcg=None):
+        def a40(mass=450.0, kg=0.4, beam=1.0, lcg=None, spec=spec):
             c = _curve(spec, mass, kg, beam, lcg, top=40.0)
             return criterion_values(c.angles_rad, c.gz_m, c.gm0_m, SET)["area_0_40"]
 

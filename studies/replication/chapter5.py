@@ -89,6 +89,10 @@ def gain_rows() -> list[ReplicationRow]:
 
 
 def case_rows() -> list[ReplicationRow]:
+    """Per thesis case of chapter 5, ours against the published: the largest gyro torque (N m),
+    the recovery time (s), the largest recovered initial roll (deg) or the time the gyro stays
+    effective (s); a torque or recovery time that disagrees notes ours with near-continuous
+    feedback (dt 1 ms)."""
     rows: list[ReplicationRow] = []
     for name, pub in THESIS.items():
         m = _run(name)

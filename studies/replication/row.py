@@ -21,4 +21,5 @@ class ReplicationRow:
     note: str = ""
 
     def to_dict(self) -> dict:
+        """The row as a dict of its fields."""
         return asdict(self)

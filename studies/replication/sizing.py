@@ -11,6 +11,9 @@ return the masses; the torque follows as ``H theta_dot = 606 N m``.
 from __future__ import annotations
 
 from gyrostab.models.constants import GRAVITY_M_S2
+from gyrostab.models.scenario import load_scenario
+from gyrostab.sizing.options import SizingOptions
+from gyrostab.sizing.static import solve_static
 from gyrostab.studies.replication.chapter4 import THESIS_LEVER_M, THESIS_LEVER_NM
 from gyrostab.studies.replication.row import ReplicationRow
 
@@ -20,7 +23,6 @@ TOLERANCE = 0.02   # issue 5: masses within 2 %
 
 def thesis_options(spin_rad_s: float):
     """The sizing options that reproduce one column of Table 4.3.2."""
-    from gyrostab.sizing.options import SizingOptions
 
     return SizingOptions(required_gz_added_m=THESIS_LEVER_M, count_gyro_mass=False,
                          precession_rate_max_rad_s=10.0, theta_design_deg=0.0,
@@ -29,9 +31,9 @@ def thesis_options(spin_rad_s: float):
 
 
 def rows() -> list[ReplicationRow]:
-    from gyrostab.models.scenario import load_scenario
-    from gyrostab.sizing.static import solve_static
 
+    """Table 4.3.2 re-derived: per thesis flywheel its mass (kg, within 2 %) and gyro torque (N m,
+    within 1 %), ours against the thesis's."""
     scenario = load_scenario("thesis-water-a")   # m_all = 290 + 140 + 20 = 450 kg
     out = []
     for case, spin, mass in CASES:
