@@ -57,7 +57,7 @@ def test_write_then_read_gives_the_same_hull(tmp_path, hull):
     back = read_britfair(p)
     assert np.array_equal(back.x, hull.x)
     assert back.knuckles == hull.knuckles
-    for a, b in zip(back.halves, hull.halves):
+    for a, b in zip(back.halves, hull.halves, strict=True):
         assert np.array_equal(a, b)
 
 
@@ -67,7 +67,8 @@ def test_tangency_values_are_skipped(tmp_path):
 
 
 @pytest.mark.parametrize("edit, line, word", [
-    (lambda s: s.replace("1.500 0.000\n0\n2 0.0 -999", "1.500 zz\n0\n2 0.0 -999", 1), 5, "z of point 2"),
+    (lambda s: s.replace("1.500 0.000\n0\n2 0.0 -999", "1.500 zz\n0\n2 0.0 -999", 1), 5,
+     "z of point 2"),
     (lambda s: s.replace("0 0 0\n", ""), 18, "end record"),
     (lambda s: s.replace("1\n2 0.0 0.0", "2\n2 0.0 0.0", 1), 2, "type code 1"),
     (lambda s: s.replace("2 0.0 -999\n1.500 0.000", "2 0.0 -999\n1.400 0.000", 1), 7, "knuckle"),

@@ -4,8 +4,9 @@ import math
 import numpy as np
 import pytest
 
-from gyrostab.models.disturbances import (disturbance_for, froude_krylov_moment, irregular_components,
-                                 ittc_spectrum, thesis_wave_moment)
+from gyrostab.models.disturbances import (disturbance_for, froude_krylov_moment,
+                                          irregular_components, ittc_spectrum,
+                                          thesis_wave_moment)
 
 
 def test_thesis_wave_moment_value():

@@ -22,7 +22,8 @@ def test_linearisation_equals_finite_differences(preset, name):
             (_f(m, x0 + eps * e, 12.0, [30.0, 5.0], p) - _f(m, x0 - eps * e, 12.0, [30.0, 5.0], p))
             / (2 * eps) for e in np.eye(4)])
         np.testing.assert_allclose(A, fd, rtol=1e-6, atol=1e-6)
-        fdu = (_f(m, x0, 12.0 + eps, [30.0, 5.0], p) - _f(m, x0, 12.0 - eps, [30.0, 5.0], p)) / (2 * eps)
+        fdu = ((_f(m, x0, 12.0 + eps, [30.0, 5.0], p) - _f(m, x0, 12.0 - eps, [30.0, 5.0], p))
+               / (2 * eps))
         np.testing.assert_allclose(B.ravel(), fdu, rtol=1e-6, atol=1e-8)
 
 

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 from gyrostab.models.errors import InputFileError, ParameterError
-from gyrostab.models.hull import (GZTable, Hull, box_hull, load_hull, load_hull_or_table, read_gz_table_csv,
-                         read_offsets_csv, round_bilge_hull)
+from gyrostab.models.hull import (GZTable, Hull, box_hull, load_hull, load_hull_or_table,
+                                  read_gz_table_csv, read_offsets_csv, round_bilge_hull)
 
 
 def test_box_dimensions_and_volume():
@@ -22,7 +22,7 @@ def test_round_bilge_generator_and_shipped_file_agree():
     shipped = load_hull("newt-round-bilge")
     assert gen.n_sections == shipped.n_sections == 40
     assert np.allclose(gen.x, shipped.x, atol=1e-12)
-    for a, b in zip(gen.halves, shipped.halves):
+    for a, b in zip(gen.halves, shipped.halves, strict=True):
         assert np.allclose(a, b, atol=1e-12)
     assert shipped.box_dims is None
     assert shipped.length_m == pytest.approx(2.5) and shipped.beam_m == pytest.approx(1.0)
@@ -85,11 +85,13 @@ def test_gz_table_csv(tmp_path):
     a = np.arange(0, 181, 5.0)
     gz = 0.3 * np.sin(np.radians(a)) + 0.05 * np.sin(np.radians(2 * a))
     p = tmp_path / "gz.csv"
-    p.write_text("heel_deg,gz_m\n" + "\n".join(f"{x},{g}" for x, g in zip(a, gz)) + "\n")
+    p.write_text("heel_deg,gz_m\n"
+                 + "\n".join(f"{x},{g}" for x, g in zip(a, gz, strict=True)) + "\n")
     t = load_hull_or_table(str(p))
     assert isinstance(t, GZTable)
     assert t.gm0_m == pytest.approx(0.3 + 0.1, rel=2e-3)   # slope at 0: 0.3 + 2 * 0.05
-    assert t.gz_at(np.radians([45.0]))[0] == pytest.approx(0.3 * np.sin(np.pi / 4) + 0.05, abs=1e-12)
+    assert t.gz_at(np.radians([45.0]))[0] == pytest.approx(0.3 * np.sin(np.pi / 4) + 0.05,
+                                                           abs=1e-12)
     p.write_text("heel_deg,gz_m\n0,0\n10,0.1\n5,0.05\n")
     with pytest.raises(InputFileError, match="line 4.*increase"):
         read_gz_table_csv(p)

@@ -7,7 +7,8 @@ import pytest
 import gyrostab.models.hydrostatics as hs
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.hull import GZTable, box_hull, load_hull
-from gyrostab.models.hydrostatics import (cross_curves, gz_curve, upright_hydrostatics, vessel_gz_curve)
+from gyrostab.models.hydrostatics import (cross_curves, gz_curve, upright_hydrostatics,
+                                          vessel_gz_curve)
 
 RHO = 1025.0
 

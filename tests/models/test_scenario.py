@@ -2,7 +2,8 @@
 import pytest
 
 from gyrostab.models.errors import InputFileError, ParameterError
-from gyrostab.models.scenario import load_scenario, preset_names, scenario_from_dict, scenario_to_toml
+from gyrostab.models.scenario import (load_scenario, preset_names, scenario_from_dict,
+                                      scenario_to_toml)
 
 THESIS_PRESETS = {"thesis-land", "thesis-water-a", "thesis-water-b", "thesis-disturbed-constant",
                   "thesis-disturbed-periodic-wave", "thesis-disturbed-periodic"}
@@ -13,7 +14,8 @@ def test_presets_present_with_published_gains():
     assert load_scenario("thesis-land").controller.gains == (-207.0, 10.0, -845.0, 132.0)
     assert load_scenario("thesis-water-b").controller.gains == (-38.3, 6.85, -52.9, 394.4)
     s = load_scenario("thesis-disturbed-periodic")
-    assert (s.wave.kind, s.wind.kind, s.wind.speed, s.wind.period) == ("regular", "periodic", 15.0, 5.0)
+    assert (s.wave.kind, s.wind.kind, s.wind.speed, s.wind.period) == ("regular", "periodic",
+                                                                        15.0, 5.0)
     assert s.vessel.body_mass + s.vessel.point_mass + s.gyro.mass == 450.0  # imp3.m m_all
 
 
@@ -34,7 +36,8 @@ def test_show_has_every_key_with_unit():
 
 
 def test_overrides_apply_and_are_typed():
-    s = load_scenario("thesis-water-a", ["gyro.mass=10", "wave.kind=regular", "controller.gains=[1,2,3,4]"])
+    s = load_scenario("thesis-water-a", ["gyro.mass=10", "wave.kind=regular",
+                                         "controller.gains=[1,2,3,4]"])
     assert s.gyro.mass == 10.0 and isinstance(s.gyro.mass, float)
     assert s.wave.kind == "regular" and s.controller.gains == (1.0, 2.0, 3.0, 4.0)
 
@@ -91,6 +94,6 @@ def test_renamed_precession_keys_still_load_with_a_warning(old, new, value):
     section, key = new.split(".")
     assert getattr(getattr(s, section), key) == value
     with pytest.warns(DeprecatedKeyWarning, match=new):
-        assert getattr(getattr(s, section), "precession_limit_deg") == value
+        assert getattr(s, section).precession_limit_deg == value
     text = scenario_to_toml(s)
     assert f"{key} = {value}" in text and "precession_limit_deg" not in text

@@ -74,9 +74,11 @@ def test_thesis_tables_5_3_2_to_5_3_4(preset):
         s = preset(name)
         ends[name] = Simulator(s).run(make_controller(s)).metrics
     c = ends["thesis-disturbed-constant"]
-    assert c["stop_reason"] == "precession_limit" and c["endurance_s"] == pytest.approx(1.5, abs=0.3)
+    assert c["stop_reason"] == "precession_limit"
+    assert c["endurance_s"] == pytest.approx(1.5, abs=0.3)
     w = ends["thesis-disturbed-periodic-wave"]
-    assert w["stop_reason"] == "precession_limit" and w["endurance_s"] == pytest.approx(8.0, abs=1.2)
+    assert w["stop_reason"] == "precession_limit"
+    assert w["endurance_s"] == pytest.approx(8.0, abs=1.2)
     p = ends["thesis-disturbed-periodic"]
     assert p["stop_reason"] == "duration" and p["endurance_s"] is None
     assert p["max_abs_precession_deg"] < 90

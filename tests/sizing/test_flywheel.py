@@ -1,4 +1,5 @@
-"""Flywheel physics: closed forms of inertia, stress, windage, bearings, spin-up; materials; options."""
+"""Flywheel physics: closed forms of inertia, stress, windage, bearings, spin-up; materials;
+options."""
 import math
 
 import pytest
@@ -74,7 +75,7 @@ def test_quantities_are_symbolic_and_numeric_alike():
 
 
 def test_materials_table_has_sources_and_overrides():
-    for name, mat in MATERIALS.items():
+    for mat in MATERIALS.values():
         assert mat.source and mat.density_kg_m3 > 0 and mat.allowable_stress_Pa > 0
     m = material("cfrp", allowable_stress_Pa=500e6)
     assert m.allowable_stress_MPa == pytest.approx(500) and "overridden" in m.source
@@ -172,7 +173,8 @@ def test_rim_design_momentum_is_the_core_models():
                  gyro={"thickness": d.thickness_m, "shape_factor": k})
     H = float(GyroRollModel().angular_momentum(parameter_vector(sc)))
     assert d.angular_momentum_Nms == pytest.approx(H, rel=1e-12)
-    # the core model's IG11 = IG33 / 2 + m t^2 / 12 is the annulus's m (r^2 + r_i^2) / 4 + m t^2 / 12
+    # the core model's IG11 = IG33 / 2 + m t^2 / 12 is the annulus's
+    # m (r^2 + r_i^2) / 4 + m t^2 / 12
     J = inertias(fw.design_parameter_vector(parameter_vector(sc), m, r, d.thickness_m, om, k))
     assert float(J.IG11) == pytest.approx(m * (r ** 2 + d.inner_radius_m ** 2) / 4
                                           + m * d.thickness_m ** 2 / 12, rel=1e-12)

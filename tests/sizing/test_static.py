@@ -9,8 +9,8 @@ from gyrostab.models.errors import ParameterError
 from gyrostab.models.scenario import load_scenario, replace
 from gyrostab.sizing.flywheel import rim_speed_limit
 from gyrostab.sizing.options import SizingOptions
-from gyrostab.sizing.static import (M_S, R_S, W_S, StaticProblem, build_context, max_momentum_design,
-                           objective_weights, solve_static)
+from gyrostab.sizing.static import (M_S, R_S, W_S, StaticProblem, build_context,
+                                    max_momentum_design, objective_weights, solve_static)
 from gyrostab.studies.replication.sizing import thesis_options
 
 
@@ -154,7 +154,8 @@ def test_curve_with_maximum_below_25_deg_is_infeasible(water_a, tmp_path):
     path = tmp_path / "low_max.csv"
     a = np.arange(0, 91, 5.0)
     gz = 0.3 * np.sin(np.radians(a) * 4) * (a <= 45)     # max at 22.5 deg
-    path.write_text("heel_deg,gz_m\n" + "\n".join(f"{x:g},{y:.6f}" for x, y in zip(a, gz)))
+    path.write_text("heel_deg,gz_m\n"
+                    + "\n".join(f"{x:g},{y:.6f}" for x, y in zip(a, gz, strict=True)))
     res = solve_static(water_a, SizingOptions(gz_table=str(path)))
     assert res.status == "infeasible"
     assert "angle_of_max_gz" in res.reason
@@ -181,7 +182,7 @@ def test_table_path_matches_the_hull_path(water_a, tmp_path):
     c = gz_curve(load_hull("box"), 450.0, 0.4, angles_deg=np.arange(0, 181, 1.0))
     path = tmp_path / "box.csv"
     path.write_text(f"# gm0_m = {c.gm0_m}\n" + "\n".join(
-        f"{a:g},{g:.12f}" for a, g in zip(c.angles_deg, c.gz_m)))
+        f"{a:g},{g:.12f}" for a, g in zip(c.angles_deg, c.gz_m, strict=True)))
     hull = solve_static(water_a, SizingOptions(count_gyro_mass=False))
     table = solve_static(water_a, SizingOptions(gz_table=str(path), count_gyro_mass=False))
     assert hull.status == table.status == "optimal"

@@ -20,7 +20,8 @@ def _json(capsys, argv):
 def test_simulate_json_has_the_issue_keys(capsys):
     d = _json(capsys, ["simulate", "--scenario", "thesis-disturbed-constant", "--json"])
     assert SIMULATE_KEYS <= set(d)
-    assert d["stop_reason"] == "precession_limit" and d["endurance_s"] == pytest.approx(1.5, abs=0.3)
+    assert d["stop_reason"] == "precession_limit"
+    assert d["endurance_s"] == pytest.approx(1.5, abs=0.3)
     assert d["gains"] == [-23.0, 16.0, -2902.0, 283.8] and d["dt_s"] == 0.01
 
 

@@ -17,7 +17,7 @@ def test_nondominated_on_a_constructed_set():
     end = [1.0, 0.5, 3.0, 3.0, 20.0, 20.0]
     keep = nondominated(mass, end)
     assert keep.tolist() == [True, False, True, False, True, False]
-    pts = list(zip(mass, end))
+    pts = list(zip(mass, end, strict=True))
     for i, k in enumerate(keep):
         others = [pts[j] for j in range(len(pts)) if j != i]
         assert k == (not any(_dominates(o, pts[i]) for o in others))
@@ -65,8 +65,10 @@ def test_failed_mass_is_a_row_with_its_error():
     assert front.fronts()["pole"] == [True, False]
 
 
-@pytest.mark.parametrize("text, points, key", [("5:2", 3, "--mass-range"), ("a:b", 3, "--mass-range"),
-                                               ("-1:4", 3, "--mass-range"), ("2:4", 0, "--points")])
+@pytest.mark.parametrize("text, points, key", [("5:2", 3, "--mass-range"),
+                                               ("a:b", 3, "--mass-range"),
+                                               ("-1:4", 3, "--mass-range"),
+                                               ("2:4", 0, "--points")])
 def test_bad_mass_range(text, points, key):
     with pytest.raises(ParameterError, match=key):
         parse_mass_range(text, points)
