@@ -4,9 +4,8 @@ notes/hydro.md section 1).
 Line 1 a name; line 2 the type code (1 = sections); then a blank-separated number stream: per
 curve a header ``n CI X`` (n points, curve id, section x in m; ``X = -999`` continues the
 previous section across a knuckle and its first point repeats the knuckle point), n pairs
-``y z`` (starboard half,
-keel first, m), a tangency code (0 none; non-zero is followed by two tangent values, which the KTH
-reader skips), and finally ``0 0 0``.
+``y z`` (starboard half, keel first, m), a tangency code (0 none; non-zero is followed by two
+tangent values, which the KTH reader skips), and finally ``0 0 0``.
 """
 from __future__ import annotations
 

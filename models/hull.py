@@ -57,8 +57,8 @@ def round_bilge_hull(length: float = NEWT_LENGTH_M, beam: float = NEWT_BEAM_M,
     Each section: flat bottom from the keel, a quarter-circle bilge of radius r, a vertical side to
     the sheer at z = depth. Towards the ends the half-breadth shrinks by ``1 - end_taper xi^4``
     and the keel rises by ``rocker xi^4`` (m), xi = 2x/L - 1 in [-1, 1]; the bilge radius is
-    scaled with the
-    half-breadth. Lengths in m. Used to generate ``models/hulls/newt_round_bilge.bri``.
+    scaled with the half-breadth. Lengths in m. Used to generate
+    ``models/hulls/newt_round_bilge.bri``.
     """
     xs = np.linspace(0.0, length, n_sections)
     halves = []

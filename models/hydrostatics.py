@@ -5,9 +5,9 @@ half-plane ``-y sin(phi) + z cos(phi) <= c_s``; with trim theta (positive bow do
 in body axes is n = (-sin theta, -sin phi cos theta, cos phi cos theta), so section s at x_s is
 cut at ``c_s = (c + x_s sin theta) / cos theta``. In the heeled section frame
 (Y, Z) = (y cos phi + z sin phi, -y sin phi + z cos phi) the clipped area and first moments
-follow from Green's theorem written with
-dZ only (A = oint Y dZ, int Y dA = oint Y^2/2 dZ, int Z dA = oint Y Z dZ): the cut line Z = c_s adds
-nothing, so each edge is simply clipped to Z <= c_s, all sections and heels at once (numpy).
+follow from Green's theorem written with dZ only (A = oint Y dZ, int Y dA = oint Y^2/2 dZ,
+int Z dA = oint Y Z dZ): the cut line Z = c_s adds nothing, so each edge is simply clipped to
+Z <= c_s, all sections and heels at once (numpy).
 Integration along x is the trapezoid rule. The sinkage c is found by safeguarded Newton with the
 waterplane width as derivative; the trim by Newton on the trimming lever
 ``(B - G) . e_L = 0``, e_L = (cos theta, -sin theta sin phi, sin theta cos phi) the horizontal
