@@ -38,6 +38,7 @@ class ParetoFront:
     wall_s: float
 
     def rows(self) -> list[dict]:
+        """One CSV row per point (:data:`CSV_COLUMNS` and ``reason``; SI units as named)."""
         out = []
         for i, r in enumerate(self.points):
             fw = r.flywheel or {}
@@ -54,6 +55,7 @@ class ParetoFront:
         return out
 
     def to_dict(self) -> dict:
+        """The front as a dict: method, rows, wall time (s) and every design."""
         return {"method": "epsilon-constraint (min mass s.t. power <= eps)",
                 "points": self.rows(), "wall_s": self.wall_s,
                 "designs": [p.to_dict() for p in self.points]}
