@@ -15,16 +15,17 @@ import hashlib
 import json
 import math
 import os
-import tempfile
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
+from gyrostab.models.atomic import write_text_atomic
+from gyrostab.models.constants import GRAVITY_M_S2, SEA_WATER_DENSITY_KG_M3
 from gyrostab.models.errors import ParameterError
 
-GRAVITY = 9.81  # m/s^2, thesis Tables 5.1.1-5.3.1  # TODO(h1 constants): use models.constants
+GRAVITY = GRAVITY_M_S2  # m/s^2 (models.constants)
 #: Default wave periods: START, STOP (s), COUNT.
 DEFAULT_PERIODS = (0.8, 8.0, 30)
 #: Bump when the stored layout or the set-up changes: old cache files are then ignored.
@@ -211,10 +212,7 @@ def from_record(rec: dict, source: str) -> HydroCoefficients:
 
 def _write_json(path: Path, rec: dict) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        json.dump(rec, fh)
-    os.replace(tmp, path)
+    write_text_atomic(path, json.dumps(rec))
 
 
 def shipped_records() -> list[dict]:
@@ -235,7 +233,7 @@ def _shipped_match(key_fields: dict) -> dict | None:
 
 # ------------------------------------------------------------------------- the entry point
 def hydro_coefficients(hull, displacement_kg: float, kg_m: float, lcg_m: float | None = None,
-                       water_density: float = 1025.0, periods_s=None, panels: int | None = None,
+                       water_density: float = SEA_WATER_DENSITY_KG_M3, periods_s=None, panels: int | None = None,
                        g: float = GRAVITY, use_cache: bool = True, use_shipped: bool = True,
                        progress=None) -> HydroCoefficients:
     """Coefficients of ``hull`` (a section or mesh hull) floating upright at its equilibrium for
@@ -304,7 +302,7 @@ def scenario_hydro(scenario, periods_s=None, panels: int | None = None, use_cach
     v = scenario.vessel
     hull = load_hull(v.hull, v.length, v.width, v.height)
     c = hydro_coefficients(hull, scenario.displacement_kg, v.kg, v.lcg_m,
-                           scenario.wave.water_density, periods_s, panels, GRAVITY, use_cache,
+                           scenario.vessel.water_density, periods_s, panels, GRAVITY, use_cache,
                            use_shipped, progress)
     model = model_for(scenario)
     inertia = float(model.roll_inertia(np.zeros(4), parameter_vector(scenario)))

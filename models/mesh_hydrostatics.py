@@ -17,6 +17,7 @@ import math
 import numpy as np
 
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.gz_results import GZCurve, UprightHydrostatics, _angles, curve_summary
 from gyrostab.models.mesh import MeshHull, clipped_properties
 
 _DPHI = 1e-4       # rad, heel step of the GM0 slope
@@ -123,7 +124,6 @@ def _check(mesh: MeshHull, displacement_kg, kg_m, lcg_m, water_density):
 def mesh_upright_hydrostatics(mesh: MeshHull, displacement_kg, kg_m, lcg_m=None,
                               water_density=1025.0):
     """:class:`models.hydrostatics.UprightHydrostatics` of a mesh hull (free trim)."""
-    from gyrostab.models.hydrostatics import UprightHydrostatics
 
     V, kg, lcg = _check(mesh, displacement_kg, kg_m, lcg_m, water_density)
     G = (lcg, 0.0, kg)
@@ -152,7 +152,6 @@ def mesh_gz_curve(mesh: MeshHull, displacement_kg, kg_m, lcg_m=None,
                   angles_deg=None, free_trim=True, water_density=1025.0):
     """:class:`models.hydrostatics.GZCurve` of a mesh hull at the heels ``angles_deg``
     (default 0..180 deg by 1 deg)."""
-    from gyrostab.models.hydrostatics import GZCurve, _angles, curve_summary
 
     a = _angles(np.arange(0.0, 181.0, 1.0) if angles_deg is None else angles_deg)
     V, kg, lcg = _check(mesh, displacement_kg, kg_m, lcg_m, water_density)

@@ -20,6 +20,7 @@ import os
 import time
 from pathlib import Path
 
+from gyrostab.models.atomic import write_bytes_atomic
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import Scenario
 from gyrostab.studies.common import to_json, write_text_atomic
@@ -89,7 +90,7 @@ def _write_figures(out: Path, sections: list[dict]) -> list[dict]:
         figures = []
         for f in s.get("figures", []):
             if f.get("png_base64"):
-                (out / f["file"]).write_bytes(base64.b64decode(f["png_base64"]))
+                write_bytes_atomic(out / f["file"], base64.b64decode(f["png_base64"]))
             figures.append({"file": f["file"], "caption": f["caption"]})
         clean.append({**s, "figures": figures})
     return clean

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from gyrostab.models.atomic import write_text_atomic
 from gyrostab.models.hydro_coefficients import _key_fields, hydro_coefficients, to_record
 from gyrostab.models.scenario import load_scenario
 from gyrostab.models.wetted_mesh import wetted_mesh
@@ -33,7 +34,7 @@ def generate(stem: str, preset: str) -> Path:
     rec = to_record(c, _key_fields(mesh, periods, GRAVITY))
     rec["preset"] = preset
     path = HERE / f"{stem}.json"
-    path.write_text(json.dumps(rec, indent=1) + "\n")
+    write_text_atomic(path, json.dumps(rec, indent=1) + "\n")
     return path
 
 

@@ -7,14 +7,13 @@ and the locked-gyro natural roll period with the added inertia (docs/hydrodynami
 from __future__ import annotations
 
 import argparse
-import csv
-import os
-import tempfile
 
 import numpy as np
 
+from gyrostab.models.atomic import savefig_atomic
 from gyrostab.models.hydro_coefficients import DEFAULT_PERIODS, parse_periods, scenario_hydro
-from gyrostab.studies.common import add_scenario_args, print_json, print_table, scenario_from_args
+from gyrostab.studies.common import (add_scenario_args, check_outputs, print_json, print_table, scenario_from_args,
+                                     write_csv as write_rows_csv)
 from gyrostab.studies.progress import Progress
 
 #: Per-period columns of the table, the CSV and the plot.
@@ -77,14 +76,8 @@ def _relative_change(a: dict, b: dict) -> dict:
 
 def write_csv(res: dict, path: str) -> None:
     """The per-period columns as CSV (written through a temporary file)."""
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
-    with os.fdopen(fd, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(COLUMNS)
-        for i in range(len(res["periods_s"])):
-            w.writerow([f"{float(res[k][i]):.9g}" for k in COLUMNS])
-    os.replace(tmp, path)
+    rows = [{k: f"{float(res[k][i]):.9g}" for k in COLUMNS} for i in range(len(res["periods_s"]))]
+    write_rows_csv(path, rows, COLUMNS)
 
 
 def plot(res: dict, path: str) -> None:
@@ -121,13 +114,15 @@ def plot(res: dict, path: str) -> None:
     fig.suptitle(f"{res['hull']}: {res['panels']} panels, roll about G"
                  + ("" if tn is None else f"; natural roll period {tn:.3g} s (dashed)"))
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    savefig_atomic(fig, path, dpi=100)
     plt.close(fig)
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``gyrostab hydro``; returns the exit status."""
     scenario = scenario_from_args(args)
     periods = parse_periods(args.periods)
+    check_outputs(args)  # --csv, --plot: before the solve, and without creating the files
     res = _solve(scenario, periods, args.panels, args, "bem")
     if args.convergence:
         fine = _solve(scenario, periods, 2 * res["panels"], args, "bem 2N")

@@ -1,0 +1,90 @@
+"""The result types of the hydrostatics, shared by the section-based
+(:mod:`models.hydrostatics`) and the mesh-based (:mod:`models.mesh_hydrostatics`) computations:
+upright hydrostatics, the GZ curve and its summary, and the check of a heel grid."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from gyrostab.models.errors import ParameterError
+
+
+@dataclass(frozen=True)
+class UprightHydrostatics:
+    """Upright free-floating hydrostatics. Lengths in m, areas m^2, trim in deg (bow down +)."""
+
+    displacement_kg: float
+    volume_m3: float
+    draught_m: float
+    draught_aft_m: float
+    draught_fwd_m: float
+    trim_deg: float
+    kb_m: float
+    bm_m: float
+    kg_m: float
+    gm0_m: float
+    waterplane_area_m2: float
+    lcb_m: float
+    lcg_m: float
+
+    def to_dict(self) -> dict:
+        """The fields as a dict (units as in the field names; trim in deg)."""
+        return dict(self.__dict__)
+
+
+@dataclass(frozen=True)
+class GZCurve:
+    """A GZ curve: heels (deg and rad), GZ in m, and its summary (physics.md section 5).
+
+    ``vanishing_angle_deg``: first heel above the angle of maximum GZ where GZ falls to 0 (linear
+    interpolation); the end of the range if GZ stays positive (GZ(180 deg) = 0 for a symmetric
+    hull); 0 if GZ is never positive. ``deck_edge_angle_deg``/``bilge_angle_deg`` only for a box:
+    tan = 2 (D - T)/B and 2 T/B (notes/hydro.md section 3). ``trims_deg``: trim at each heel.
+    """
+
+    hull: str
+    displacement_kg: float | None
+    kg_m: float | None
+    lcg_m: float | None
+    free_trim: bool
+    angles_deg: np.ndarray
+    angles_rad: np.ndarray
+    gz_m: np.ndarray
+    trims_deg: np.ndarray | None
+    gm0_m: float
+    draught_m: float | None
+    trim_deg: float | None
+    max_gz_m: float
+    angle_of_max_gz_deg: float
+    vanishing_angle_deg: float | None
+    deck_edge_angle_deg: float | None = None
+    bilge_angle_deg: float | None = None
+
+    def to_dict(self) -> dict:
+        """The fields as a dict (arrays kept as numpy; angles in deg and rad, GZ in m)."""
+        return dict(self.__dict__)
+
+
+def curve_summary(angles_deg: np.ndarray, gz: np.ndarray) -> tuple[float, float, float | None]:
+    """(max GZ m, its heel deg, vanishing heel deg or None): see :class:`GZCurve`."""
+    i = int(np.argmax(gz))
+    gmax, amax = float(gz[i]), float(angles_deg[i])
+    if gmax <= 0:
+        return gmax, amax, 0.0
+    for j in range(i, len(gz) - 1):
+        if gz[j] > 0 >= gz[j + 1]:
+            a0, a1, g0, g1 = angles_deg[j], angles_deg[j + 1], gz[j], gz[j + 1]
+            return gmax, amax, float(a0 + (a1 - a0) * g0 / (g0 - g1))
+    if abs(angles_deg[-1] - 180.0) < 1e-9:
+        return gmax, amax, 180.0
+    return gmax, amax, None
+
+
+def _angles(angles_deg) -> np.ndarray:
+    a = np.atleast_1d(np.asarray(angles_deg, dtype=float))
+    if a.ndim != 1 or len(a) < 1 or np.any(np.diff(a) <= 0) or a[0] < -180 - 1e-9 \
+            or a[-1] > 180 + 1e-9:
+        raise ParameterError("angles_deg", a.tolist()[:5],
+                             "increasing heels within -180..180 deg (usually 0..180)")
+    return a
