@@ -22,6 +22,7 @@ import numpy as np
 
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import Scenario
+from gyrostab.models.scenario import replace
 
 DEFAULT_CONTROLLERS = ("pole", "nmpc")
 DESIGN_PRESET = "design-wave-hold"
@@ -38,10 +39,9 @@ def endurance_metrics(scenario: Scenario, controllers=DEFAULT_CONTROLLERS,
     """For the scenario's ``gyro.mass``: the max-momentum flywheel and each controller's
     endurance (s, capped at ``duration``), stop reason, peak precession and roll RMS. A run
     that diverged (numbers broke, not the craft) has no endurance (None) and its time."""
-    from gyrostab.models.scenario import replace
-    from gyrostab.models.simulator import Simulator
-    from gyrostab.mpc.factory import make_controller
-    from gyrostab.sizing.static import max_momentum_design
+    from gyrostab.models.simulator import Simulator  # lazy: start-up (SciPy)
+    from gyrostab.mpc.factory import make_controller  # lazy: start-up (the controllers)
+    from gyrostab.sizing.static import max_momentum_design  # lazy: start-up (CasADi)
 
     duration = scenario.simulation.duration if duration is None else float(duration)
     design = max_momentum_design(scenario.gyro.mass, scenario, sizing_options)
@@ -60,8 +60,8 @@ def endurance_metrics(scenario: Scenario, controllers=DEFAULT_CONTROLLERS,
         m = res.metrics
         diverged = m["stop_reason"] == "diverged"  # numbers broke: no endurance, off the front
         held = m["stop_reason"] == "duration"
-        out[f"{kind}.endurance_s"] = None if diverged else \
-            duration if held else min(m["endurance_s"], duration)
+        out[f"{kind}.endurance_s"] = (None if diverged else
+                                      duration if held else min(m["endurance_s"], duration))
         out[f"{kind}.held"] = held
         out[f"{kind}.stop_reason"] = m["stop_reason"]
         out[f"{kind}.diverged_at_s"] = m.get("diverged_at_s")
@@ -79,8 +79,8 @@ def nondominated(mass, endurance) -> np.ndarray:
     for i in range(mass.size):
         if not keep[i]:
             continue
-        better = (mass <= mass[i]) & (endurance >= endurance[i]) \
-            & ((mass < mass[i]) | (endurance > endurance[i])) & np.isfinite(endurance)
+        better = ((mass <= mass[i]) & (endurance >= endurance[i])
+                  & ((mass < mass[i]) | (endurance > endurance[i])) & np.isfinite(endurance))
         keep[i] = not better.any()
     return keep
 
@@ -105,6 +105,8 @@ class EnduranceFront:
         return out
 
     def to_dict(self) -> dict:
+        """JSON-ready: scenario name, run length (s), controllers, the per-mass rows and
+        :meth:`fronts`."""
         return {"scenario": self.scenario, "duration_s": self.duration_s,
                 "controllers": list(self.controllers), "rows": self.rows,
                 "front": self.fronts()}
@@ -121,6 +123,7 @@ class EnduranceFront:
         return out
 
     def write_csv(self, path) -> None:
+        """Write :meth:`table_rows` to ``path`` as CSV (a column per key, first-seen order)."""
         rows = self.table_rows()
         keys = list(dict.fromkeys(k for r in rows for k in r))
         with open(path, "w", newline="") as fh:

@@ -6,9 +6,11 @@ from __future__ import annotations
 
 
 def plot_single(res: dict, path: str) -> None:
-    import matplotlib
+    """One GZ curve (m against heel, deg), and the curve with the added lever when ``res`` has
+    one (thesis Fig. 4.3.2), as a PNG at ``path``."""
+    import matplotlib  # lazy: matplotlib, heavy, only when a figure is drawn
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # lazy: matplotlib
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     ax.plot(res["angles_deg"], res["gz_m"], label="GZ")
@@ -30,9 +32,9 @@ def plot_single(res: dict, path: str) -> None:
 def plot_families(members: list[dict], keys: list[str], path: str) -> None:
     """Panels over every family key but the curve key (kg if varied, else the last); one curve per
     value of the curve key in each panel: the layout of thesis Figures 4.2.2-4.2.4."""
-    import matplotlib
+    import matplotlib  # lazy: matplotlib, heavy, only when a figure is drawn
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # lazy: matplotlib
 
     curve_key = "kg" if "kg" in keys else keys[-1]
     panel_keys = [k for k in keys if k != curve_key]
@@ -52,7 +54,7 @@ def plot_families(members: list[dict], keys: list[str], path: str) -> None:
             ax.axhline(0, color="k", lw=0.5)
             ax.grid(True, alpha=0.3)
             title = [f"{row_key} {rv:g}"] if row_key else []
-            title += [f"{k} {v:g}" for k, v in zip(col_keys, cv)]
+            title += [f"{k} {v:g}" for k, v in zip(col_keys, cv, strict=True)]
             ax.set_title(", ".join(title), fontsize=9)
             if i == len(row_vals) - 1:
                 ax.set_xlabel("heel (deg)")

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import importlib
 import json
 import math
 import os
@@ -25,7 +26,7 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 from gyrostab.models.params import SECTIONS
-from gyrostab.models.scenario import apply_overrides, scenario_from_dict
+from gyrostab.models.scenario import _coerce, apply_overrides, scenario_from_dict
 from gyrostab.studies import runners
 from gyrostab.studies.endurance import DEFAULT_CONTROLLERS, endurance_metrics
 from gyrostab.studies.study_parts import run_part
@@ -113,8 +114,6 @@ def _hints(section: str) -> dict:
 
 
 def _fast_scenario(base: dict, overrides):
-    from gyrostab.models.scenario import _coerce
-
     scenario = _base_scenario(json.dumps(base, sort_keys=True))
     changes: dict = {}
     for text in overrides:
@@ -135,7 +134,7 @@ def run_simulate(scenario, options: dict) -> dict:
     metrics = {k: v for k, v in result.metrics.items() if k not in DROPPED}
     out = flatten(metrics)
     if result.gains is not None:
-        out.update({f"gain.{n}": float(k) for n, k in zip(STATE_NAMES, result.gains)})
+        out.update({f"gain.{n}": float(k) for n, k in zip(STATE_NAMES, result.gains, strict=True)})
     if result.controller_stats:
         out.update(flatten({"stats": result.controller_stats}))
     return out
@@ -244,6 +243,11 @@ RUNNERS = {"simulate": run_simulate, "compare": run_compare, "size": run_size, "
 STUDY_WHAT = "study"
 #: The varied key of a study's plan: the part key of each point.
 PART_KEY = "part"
+#: The modules :func:`warm_up` loads in a worker before the first point of a ``what`` (their
+#: CasADi objects built once); ``simulate`` warms up by running the base scenario instead.
+WARM_MODULES = {"compare": ("gyrostab.studies.compare",), "size": ("gyrostab.sizing.static",),
+                "gz": ("gyrostab.models.hydrostatics",),
+                "endurance": ("gyrostab.sizing.static", "gyrostab.studies.endurance")}
 
 
 def run_study_part(base: dict, overrides, options: dict) -> dict:
@@ -294,14 +298,7 @@ def warm_up(what: str, base: dict, options: dict | None = None) -> None:
     try:
         if what == "simulate":
             run_point(what, base, (), opts)
-        elif what == "compare":
-            import gyrostab.studies.compare  # noqa: F401
-        elif what == "size":
-            import gyrostab.sizing.static  # noqa: F401
-        elif what == "gz":
-            import gyrostab.models.hydrostatics  # noqa: F401
-        elif what == "endurance":
-            import gyrostab.sizing.static  # noqa: F401
-            import gyrostab.studies.endurance  # noqa: F401
+        for name in WARM_MODULES.get(what, ()):
+            importlib.import_module(name)  # lazy on purpose: the warm-up loads it in a worker
     except Exception:  # noqa: BLE001 - warming is best effort
         pass

@@ -6,13 +6,17 @@ the controller comparison (:func:`studies.compare.compare`), the GZ analysis wit
 criteria set (:func:`models.stability.analyse_scenario`), the static sizing
 (:func:`sizing.static.solve_static`) and the dynamic co-design
 (:func:`sizing.dynamic.solve_dynamic`).
-The heavy modules (CasADi, the optimisers) are imported when a runner is first called.
+The heavy modules (the simulator and the controllers: SciPy, the controller registry; the
+co-design) are imported when a runner is first called, so ``import gyrostab.studies.runners``
+(and a Dask worker that imports it) stays light.
 """
 from __future__ import annotations
 
 from gyrostab.models.criteria import CRITERIA_SETS
 from gyrostab.models.params import Scenario
 from gyrostab.models.stability import StabilityAnalysis, analyse_scenario
+from gyrostab.sizing.options import SizingOptions, options_from_items
+from gyrostab.sizing.static import solve_static
 
 __all__ = ["simulate", "compare", "gz", "size", "codesign"]
 
@@ -21,8 +25,8 @@ def simulate(scenario: Scenario, controller: str | None = None, duration: float 
     """A closed-loop run of ``controller`` (a kind of :func:`mpc.factory.make_controller`;
     default the scenario's) for ``duration`` s (default the scenario's): a
     :class:`models.simulator.SimulationResult` (time series in SI, ``metrics``)."""
-    from gyrostab.models.simulator import Simulator
-    from gyrostab.mpc.factory import make_controller
+    from gyrostab.models.simulator import Simulator  # lazy: start-up (SciPy)
+    from gyrostab.mpc.factory import make_controller  # lazy: start-up (the controllers)
 
     kind = controller or scenario.controller.kind
     return Simulator(scenario).run(make_controller(scenario, kind), duration, name=kind)
@@ -31,7 +35,7 @@ def simulate(scenario: Scenario, controller: str | None = None, duration: float 
 def compare(scenario: Scenario, controllers=None, duration: float | None = None):
     """The controllers (names as ``gyrostab compare``; default the scenario's set) on the same
     scenario for ``duration`` s: a :class:`studies.compare.ComparisonResult`."""
-    from gyrostab.studies.compare import compare as _compare
+    from gyrostab.studies.compare import compare as _compare  # lazy: start-up (the controllers)
 
     return _compare(scenario, controllers, duration)
 
@@ -45,8 +49,6 @@ def gz(scenario: Scenario, criteria=tuple(CRITERIA_SETS), gz_added_m: float | No
 
 
 def _sizing_options(options):
-    from gyrostab.sizing.options import SizingOptions, options_from_items
-
     if options is None or isinstance(options, SizingOptions):
         return options or SizingOptions()
     if isinstance(options, dict):
@@ -58,14 +60,12 @@ def size(scenario: Scenario, options=None):
     """Static flywheel sizing against the GZ criteria, weight and power: a
     :class:`sizing.static.StaticSizingResult`. ``options``: a :class:`sizing.options.SizingOptions`,
     ``KEY=VALUE`` items as ``gyrostab size --option`` or a dict of them."""
-    from gyrostab.sizing.static import solve_static
-
     return solve_static(scenario, _sizing_options(options))
 
 
 def codesign(scenario: Scenario, options=None):
     """Dynamic co-design of flywheel and periodic torque over one period of the scenario's
     regular wave: a :class:`sizing.dynamic.DynamicSizingResult` (``options`` as :func:`size`)."""
-    from gyrostab.sizing.dynamic import solve_dynamic
+    from gyrostab.sizing.dynamic import solve_dynamic  # lazy: start-up (SciPy)
 
     return solve_dynamic(scenario, _sizing_options(options))

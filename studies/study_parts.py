@@ -18,6 +18,12 @@ from pathlib import Path
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.scenario import load_scenario, preset_names, replace, scenario_from_dict
 from gyrostab.models.stability import analyse_scenario
+from gyrostab.sizing.options import SizingOptions
+from gyrostab.sizing.pareto import pareto_front
+from gyrostab.sizing.plots import plot_front, plot_gz, plot_orbit
+from gyrostab.sizing.static import solve_static
+from gyrostab.studies.endurance import DESIGN_PRESET, endurance_metrics
+from gyrostab.studies.plots_gz import plot_single
 
 DEFAULT_SCENARIO = "newt-stockholm"
 #: The thesis's Stockholm inner-city sites (Appendix C, Tables 5.3.2-5.3.4): mean period Tz, s.
@@ -45,6 +51,8 @@ class StudyConfig:
     stability_duration_s: float = 10.0
 
     def to_dict(self) -> dict:
+        """The fields as a JSON-ready dict (tuples stay tuples; :func:`config_from_dict`
+        reads it back)."""
         return asdict(self)
 
 
@@ -74,6 +82,7 @@ def config_from_dict(d: dict) -> StudyConfig:
 
 # ============================================================================ the plan
 def sea_tag(site: str) -> str:
+    """The comparison tag of a Stockholm site: ``"Nacka Strand"`` -> ``"sea-nacka-strand"``."""
     return "sea-" + site.lower().replace(" ", "-")
 
 
@@ -85,11 +94,12 @@ def stability_presets(config: StudyConfig) -> tuple:
 
 def compare_keys(config: StudyConfig) -> list[str]:
     """Part keys of the comparisons, in report order: the thesis presets, then the seas."""
-    return [f"compare:{n}" for n in config.disturbed_presets] + \
-        [f"compare:{sea_tag(site)}" for site, _ in config.sites]
+    return ([f"compare:{n}" for n in config.disturbed_presets]
+            + [f"compare:{sea_tag(site)}" for site, _ in config.sites])
 
 
 def endurance_key(mass_kg: float) -> str:
+    """The part key of the mass-endurance point of ``mass_kg`` (kg): ``"endurance:20"``."""
     return f"endurance:{mass_kg:g}"
 
 
@@ -111,6 +121,7 @@ class PartResult:
     figures: tuple = ()
 
     def to_dict(self) -> dict:
+        """JSON-ready: the key, the value and the figures (each a dict)."""
         return {"key": self.key, "value": self.value, "figures": [dict(f) for f in self.figures]}
 
 
@@ -126,8 +137,6 @@ def render_png(plot, obj, file: str, caption: str) -> dict:
 # ============================================================================ the runners
 def task_stability(scenario, config: StudyConfig) -> PartResult:
     """GZ curve at the scenario's loading, computed once, and every criteria set on it."""
-    from gyrostab.studies.plots_gz import plot_single
-
     analysis = analyse_scenario(scenario, CRITERIA_SETS)
     base = analysis.report(CRITERIA_SETS[0])
     keep = ("hull", "displacement_kg", "kg_m", "draught_m", "trim_deg", "gm0_m", "kb_m", "bm_m",
@@ -145,11 +154,6 @@ def task_stability(scenario, config: StudyConfig) -> PartResult:
 
 def task_sizing(scenario, config: StudyConfig) -> PartResult:
     """Static sizing (:func:`sizing.static.solve_static`) and its mass-power front."""
-    from gyrostab.sizing.options import SizingOptions
-    from gyrostab.sizing.pareto import pareto_front
-    from gyrostab.sizing.plots import plot_front, plot_gz
-    from gyrostab.sizing.static import solve_static
-
     options = SizingOptions()
     res = solve_static(scenario, options)
     figures = []
@@ -165,8 +169,7 @@ def task_sizing(scenario, config: StudyConfig) -> PartResult:
 
 def task_codesign(scenario, config: StudyConfig) -> PartResult:
     """Dynamic co-design in the scenario's regular design wave, checked in the simulator."""
-    from gyrostab.sizing.dynamic import solve_dynamic, verify_in_simulator
-    from gyrostab.sizing.plots import plot_orbit
+    from gyrostab.sizing.dynamic import solve_dynamic, verify_in_simulator  # lazy: SciPy
 
     design = replace(scenario, wave={"kind": "regular"})
     res = solve_dynamic(design)
@@ -195,8 +198,8 @@ def compare_case(tag: str, scenario, config: StudyConfig):
 
 def task_compare(scenario, config: StudyConfig, tag: str) -> PartResult:
     """The configured controllers on one case (:func:`studies.compare.compare`)."""
-    from gyrostab.studies.compare import compare
-    from gyrostab.studies.plots_compare import plot_comparison
+    from gyrostab.studies.compare import compare  # lazy: start-up (the controllers)
+    from gyrostab.studies.plots_compare import plot_comparison  # lazy: matplotlib
 
     case, title = compare_case(tag, scenario, config)
     res = compare(case, config.compare_controllers, config.compare_duration_s)
@@ -208,8 +211,6 @@ def task_compare(scenario, config: StudyConfig, tag: str) -> PartResult:
 def task_endurance(scenario, config: StudyConfig, mass: float) -> PartResult:
     """One mass of the mass-endurance front on the design preset
     (:func:`studies.endurance.endurance_metrics`), with the design's description and poles."""
-    from gyrostab.studies.endurance import DESIGN_PRESET, endurance_metrics
-
     design = load_scenario(DESIGN_PRESET)
     duration = config.endurance_duration_s or design.simulation.duration
     row = endurance_metrics(replace(design, gyro={"mass": float(mass)}),
@@ -221,7 +222,7 @@ def task_endurance(scenario, config: StudyConfig, mass: float) -> PartResult:
 
 def task_nmpc_stability(scenario, config: StudyConfig, preset: str) -> PartResult:
     """The default NMPC on one preset (:func:`studies.nmpc_stability.run_preset`)."""
-    from gyrostab.studies.nmpc_stability import run_preset
+    from gyrostab.studies.nmpc_stability import run_preset  # lazy: start-up (SciPy)
 
     row, _ = run_preset(preset, duration=config.stability_duration_s)
     return PartResult(f"nmpc-stability:{preset}", row)
