@@ -43,6 +43,8 @@ class CriteriaVerdict:
     passes_with_added: bool | None = None
 
     def to_dict(self) -> dict:
+        """JSON-ready: the set's name, its rows, the verdict, the least added lever (m), the
+        binding criterion and the reason; the rows and verdict with the added lever, or None."""
         return {"criteria_set": self.set_name, "criteria": [dict(c) for c in self.criteria],
                 "passes": self.passes, "required_gz_added_m": self.required_gz_added_m,
                 "binding_criterion": self.binding_criterion, "reason": self.reason,
@@ -66,9 +68,12 @@ class StabilityAnalysis:
 
     @property
     def criteria_sets(self) -> tuple:
+        """The names of the evaluated criteria sets, in the order asked."""
         return tuple(self.verdicts)
 
     def verdict(self, set_name: str) -> CriteriaVerdict:
+        """The :class:`CriteriaVerdict` of ``set_name``; a ParameterError if that set was not
+        evaluated in this analysis."""
         if set_name not in self.verdicts:
             raise ParameterError("criteria", set_name, "one of " + ", ".join(self.verdicts),
                                  reason="not evaluated in this analysis")

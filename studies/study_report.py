@@ -40,6 +40,8 @@ def _section(sid, title, text="", tables=(), figures=(), error=None, data=None) 
 
 # --------------------------------------------------------------------------- stability
 def stability(config, results: dict) -> dict:
+    """The hull's upright hydrostatics and GZ curve (m, kg, deg) and each criteria set's
+    verdict with its least added lever (part ``stability``)."""
     err = _failed(results, "stability")
     if err:
         return _section("stability", "Stability of the hull (GZ and criteria)", error=err)
@@ -79,6 +81,8 @@ def stability(config, results: dict) -> dict:
 
 # --------------------------------------------------------------------------- sizing
 def sizing(config, results: dict) -> dict:
+    """The static flywheel design (kg, m, rad/s, W), its criteria with and without the gyro,
+    and the mass-power front (part ``sizing``)."""
     title = "Static sizing of the flywheel (GZ criteria, weight and power)"
     err = _failed(results, "sizing")
     if err:
@@ -114,6 +118,8 @@ def sizing(config, results: dict) -> dict:
 
 
 def codesign(config, results: dict) -> dict:
+    """The co-designed flywheel and its periodic orbit in the design wave (deg, N m, s), with
+    the check in the simulator (part ``codesign``)."""
     title = "Dynamic co-design (flywheel and periodic torque in the design wave)"
     err = _failed(results, "codesign")
     if err:
@@ -147,6 +153,8 @@ COMPARE_COLUMNS = ("controller", "stop_reason", "endurance_s", "max_abs_precessi
 
 
 def comparison(config, results: dict) -> dict:
+    """One table of controller metrics (s, deg, N m, J) and one figure per comparison case
+    (the parts ``compare:TAG``)."""
     title = "Controllers compared: NMPC against pole placement, LQR and the locked gyro"
     tables, figures, errors = [], [], []
     for key in compare_keys(config):
@@ -172,6 +180,8 @@ def comparison(config, results: dict) -> dict:
 
 
 def nmpc_stability(config, results: dict) -> dict:
+    """The default NMPC's row on each preset of the stability table (the parts
+    ``nmpc-stability:PRESET``)."""
     title = "NMPC stability on every preset (RTI with OSQP, projected exact Hessian)"
     rows, errors = [], []
     for preset in stability_presets(config):
@@ -193,6 +203,8 @@ def nmpc_stability(config, results: dict) -> dict:
 
 # --------------------------------------------------------------------------- endurance
 def endurance(config, results: dict) -> dict:
+    """The mass-endurance rows (kg, s) per controller, their non-dominated fronts and their
+    figure (the parts ``endurance:MASS``)."""
     title = "Flywheel mass against endurance"
     controllers = config.endurance_controllers
     design = next((r["value"]["design"] for m in config.endurance_masses_kg
@@ -234,6 +246,8 @@ def endurance(config, results: dict) -> dict:
 
 # --------------------------------------------------------------------------- replication
 def replication(config, results: dict) -> dict:
+    """The thesis's published quantities beside ours, with the agreement count and notes
+    (the parts ``replication:SECTION``)."""
     title = "Replication of the thesis (Zhang 2014)"
     rows, errors = [], []
     for section in config.replication_sections:

@@ -10,6 +10,7 @@ from gyrostab.studies.study_parts import DEFAULT_SCENARIO, QUICK
 
 
 def register(sub) -> None:
+    """Add the ``study`` parser to the sub-command parsers ``sub``."""
     p = sub.add_parser("study", help="the main job: GZ, sizing, co-design, controllers, "
                                      "mass-endurance front and replication, as one report",
                        description="Run the whole study on one craft (default: NEWT on the "
@@ -33,7 +34,9 @@ def register(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from gyrostab.studies.study import POINTS_DIR, run_study  # the executors only when run
+    """Run ``gyrostab study``; returns the exit status (1 when a part failed)."""
+    # lazy: start-up, the executors and the report builders (matplotlib) only when run
+    from gyrostab.studies.study import POINTS_DIR, run_study
 
     scenario = scenario_from_args(args)
     try:
