@@ -2,9 +2,12 @@
 a thin layer over :func:`models.stability.analyse_loading`.
 
 Single curve: ``gyrostab gz --hull box --mass 450 --kg 0.4 [--gz-added 0.1374] [--json]
-[--plot F]``.
+[--plot F] [--csv F]``.
 Families (thesis Figures 4.2.2-4.2.4): ``--family mass=350,400,450 --family kg=0.3,0.4,0.5,0.6
 --family beam=0.8,1.0,1.2,1.4``; every combination is computed and its criteria tabulated.
+A scenario's craft: ``gyrostab gz --scenario NAME|FILE [--set vessel.kg=0.5]``: its hull and
+dimensions, its displacement (:attr:`models.params.Scenario.displacement_kg`), KG, LCG and
+water density (``vessel.water_density``), as :func:`models.stability.analyse_scenario`.
 """
 from __future__ import annotations
 
@@ -13,24 +16,38 @@ import itertools
 
 import numpy as np
 
+from gyrostab.models.constants import SEA_WATER_DENSITY_KG_M3
 from gyrostab.models.criteria import CRITERIA_SETS
 from gyrostab.models.errors import ParameterError
-from gyrostab.models.stability import DEFAULT_LOADING, analyse_loading
-from gyrostab.studies.common import print_json, print_table
+from gyrostab.models.scenario import load_scenario
+from gyrostab.models.stability import DEFAULT_LOADING, analyse_loading, analyse_scenario
+from gyrostab.studies.common import (add_csv_arg, check_outputs, note_written, print_json,
+                                     print_table, write_csv)
 from gyrostab.studies.plots_gz import plot_families, plot_single
 
 FAMILY_KEYS = ("mass", "kg", "beam", "lcg", "length", "depth")
 DEFAULTS = DEFAULT_LOADING
+#: The loading options (argparse names) a scenario sets instead.
+LOADING_OPTIONS = ("hull", "length", "beam", "depth", "mass", "kg", "lcg")
+#: Columns of a family's row after the family keys and before its criteria.
+FAMILY_COLUMNS = ("gm0_m", "max_gz_m", "at_deg", "vanish_deg")
 
 
 def register(subparsers) -> None:
+    """Add the ``gz`` parser to the sub-command parsers ``subparsers``."""
     p = subparsers.add_parser(
         "gz", help="GZ curve, hydrostatics and stability criteria of a hull",
         description="Large-angle GZ curve (free trim), upright hydrostatics and the criteria of "
                     "thesis chapter 4 for a box, a Britfair file, an offsets CSV (x, y, z) or a "
                     "tabulated GZ curve CSV (heel_deg, gz_m).")
-    p.add_argument("--hull", default="box",
+    p.add_argument("--hull", default=None,
                    help="box, thesis-box, newt-round-bilge, FILE.bri or FILE.csv (default box)")
+    p.add_argument("--scenario", default=None, metavar="NAME|FILE",
+                   help="analyse this scenario's craft: its hull, dimensions, displacement, KG, "
+                        "LCG and water density (instead of the hull and loading options)")
+    p.add_argument("--set", dest="overrides", action="append", default=[],
+                   metavar="SECTION.KEY=VALUE",
+                   help="override one key of --scenario; may be repeated")
     p.add_argument("--length", type=float, help="hull length, m (box default 2.5)")
     p.add_argument("--beam", type=float, help="hull beam, m (box default 1.0)")
     p.add_argument("--depth", type=float, help="hull depth, m (box default 1.3)")
@@ -48,6 +65,8 @@ def register(subparsers) -> None:
                    help="vary one of " + ", ".join(FAMILY_KEYS) + "; may be repeated")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--plot", metavar="FILE", help="write a PNG plot")
+    add_csv_arg(p, "the criteria rows (with --family: a row per member)")
+    p.add_argument("--quiet", action="store_true", help="no 'wrote FILE' lines")
     p.set_defaults(func=run)
 
 
@@ -82,12 +101,59 @@ def _parse_families(specs: list[str]) -> dict[str, list[float]]:
 
 def analyse(hull_spec: str, mass=None, kg=None, lcg=None, length=None, beam=None, depth=None,
             criteria: str = "msa-small-workboat", angles_deg=None,
-            free_trim: bool = True, gz_added: float | None = None) -> dict:
+            free_trim: bool = True, gz_added: float | None = None,
+            water_density: float = SEA_WATER_DENSITY_KG_M3) -> dict:
     """Everything `gyrostab gz` reports for one hull and loading (:mod:`models.stability`), as
     a JSON-ready dict (kg, m, deg;
-    ``angles_deg`` heels, deg; default 0..180 deg in 1 deg steps)."""
+    ``angles_deg`` heels, deg; default 0..180 deg in 1 deg steps; ``water_density``
+    kg/m^3)."""
     return analyse_loading(hull_spec, mass, kg, lcg, length, beam, depth, (criteria,),
-                           angles_deg, free_trim, gz_added).report(criteria)
+                           angles_deg, free_trim, gz_added, water_density).report(criteria)
+
+
+def _scenario(args):
+    """The scenario of ``--scenario`` (with ``--set``), or None; the loading options are
+    rejected beside it (a scenario sets them: ``--set vessel.KEY=VALUE``)."""
+    if not args.scenario:
+        if args.overrides:
+            raise ParameterError("--set", args.overrides[0], "an override of a --scenario")
+        return None
+    given = [name for name in LOADING_OPTIONS if getattr(args, name) is not None]
+    if given:
+        raise ParameterError("--" + given[0], getattr(args, given[0]),
+                             "not with --scenario (use --set vessel.KEY=VALUE)")
+    return load_scenario(args.scenario, args.overrides)
+
+
+def _loading(args, scenario) -> dict:
+    """The hull spec and loading of the analysis (kg, m) and the water density (kg/m^3): the
+    options, or the scenario's (as :func:`models.stability.analyse_scenario`)."""
+    if scenario is None:
+        return {"hull": args.hull or "box", "mass": args.mass, "kg": args.kg, "lcg": args.lcg,
+                "length": args.length, "beam": args.beam, "depth": args.depth,
+                "water_density": SEA_WATER_DENSITY_KG_M3}
+    v = scenario.vessel
+    return {"hull": v.hull, "mass": scenario.displacement_kg, "kg": v.kg, "lcg": v.lcg_m,
+            "length": v.length, "beam": v.width, "depth": v.height,
+            "water_density": v.water_density}
+
+
+def _analyse(args, p: dict, angles) -> dict:
+    """:func:`analyse` of loading ``p`` (as :func:`_loading`) with the command's options."""
+    return analyse(p["hull"], p["mass"], p["kg"], p["lcg"], p["length"], p["beam"], p["depth"],
+                   args.criteria, angles, not args.fixed_trim, args.gz_added, p["water_density"])
+
+
+def _criteria_rows(res: dict) -> tuple[list[dict], list[str]]:
+    """The criteria rows of one curve and their columns (with the added lever's value and
+    verdict when there is one)."""
+    rows = [dict(c) for c in res["criteria"]]
+    cols = ["name", "value", "required", "unit", "margin", "pass"]
+    if "criteria_with_added" in res:
+        for r, r2 in zip(rows, res["criteria_with_added"], strict=True):
+            r["with_added"], r["pass_added"] = r2["value"], r2["pass"]
+        cols += ["with_added", "pass_added"]
+    return rows, cols
 
 
 def _print_single(res: dict) -> None:
@@ -106,13 +172,7 @@ def _print_single(res: dict) -> None:
              f", deck edge {res['deck_edge_angle_deg']:.2f} deg, "
              f"bilge {res['bilge_angle_deg']:.2f} deg"))
     print(f"criteria {res['criteria_set']}:")
-    rows = [dict(c) for c in res["criteria"]]
-    cols = ["name", "value", "required", "unit", "margin", "pass"]
-    if "criteria_with_added" in res:
-        for r, r2 in zip(rows, res["criteria_with_added"]):
-            r["with_added"], r["pass_added"] = r2["value"], r2["pass"]
-        cols += ["with_added", "pass_added"]
-    print_table(rows, cols)
+    print_table(*_criteria_rows(res))
     req = res["required_gz_added_m"]
     print(f"passes: {'yes' if res['passes'] else 'no'}; least constant added lever: "
           + (f"{req:.4f} m" + (f" (binding: {res['binding_criterion']})"
@@ -123,18 +183,22 @@ def _print_single(res: dict) -> None:
               f"{'yes' if res['passes_with_added'] else 'no'}")
 
 
-def _families(args, fam: dict[str, list[float]], angles) -> list[dict]:
+def _families(args, fam: dict[str, list[float]], angles, base: dict) -> list[dict]:
+    """Every combination of the family values on the loading ``base`` (as :func:`_loading`)."""
     keys = list(fam)
-    base = {"mass": args.mass, "kg": args.kg, "lcg": args.lcg, "length": args.length,
-            "beam": args.beam, "depth": args.depth}
     members = []
     for combo in itertools.product(*(fam[k] for k in keys)):
-        p = dict(base, **dict(zip(keys, combo)))
-        res = analyse(args.hull, p["mass"], p["kg"], p["lcg"], p["length"], p["beam"], p["depth"],
-                      args.criteria, angles, not args.fixed_trim, args.gz_added)
-        res["family"] = dict(zip(keys, combo))
+        family = dict(zip(keys, combo, strict=True))
+        res = _analyse(args, dict(base, **family), angles)
+        res["family"] = family
         members.append(res)
     return members
+
+
+def _family_columns(members: list[dict], keys: list[str]) -> list[str]:
+    """The columns of the family table: the keys, the curve, the criteria, the verdict."""
+    names = [c["name"] for c in members[0]["criteria"]]
+    return keys + list(FAMILY_COLUMNS) + names + ["passes", "req_added_m"]
 
 
 def _family_rows(members: list[dict], keys: list[str]) -> list[dict]:
@@ -151,29 +215,39 @@ def _family_rows(members: list[dict], keys: list[str]) -> list[dict]:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``gyrostab gz``; returns the exit status."""
     angles = _angles(args)
-    if args.family:
-        fam = _parse_families(args.family)
-        members = _families(args, fam, angles)
+    fam = _parse_families(args.family) if args.family else None
+    scenario = _scenario(args)
+    check_outputs(args)  # before the curves, and without creating the files
+    base = _loading(args, scenario)
+    if fam:
+        members = _families(args, fam, angles, base)
         keys = list(fam)
+        rows, cols = _family_rows(members, keys), _family_columns(members, keys)
         if args.json:
-            print_json({"hull": args.hull, "criteria_set": args.criteria, "families": fam,
+            print_json({"hull": base["hull"], "criteria_set": args.criteria, "families": fam,
                         "members": members})
         else:
-            names = [c["name"] for c in members[0]["criteria"]]
-            print(f"hull {args.hull}, criteria {args.criteria}")
-            print_table(_family_rows(members, keys),
-                        keys + ["gm0_m", "max_gz_m", "at_deg", "vanish_deg"] + names
-                        + ["passes", "req_added_m"])
+            print(f"hull {base['hull']}, criteria {args.criteria}")
+            print_table(rows, cols)
         if args.plot:
             plot_families(members, keys, args.plot)
-        return 0
-    res = analyse(args.hull, args.mass, args.kg, args.lcg, args.length, args.beam, args.depth,
-                  args.criteria, angles, not args.fixed_trim, args.gz_added)
-    if args.json:
-        print_json(res)
     else:
-        _print_single(res)
-    if args.plot:
-        plot_single(res, args.plot)
+        if scenario is None:
+            res = _analyse(args, base, angles)
+        else:
+            res = analyse_scenario(scenario, (args.criteria,), angles_deg=angles,
+                                   free_trim=not args.fixed_trim,
+                                   gz_added_m=args.gz_added).report(args.criteria)
+        rows, cols = _criteria_rows(res)
+        if args.json:
+            print_json(res)
+        else:
+            _print_single(res)
+        if args.plot:
+            plot_single(res, args.plot)
+    if args.csv:
+        write_csv(args.csv, rows, cols)
+    note_written(args, args.csv)
     return 0
