@@ -13,6 +13,9 @@ returned beside the diffracted one as the consistency check.
 """
 from __future__ import annotations
 
+import logging
+from importlib.metadata import PackageNotFoundError, version
+
 import numpy as np
 
 from gyrostab.models.errors import GyrostabError
@@ -28,7 +31,7 @@ DOFS_WITH_HEAVE = ("Sway", "Roll", "Heave")
 
 def _capytaine():
     try:
-        import capytaine
+        import capytaine  # optional dependency (GPL-3.0 extra): imported only here, lazily
     except ImportError:
         raise GyrostabError("the BEM solve needs Capytaine, an optional dependency: "
                             f"{BEM_EXTRA} (or pip install capytaine)") from None
@@ -38,10 +41,8 @@ def _capytaine():
 def capytaine_version() -> str | None:
     """The installed Capytaine version, or None if it is not installed."""
     try:
-        from importlib.metadata import version
-
         return version("capytaine")
-    except Exception:
+    except PackageNotFoundError:
         return None
 
 
@@ -53,9 +54,8 @@ def solve(mesh, periods_s, g: float, progress=None, dofs=DOFS) -> dict:
     ``excitation``, ``froude_krylov``, ``haskind`` (P, n) complex per metre of wave amplitude
     (N/m, N m/m), ``lid_panels``. ``progress(done, total)`` is called after each period."""
     cpt = _capytaine()
-    import logging
-
     logging.getLogger("capytaine").setLevel(logging.ERROR)
+    # optional dependency (GPL-3.0 extra): Capytaine is imported only inside these functions
     from capytaine.bem.airy_waves import airy_waves_velocity, froude_krylov_force
 
     hull = cpt.Mesh(mesh.vertices, mesh.faces, name=mesh.name)  # triangles: last corner twice
