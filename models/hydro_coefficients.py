@@ -15,15 +15,19 @@ import hashlib
 import json
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
+from gyrostab.models import bem
 from gyrostab.models.atomic import write_text_atomic
 from gyrostab.models.constants import GRAVITY_M_S2, SEA_WATER_DENSITY_KG_M3
+from gyrostab.models.dynamics import model_for, parameter_vector
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.hull import load_hull
+from gyrostab.models.wetted_mesh import wetted_mesh
 
 GRAVITY = GRAVITY_M_S2  # m/s^2 (models.constants)
 #: Default wave periods: START, STOP (s), COUNT.
@@ -86,6 +90,7 @@ class HydroCoefficients:
 
     @property
     def cached(self) -> bool:
+        """True if read from the disk cache or the shipped data, False if solved now."""
         return self.source != "solve"
 
     def natural_roll_period_s(self, roll_inertia_kgm2: float, stiffness_Nm_per_rad: float
@@ -197,6 +202,8 @@ def to_record(c: HydroCoefficients, key_fields: dict) -> dict:
 
 
 def from_record(rec: dict, source: str) -> HydroCoefficients:
+    """The coefficients of a stored record (:func:`to_record`); ``source``: "cache" or
+    "shipped"."""
     k = rec["key"]
     return HydroCoefficients(
         hull=rec["hull"], periods_s=np.asarray(k["periods_s"]), panels=int(k["panels"]),
@@ -233,23 +240,20 @@ def _shipped_match(key_fields: dict) -> dict | None:
 
 # ------------------------------------------------------------------------- the entry point
 def hydro_coefficients(hull, displacement_kg: float, kg_m: float, lcg_m: float | None = None,
-                       water_density: float = SEA_WATER_DENSITY_KG_M3, periods_s=None, panels: int | None = None,
+                       water_density: float = SEA_WATER_DENSITY_KG_M3, periods_s=None,
+                       panels: int | None = None,
                        g: float = GRAVITY, use_cache: bool = True, use_shipped: bool = True,
                        progress=None) -> HydroCoefficients:
     """Coefficients of ``hull`` (a section or mesh hull) floating upright at its equilibrium for
     the loading (kg, m, kg/m^3), over ``periods_s`` (s; default :data:`DEFAULT_PERIODS`), with
     ``panels`` hull panels (default from the hull size). Cache, then shipped data, then solve;
     a solve without Capytaine raises :class:`models.errors.GyrostabError` naming the extra."""
-    from gyrostab.models.wetted_mesh import wetted_mesh
-
     periods = period_grid() if periods_s is None else np.round(np.asarray(periods_s, float), 9)
     if periods.ndim != 1 or len(periods) < 2 or np.any(np.diff(periods) <= 0) \
             or periods[0] < 0.1:
         raise ParameterError("periods_s", periods.tolist()[:4], "increasing periods >= 0.1 s")
     mesh = wetted_mesh(hull, displacement_kg, kg_m, lcg_m, water_density, periods, panels)
     fields_ = _key_fields(mesh, periods, g)
-    from gyrostab.models import bem
-
     version = bem.capytaine_version()
     path = cache_root() / f"{cache_key(mesh, periods, g, version)}.json"
     if use_cache and version is not None and path.is_file():
@@ -282,8 +286,6 @@ def hydro_coefficients(hull, displacement_kg: float, kg_m: float, lcg_m: float |
 
 
 def _named(c: HydroCoefficients, hull) -> HydroCoefficients:
-    from dataclasses import replace
-
     return replace(c, hull=hull.name)
 
 
@@ -294,9 +296,6 @@ def scenario_hydro(scenario, periods_s=None, panels: int | None = None, use_cach
     ``{"natural_roll_period_s", "roll_inertia_kgm2", "restoring_gm0_m"}``. The roll inertia is
     the model's I_rho at zero precession (models.dynamics, thesis imp3_func.m); the
     stiffness m_all g GM0 with GM0 = vessel.gm0 for ``restoring = 'gm0'``, else the hull's."""
-    from gyrostab.models.dynamics import model_for, parameter_vector
-    from gyrostab.models.hull import load_hull
-
     if scenario.mode != "water":
         raise ParameterError("mode", scenario.mode, "'water'", "hydrodynamics need the hull afloat")
     v = scenario.vessel

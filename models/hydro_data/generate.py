@@ -11,7 +11,9 @@ import json
 from pathlib import Path
 
 from gyrostab.models.atomic import write_text_atomic
-from gyrostab.models.hydro_coefficients import _key_fields, hydro_coefficients, to_record
+from gyrostab.models.hull import load_hull
+from gyrostab.models.hydro_coefficients import (GRAVITY, _key_fields, hydro_coefficients,
+                                                period_grid, to_record)
 from gyrostab.models.scenario import load_scenario
 from gyrostab.models.wetted_mesh import wetted_mesh
 
@@ -21,9 +23,8 @@ SHIPPED = {"box": "thesis-water-a", "newt-round-bilge": "newt-stockholm"}
 
 
 def generate(stem: str, preset: str) -> Path:
-    from gyrostab.models.hull import load_hull
-    from gyrostab.models.hydro_coefficients import GRAVITY, period_grid
-
+    """Solve the coefficients of ``preset``'s hull and loading at the default periods and panels
+    (SI) and write them to ``<stem>.json`` beside this file; returns the path."""
     s = load_scenario(preset)
     v = s.vessel
     hull = load_hull(v.hull, v.length, v.width, v.height)
@@ -39,6 +40,7 @@ def generate(stem: str, preset: str) -> Path:
 
 
 def main() -> None:
+    """Regenerate every file of :data:`SHIPPED`, printing each path."""
     for stem, preset in SHIPPED.items():
         print(generate(stem, preset))
 
