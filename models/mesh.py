@@ -42,27 +42,33 @@ class MeshHull:
 
     @property
     def x_range_m(self) -> tuple[float, float]:
+        """Aft and fore ends (min, max of x), m."""
         return float(self.vertices[:, 0].min()), float(self.vertices[:, 0].max())
 
     @property
     def length_m(self) -> float:
+        """Length over all along x, m."""
         lo, hi = self.x_range_m
         return hi - lo
 
     @property
     def beam_m(self) -> float:
+        """Largest breadth across y, m."""
         return float(np.ptp(self.vertices[:, 1]))
 
     @property
     def z_min_m(self) -> float:
+        """Lowest z (the keel), m."""
         return float(self.vertices[:, 2].min())
 
     @property
     def z_max_m(self) -> float:
+        """Highest z, m."""
         return float(self.vertices[:, 2].max())
 
     @property
     def depth_m(self) -> float:
+        """Height from the lowest to the highest point, m."""
         return self.z_max_m - self.z_min_m
 
     @property
@@ -72,6 +78,7 @@ class MeshHull:
 
     @property
     def n_faces(self) -> int:
+        """Number of triangles."""
         return len(self.faces)
 
     def volume_m3(self) -> float:
@@ -343,7 +350,7 @@ def read_mesh_file(path) -> MeshHull:
     keel at z = 0 and its beam centred on y = 0 (the conventions of :mod:`models.hull`), and
     checked (:func:`check_closed_mesh`). Errors name the file and the defect.
     """
-    import trimesh
+    import trimesh  # lazy: ~0.5 s to import, needed only for mesh files (start-up)
 
     p = Path(path)
     if not p.is_file():
@@ -365,7 +372,7 @@ def read_mesh_file(path) -> MeshHull:
 
 def write_mesh_file(mesh: MeshHull, path, ascii: bool = False) -> Path:
     """Write ``mesh`` as STL (binary, or ASCII if ``ascii``) or another trimesh format by suffix."""
-    import trimesh
+    import trimesh  # lazy: ~0.5 s to import, needed only for mesh files (start-up)
 
     p = Path(path)
     tm = trimesh.Trimesh(mesh.vertices, mesh.faces, process=False)

@@ -24,8 +24,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.hydrostatics import upright_hydrostatics
+from gyrostab.models.mesh import MeshHull, _common_halves
 from gyrostab.models.sections import Hull
-from gyrostab.models.mesh import MeshHull
 
 #: Panel counts allowed for ``panels`` (hull panels, the lid not counted).
 PANELS_RANGE = (100, 20000)
@@ -56,6 +57,7 @@ class WettedMesh:
 
     @property
     def panels(self) -> int:
+        """Number of hull panels (the lid not counted)."""
         return len(self.faces)
 
     @property
@@ -78,8 +80,6 @@ class WettedMesh:
 
 
 def _waterline_frame(hull, displacement_kg, kg_m, lcg_m, water_density):
-    from gyrostab.models.hydrostatics import upright_hydrostatics
-
     up = upright_hydrostatics(hull, displacement_kg, kg_m, lcg_m, water_density)
     th = math.radians(up.trim_deg)
     x0 = hull.x_range_m[0] if isinstance(hull, MeshHull) else float(hull.x[0])
@@ -230,8 +230,6 @@ def _share(n: int, lengths) -> list[int]:
 
 
 def _section_panels(hull: Hull, th, c, up, periods_s, panels):
-    from gyrostab.models.mesh import _common_halves
-
     halves = _common_halves(hull)
     xs = hull.x
 
