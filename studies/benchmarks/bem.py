@@ -11,14 +11,14 @@ import statistics
 import tempfile
 import time
 
+from gyrostab.models.bem import capytaine_version
+from gyrostab.models.hull import load_hull
+from gyrostab.models.hydro_coefficients import hydro_coefficients, period_grid
+from gyrostab.models.scenario import load_scenario
+
 
 def run(repeat: int = 5) -> dict:
     """{"bem_hydro_s", "bem_hydro_cpu_s": s or None, "bem_cached_ms": ms, "bem_panels"}."""
-    from gyrostab.models.bem import capytaine_version
-    from gyrostab.models.hull import load_hull
-    from gyrostab.models.hydro_coefficients import hydro_coefficients, period_grid
-    from gyrostab.models.scenario import load_scenario
-
     s = load_scenario("newt-stockholm")
     v = s.vessel
     args = (load_hull(v.hull, v.length, v.width, v.height), s.displacement_kg, v.kg, v.lcg_m,

@@ -12,8 +12,8 @@ import numpy as np
 
 from gyrostab.models.atomic import savefig_atomic
 from gyrostab.models.hydro_coefficients import DEFAULT_PERIODS, parse_periods, scenario_hydro
-from gyrostab.studies.common import (add_scenario_args, check_outputs, print_json, print_table, scenario_from_args,
-                                     write_csv as write_rows_csv)
+from gyrostab.studies.common import (add_scenario_args, check_outputs, print_json, print_table,
+                                     scenario_from_args, write_csv as write_rows_csv)
 from gyrostab.studies.progress import Progress
 
 #: Per-period columns of the table, the CSV and the plot.
@@ -24,6 +24,7 @@ COLUMNS = ("periods_s", "added_mass_sway_kg", "added_mass_sway_roll_kgm",
 
 
 def register(subparsers) -> None:
+    """Add the ``hydro`` parser to ``subparsers`` (argparse sub-parsers) and set its ``func``."""
     p = subparsers.add_parser(
         "hydro", help="BEM hydrodynamic coefficients of the scenario's hull (Capytaine)",
         description="Sway-roll added mass and radiation damping and the beam-sea wave excitation "
@@ -82,9 +83,9 @@ def write_csv(res: dict, path: str) -> None:
 
 def plot(res: dict, path: str) -> None:
     """Added mass, damping and excitation against period; the natural roll period marked."""
-    import matplotlib
+    import matplotlib  # lazy: matplotlib only for --plot, kept off the command line's start-up
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # lazy: as above
 
     T = res["periods_s"]
     fig, axes = plt.subplots(3, 2, figsize=(10, 8.5), sharex=True)
