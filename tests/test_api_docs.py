@@ -79,6 +79,7 @@ def test_the_worked_example_runs_and_prints_what_the_page_shows(tmp_path, monkey
             exec(compile(code, str(DOC), "exec"), namespace)
         got, want = buf.getvalue().split(), expected.split()
         assert len(got) == len(want), (code, buf.getvalue())
-        assert all(_same(g, w) for g, w in zip(got, want, strict=True)), (code, buf.getvalue(), expected)
+        assert all(_same(g, w) for g, w in zip(got, want, strict=True)), (
+            code, buf.getvalue(), expected)
     assert (tmp_path / "api-study" / "report.md").exists()
     assert namespace["report"]["tasks"]["codesign"]["status"] == "ok"
