@@ -158,11 +158,28 @@ def stop_of(t, theta, rho, theta_limit, rho_limit):
     return reason, endurance, k_end
 
 
+def _spread_deg(values: np.ndarray) -> tuple[float | None, float | None]:
+    """(mean, standard deviation about the mean) of ``values`` (rad) in degrees, equal weight per
+    control instant (population form, ``ddof = 0``); (None, None) for no samples."""
+    if not values.size:
+        return None, None
+    return float(np.degrees(np.mean(values))), float(np.degrees(np.std(values)))
+
+
 def run_metrics(t, x, u, gyro_torque, energy, work, stop_reason, endurance) -> dict:
-    """The metrics of issue 2 from a run's time series (SI in, degrees out where named)."""
+    """The metrics of issues 2 and 12 from a run's time series (SI in, degrees out where named).
+
+    Over the samples up to the stop: ``mean_roll_deg`` and ``roll_std_deg`` (standard deviation
+    about the mean; ``rms_roll_deg`` is about zero), ``significant_roll_amplitude_deg = 2
+    roll_std_deg`` (the significant height ``H_1/3 = 4 sigma`` of a narrow-band process, halved
+    to an amplitude: Price & Bishop, *Probabilistic Theory of Ship Dynamics*, 1974; ITTC
+    7.5-02-07-04.5 sec. 3.2), and ``mean_precession_deg`` and ``precession_std_deg`` the same way.
+    """
     roll = x[:, 2]
     finite = np.isfinite(x).all(axis=1) & np.isfinite(energy) & np.isfinite(gyro_torque)
     rollf = roll[finite]
+    mean_roll, roll_std = _spread_deg(rollf)
+    mean_prec, prec_std = _spread_deg(x[finite, 0])
     recovery = None
     if stop_reason == "duration":
         outside = np.abs(np.degrees(roll)) >= RECOVERY_BAND_DEG
@@ -188,6 +205,11 @@ def run_metrics(t, x, u, gyro_torque, energy, work, stop_reason, endurance) -> d
         "max_abs_precession_deg": float(np.degrees(np.max(np.abs(x[finite, 0]), initial=0.0))),
         "max_abs_roll_deg": float(np.degrees(np.max(np.abs(rollf), initial=0.0))),
         "rms_roll_deg": float(np.degrees(np.sqrt(np.mean(rollf ** 2)))) if rollf.size else None,
+        "mean_roll_deg": mean_roll,
+        "roll_std_deg": roll_std,
+        "significant_roll_amplitude_deg": None if roll_std is None else 2.0 * roll_std,
+        "mean_precession_deg": mean_prec,
+        "precession_std_deg": prec_std,
         "max_abs_gyro_torque_Nm": float(np.max(np.abs(gyro_torque[finite]), initial=0.0)),
         "max_abs_motor_torque_Nm": float(np.max(np.abs(u[np.isfinite(u)]), initial=0.0)),
         "recovery_time_s": recovery,

@@ -12,7 +12,9 @@ from gyrostab.studies.common import (add_scenario_args, check_outputs, note_writ
 
 METRIC_UNITS = {
     "endurance_s": "s", "stop_reason": "", "max_abs_precession_deg": "deg",
-    "max_abs_roll_deg": "deg", "rms_roll_deg": "deg", "max_abs_gyro_torque_Nm": "N m",
+    "max_abs_roll_deg": "deg", "rms_roll_deg": "deg", "mean_roll_deg": "deg",
+    "roll_std_deg": "deg", "significant_roll_amplitude_deg": "deg", "mean_precession_deg": "deg",
+    "precession_std_deg": "deg", "max_abs_gyro_torque_Nm": "N m",
     "max_abs_motor_torque_Nm": "N m", "recovery_time_s": "s", "motor_energy_J": "J",
     "energy_balance_rel_error": "-", "diverged_at_s": "s",
 }

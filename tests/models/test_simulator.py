@@ -181,3 +181,25 @@ def test_undamped_swing_is_not_a_recovery(preset):
         r = Simulator(s).run(NoControl())
         assert r.metrics["recovery_time_s"] is None
         assert r.metrics["energy_balance_rel_error"] < 1e-6
+
+
+def test_spread_metrics_are_about_the_mean():
+    """mean, standard deviation and 2 sigma significant amplitude of a sine on an offset (issue 12):
+    over whole cycles the mean is the offset, the deviation amplitude / sqrt(2), the rms the root of
+    the sum of their squares."""
+    from gyrostab.models.simulator import run_metrics
+
+    t = np.linspace(0.0, 10.0, 1001)
+    x = np.zeros((t.size, 4))
+    x[:, 2] = np.radians(2.0 + 3.0 * np.sin(2 * np.pi * t))
+    x[:, 0] = np.radians(-5.0 + 8.0 * np.cos(2 * np.pi * t))
+    ones, u = np.ones(t.size), np.zeros(t.size - 1)
+    m = run_metrics(t, x, u, 0 * ones, ones, 0 * ones, "duration", None)
+    # the 1001 samples repeat the first one at the end: the discrete means are within 1e-2 deg
+    assert m["mean_roll_deg"] == pytest.approx(2.0, abs=1e-2)
+    assert m["roll_std_deg"] == pytest.approx(3.0 / np.sqrt(2), rel=1e-3)
+    assert m["significant_roll_amplitude_deg"] == pytest.approx(2 * m["roll_std_deg"], rel=1e-12)
+    assert m["rms_roll_deg"] ** 2 == pytest.approx(m["mean_roll_deg"] ** 2
+                                                   + m["roll_std_deg"] ** 2, rel=1e-9)
+    assert m["mean_precession_deg"] == pytest.approx(-5.0, abs=1e-2)
+    assert m["precession_std_deg"] == pytest.approx(8.0 / np.sqrt(2), rel=1e-3)

@@ -89,3 +89,16 @@ def test_unwritable_output_is_rejected_before_the_run(tmp_path, capsys):
     assert "--csv" in capsys.readouterr().err and not missing.parent.exists()
     assert main(["simulate", "--plot", str(tmp_path)]) == 2  # a folder, not a file
     assert list(tmp_path.iterdir()) == []
+
+
+def test_simulate_irregular_sea_reports_the_spread(capsys):
+    """Issue 12 item 4: roll and precession mean, deviation and significant amplitude beside the
+    other keys; the deviation never exceeds the rms about zero."""
+    d = _json(capsys, ["simulate", "--scenario", "newt-stockholm", "--duration", "5", "--json"])
+    keys = {"mean_roll_deg", "roll_std_deg", "significant_roll_amplitude_deg",
+            "mean_precession_deg", "precession_std_deg"}
+    assert (SIMULATE_KEYS | keys) <= set(d)
+    assert 0 < d["roll_std_deg"] <= d["rms_roll_deg"] + 1e-12
+    assert d["significant_roll_amplitude_deg"] == pytest.approx(2 * d["roll_std_deg"], rel=1e-12)
+    assert d["rms_roll_deg"] ** 2 == pytest.approx(d["mean_roll_deg"] ** 2
+                                                   + d["roll_std_deg"] ** 2, rel=1e-9)
