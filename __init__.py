@@ -3,7 +3,7 @@
 The package faces are ``gyrostab.models`` (physics), ``gyrostab.mpc`` (controllers),
 ``gyrostab.sizing`` (flywheel design) and ``gyrostab.studies`` (studies, command line). The
 common entry points are exported here and imported on first use (``import gyrostab`` stays
-light): ``load_scenario``, ``simulate``, ``compare``, ``gz``, ``size``, ``codesign``,
+light): ``load_scenario``, ``simulate``, ``compare``, ``gz``, ``size``, ``codesign``, ``decay``,
 ``run_study``; see docs/api.md.
 """
 from __future__ import annotations
@@ -25,7 +25,7 @@ _EXPORTS = {
     "GyrostabError": "gyrostab.models.errors", "ParameterError": "gyrostab.models.errors",
     "simulate": "gyrostab.studies.runners", "compare": "gyrostab.studies.runners",
     "gz": "gyrostab.studies.runners", "size": "gyrostab.studies.runners",
-    "codesign": "gyrostab.studies.runners",
+    "codesign": "gyrostab.studies.runners", "decay": "gyrostab.studies.runners",
     "run_study": "gyrostab.studies.study", "StudyConfig": "gyrostab.studies.study_parts",
     "QUICK": "gyrostab.studies.study_parts",
 }

@@ -1,4 +1,4 @@
-"""Studies on top of the physics: the runners (simulate, gz, size, codesign; compare is
+"""Studies on top of the physics: the runners (simulate, gz, size, codesign, decay; compare is
 :func:`gyrostab.compare`, the submodule :mod:`gyrostab.studies.compare` keeps its name), parameter
 sweeps and their executors, the mass-endurance front and the main study. Names are imported on
 first use.
@@ -12,6 +12,8 @@ _EXPORTS = {
     "gz": "gyrostab.studies.runners",
     "size": "gyrostab.studies.runners",
     "codesign": "gyrostab.studies.runners",
+    "decay": "gyrostab.studies.runners",
+    "DecayResult": "gyrostab.studies.roll_decay",
     "ComparisonResult": "gyrostab.studies.compare",
     "EnduranceFront": "gyrostab.studies.endurance",
     "endurance_metrics": "gyrostab.studies.endurance",

@@ -4,8 +4,8 @@ These are what the command line prints and what the executors run (:mod:`studies
 flattens them into a sweep's columns): the closed-loop run (:class:`models.simulator.Simulator`),
 the controller comparison (:func:`studies.compare.compare`), the GZ analysis with every
 criteria set (:func:`models.stability.analyse_scenario`), the static sizing
-(:func:`sizing.static.solve_static`) and the dynamic co-design
-(:func:`sizing.dynamic.solve_dynamic`).
+(:func:`sizing.static.solve_static`), the dynamic co-design
+(:func:`sizing.dynamic.solve_dynamic`) and the free roll decay (:mod:`studies.roll_decay`).
 The heavy modules (CasADi, the optimisers) are imported when a runner is first called.
 """
 from __future__ import annotations
@@ -14,7 +14,7 @@ from gyrostab.models.criteria import CRITERIA_SETS
 from gyrostab.models.params import Scenario
 from gyrostab.models.stability import StabilityAnalysis, analyse_scenario
 
-__all__ = ["simulate", "compare", "gz", "size", "codesign"]
+__all__ = ["simulate", "compare", "gz", "size", "codesign", "decay"]
 
 
 def simulate(scenario: Scenario, controller: str | None = None, duration: float | None = None):
@@ -69,3 +69,16 @@ def codesign(scenario: Scenario, options=None):
     from gyrostab.sizing.dynamic import solve_dynamic
 
     return solve_dynamic(scenario, _sizing_options(options))
+
+
+def decay(scenario: Scenario, roll_deg: float = 10.0, gyro: str = "locked",
+          duration: float = 30.0, series=None):
+    """The free roll decay of the hull from ``roll_deg`` (deg) for ``duration`` (s), gyro
+    ``"locked"`` or ``"none"``, analysed as a tank test (ITTC 7.5-02-07-04.5); with ``series``
+    (a CSV file of ``time_s, roll_deg``) that measured decay is fitted instead. A
+    :class:`studies.roll_decay.DecayResult` (docs/damping.md#the-decay-command)."""
+    from gyrostab.studies.roll_decay import analyse_series, simulate_decay
+
+    if series is not None:
+        return analyse_series(scenario, series)
+    return simulate_decay(scenario, roll_deg, gyro, duration)
