@@ -11,7 +11,7 @@ from gyrostab.studies.benchmarks import BENCH_GROUPS, BENCH_MODULES, DEFAULT_GRO
 from gyrostab.studies.common import (add_csv_arg, check_outputs, note_written, print_json,
                                      print_table, write_csv)
 
-#: Targets on the 2-core reference machine (issues 2-6): key -> (bound, "max" or "min").
+#: Targets on the 2-core reference machine (issues 2-6, 12): key -> (bound, "max" or "min").
 TARGETS = {
     "simulate_20s_ms": (20.0, "max"), "simulate_batch_1000_s": (5.0, "max"),
     "speedup_vs_solve_ivp": (50.0, "min"), "gz_curve_ms": (500.0, "max"),
@@ -21,6 +21,7 @@ TARGETS = {
     "sizing_pareto_20_s": (15.0, "max"), "sweep_pole_points_per_s": (100.0, "min"),
     "study_s": (180.0, "max"),
     "bem_hydro_s": (60.0, "max"), "bem_cached_ms": (200.0, "max"),
+    "decay_fit_ms": (100.0, "max"),
 }
 
 
