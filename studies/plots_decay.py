@@ -9,9 +9,9 @@ from gyrostab.models.atomic import savefig_atomic
 def plot_decay(result, path: str) -> None:
     """Roll (deg) against time (s) with the peaks marked; decrement per half cycle against the
     mean amplitude (deg) with the fitted ``Delta phi = a phi_m + b phi_m^2`` when it decays."""
-    import matplotlib
+    import matplotlib  # lazy: matplotlib only when a plot is asked for
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # lazy: as above
 
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4))
     ax1.plot(result.t_s, result.series_roll_deg, lw=0.9, label="roll")

@@ -17,11 +17,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-
-import numpy as np
 from pathlib import Path
 
+import numpy as np
+
 from gyrostab.models.decay import MIN_PEAKS, analyse_decay, find_peaks, read_series_csv
+from gyrostab.models.dynamics import model_for, parameter_vector
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import Scenario
 from gyrostab.models.roll_linearisation import RollConstants, upright_roll_constants
@@ -94,8 +95,10 @@ def free_decay_scenario(scenario: Scenario, roll_deg: float = DEFAULT_ROLL_DEG,
 
 
 def _decrement_rows(peaks_rad: np.ndarray) -> tuple:
+    """Per half cycle: the mean amplitude of the two peaks and the fall between them, deg."""
     amp = np.abs(peaks_rad)
-    return tuple({"amplitude_deg": math.degrees(0.5 * (a + b)), "decrement_deg": math.degrees(a - b)}
+    return tuple({"amplitude_deg": math.degrees(0.5 * (a + b)),
+                  "decrement_deg": math.degrees(a - b)}
                  for a, b in zip(amp[:-1], amp[1:], strict=True))
 
 
@@ -138,8 +141,9 @@ def _not_decaying(t, roll, why, scenario, gyro, roll_deg, duration, constants) -
 def simulate_decay(scenario: Scenario, roll_deg: float = DEFAULT_ROLL_DEG, gyro: str = "locked",
                    duration: float = DEFAULT_DURATION_S) -> DecayResult:
     """Simulate the free decay of ``scenario`` and analyse it (module docstring)."""
-    from gyrostab.models.simulator import Simulator  # lazy: CasADi only when a decay runs
-    from gyrostab.mpc.factory import make_controller
+    # lazy: the simulator and the controllers only when a decay is simulated (not for --series)
+    from gyrostab.models.simulator import Simulator  # lazy: as above
+    from gyrostab.mpc.factory import make_controller  # lazy: as above
 
     decay_sc = free_decay_scenario(scenario, roll_deg, gyro, duration)
     sim = Simulator(decay_sc)
@@ -164,8 +168,6 @@ def analyse_series(scenario: Scenario, path) -> DecayResult:
     """Fit a measured decay, the series file ``path`` (:func:`models.decay.read_series_csv`),
     with the inertia and stiffness of ``scenario``'s linearisation; a file with non-increasing
     time, too few cycles or no decay is a ParameterError naming it."""
-    from gyrostab.models.dynamics import model_for, parameter_vector
-
     constants = upright_roll_constants(model_for(scenario), parameter_vector(scenario))
     t, roll = read_series_csv(path)
     a = analyse_decay(t, roll, constants.inertia_kg_m2, constants.stiffness_n_m_rad,

@@ -77,7 +77,7 @@ def decay(scenario: Scenario, roll_deg: float = 10.0, gyro: str = "locked",
     ``"locked"`` or ``"none"``, analysed as a tank test (ITTC 7.5-02-07-04.5); with ``series``
     (a CSV file of ``time_s, roll_deg``) that measured decay is fitted instead. A
     :class:`studies.roll_decay.DecayResult` (docs/damping.md#the-decay-command)."""
-    from gyrostab.studies.roll_decay import analyse_series, simulate_decay
+    from gyrostab.studies.roll_decay import analyse_series, simulate_decay  # lazy: module doc
 
     if series is not None:
         return analyse_series(scenario, series)
