@@ -133,3 +133,27 @@ def test_bad_decay_input_exits_2_naming_the_key(capsys):
     assert "mode" in capsys.readouterr().err
     assert main(["decay", "--scenario", SCENARIO, "--gyro", "none", "--duration", "3"]) == 2
     assert "duration" in capsys.readouterr().err
+
+
+def test_free_decay_scenario_is_calm_and_at_rest():
+    """Waves and wind off, released from rest at the angle with the gimbal at zero; gyro none
+    removes the spin and the torque, locked keeps the spin."""
+    from gyrostab.studies.roll_decay import free_decay_scenario
+
+    base = gyrostab.load_scenario("newt-stockholm")
+    s = free_decay_scenario(base, 7.5, "none", 12.0)
+    assert (s.wave.kind, s.wind.kind, s.controller.kind) == ("none", "none", "none")
+    assert s.gyro.spin == 0.0 and s.simulation.duration == 12.0
+    assert s.initial.state == pytest.approx((0.0, 0.0, math.radians(7.5), 0.0), abs=1e-15)
+    s = free_decay_scenario(base, 7.5, "locked", 12.0)
+    assert s.controller.kind == "locked" and s.gyro.spin == base.gyro.spin
+    with pytest.raises(gyrostab.ParameterError, match="gyro"):
+        free_decay_scenario(base, 7.5, "free", 12.0)
+
+
+def test_decay_bench_group_gives_its_keys():
+    from gyrostab.studies.benchmarks import decay as bench
+
+    r = bench.run(repeat=1)
+    assert set(r) == {"decay_fit_ms", "decay_locked_ms", "decay_equation_fit_ms"}
+    assert all(v > 0 for v in r.values())
