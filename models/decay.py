@@ -17,12 +17,13 @@ stiffness, N m/rad), both passed by the caller.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
-from scipy.integrate import solve_ivp
 from scipy.optimize import least_squares
 
 from gyrostab.models.errors import ParameterError
@@ -200,23 +201,67 @@ def analyse_decay(t, phi, inertia_kg_m2: float | None = None,
         extinction_quadratic=ext_quadratic)
 
 
+#: RK4 steps per half period ``pi / omega`` of the decay-equation solution: the turning points
+#: agree with an adaptive DOP853 solution (rtol 1e-8) within about 4e-7 of the amplitude.
+STEPS_PER_HALF_CYCLE = 64
+
+
+@functools.lru_cache(maxsize=8)
+def _decay_trajectory(n_steps: int) -> ca.Function:
+    """``n_steps`` fixed RK4 steps of ``phi'' = -(q0 phi' + q1 phi' |phi'| + q2 phi)`` from the
+    state ``y = (phi, phi')``; parameters ``q = (B1/I, B2/I, C/I, h)``; the states after each
+    step (2 x n_steps)."""
+    y = ca.SX.sym("y", 2)
+    q = ca.SX.sym("q", 4)
+
+    def f(z):
+        return ca.vertcat(z[1], -(q[0] * z[1] + q[1] * z[1] * ca.fabs(z[1]) + q[2] * z[0]))
+
+    h = q[3]
+    k1 = f(y)
+    k2 = f(y + h / 2 * k1)
+    k3 = f(y + h / 2 * k2)
+    k4 = f(y + h * k3)
+    step = ca.Function("decay_rk4_step", [y, q], [y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)])
+    return step.mapaccum("decay_rk4", n_steps)
+
+
+def _turning_points(phi, v, a, h):
+    """Times (in steps) and angles where the rate ``v`` changes sign between samples ``h`` apart:
+    the root of the cubic Hermite interpolant of ``v`` (values ``v``, slopes ``a``) by Newton, and
+    ``phi`` there by integrating that interpolant (Hairer, Norsett & Wanner, *Solving ODEs I*,
+    sec. II.6, dense output)."""
+    k = np.flatnonzero((v[:-1] * v[1:] < 0) | ((v[1:] == 0) & (v[:-1] != 0)))
+    v0, v1, a0, a1, p0 = v[k], v[k + 1], a[k] * h, a[k + 1] * h, phi[k]
+    s = np.clip(v0 / (v0 - v1), 0.0, 1.0)
+    for _ in range(4):
+        val = ((2 * s ** 3 - 3 * s ** 2 + 1) * v0 + (s ** 3 - 2 * s ** 2 + s) * a0
+               + (3 * s ** 2 - 2 * s ** 3) * v1 + (s ** 3 - s ** 2) * a1)
+        der = ((6 * s ** 2 - 6 * s) * v0 + (3 * s ** 2 - 4 * s + 1) * a0
+               + (6 * s - 6 * s ** 2) * v1 + (3 * s ** 2 - 2 * s) * a1)
+        s = np.clip(s - val / np.where(der == 0, 1.0, der), 0.0, 1.0)
+    angle = p0 + h * ((s ** 4 / 2 - s ** 3 + s) * v0
+                      + (s ** 4 / 4 - 2 * s ** 3 / 3 + s ** 2 / 2) * a0
+                      + (s ** 3 - s ** 4 / 2) * v1 + (s ** 4 / 4 - s ** 3 / 3) * a1)
+    return k + s, angle
+
+
 def _simulated_peaks(b1, b2, phi0, inertia, stiffness, n):
     """|phi| at the first ``n`` turning points after release from rest at ``phi0`` of
-    ``I phi'' + B1 phi' + B2 phi' |phi'| + C phi = 0`` (turning points as events phi' = 0)."""
+    ``I phi'' + B1 phi' + B2 phi' |phi'| + C phi = 0`` (zeros where the motion has fewer): fixed
+    RK4 steps (:data:`STEPS_PER_HALF_CYCLE`, one compiled CasADi call) and the turning points
+    between them (:func:`_turning_points`)."""
     w = math.sqrt(stiffness / inertia)
-
-    def rhs(_, y):
-        return (y[1], -(b1 * y[1] + b2 * y[1] * abs(y[1]) + stiffness * y[0]) / inertia)
-
-    def turn(_, y):
-        return y[1]
-
-    t_end = (n + 1) * math.pi / w * 1.2
-    sol = solve_ivp(rhs, (0.0, t_end), (phi0, 0.0), events=turn, rtol=1e-8, atol=1e-11 * phi0,
-                    method="DOP853")
-    te, ye = sol.t_events[0], sol.y_events[0]
-    keep = te > 0.25 * math.pi / w
-    amp = np.abs(ye[keep, 0])[:n]
+    h = math.pi / w / STEPS_PER_HALF_CYCLE
+    n_steps = math.ceil((n + 1) * 1.2 * STEPS_PER_HALF_CYCLE)
+    q = np.array([b1 / inertia, b2 / inertia, stiffness / inertia, h])
+    Y = np.array(_decay_trajectory(n_steps)(np.array([phi0, 0.0]), q))
+    phi = np.concatenate([[phi0], Y[0]])
+    v = np.concatenate([[0.0], Y[1]])
+    a = -(q[0] * v + q[1] * v * np.abs(v) + q[2] * phi)
+    steps, angle = _turning_points(phi, v, a, h)
+    keep = steps * h > 0.25 * math.pi / w
+    amp = np.abs(angle[keep])[:n]
     return np.concatenate([amp, np.zeros(n - len(amp))])
 
 
