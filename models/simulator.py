@@ -172,7 +172,7 @@ def run_metrics(t, x, u, gyro_torque, energy, work, stop_reason, endurance) -> d
     Over the samples up to the stop: ``mean_roll_deg`` and ``roll_std_deg`` (standard deviation
     about the mean; ``rms_roll_deg`` is about zero), ``significant_roll_amplitude_deg = 2
     roll_std_deg`` (the significant height ``H_1/3 = 4 sigma`` of a narrow-band process, halved
-    to an amplitude: St. Denis & Pierson, Trans. SNAME 61, 1953), and ``mean_precession_deg``
+    to an amplitude: Longuet-Higgins, J. Marine Research 11, 1952), and ``mean_precession_deg``
     and ``precession_std_deg`` the same way (docs/disturbances.md#roll-statistics-of-a-run).
     """
     roll = x[:, 2]
