@@ -4,8 +4,8 @@ These are what the command line prints and what the executors run (:mod:`studies
 flattens them into a sweep's columns): the closed-loop run (:class:`models.simulator.Simulator`),
 the controller comparison (:func:`studies.compare.compare`), the GZ analysis with every
 criteria set (:func:`models.stability.analyse_scenario`), the static sizing
-(:func:`sizing.static.solve_static`) and the dynamic co-design
-(:func:`sizing.dynamic.solve_dynamic`).
+(:func:`sizing.static.solve_static`), the dynamic co-design
+(:func:`sizing.dynamic.solve_dynamic`) and the free roll decay (:mod:`studies.roll_decay`).
 The heavy modules (the simulator and the controllers: SciPy, the controller registry; the
 co-design) are imported when a runner is first called, so ``import gyrostab.studies.runners``
 (and a Dask worker that imports it) stays light.
@@ -18,7 +18,7 @@ from gyrostab.models.stability import StabilityAnalysis, analyse_scenario
 from gyrostab.sizing.options import SizingOptions, options_from_items
 from gyrostab.sizing.static import solve_static
 
-__all__ = ["simulate", "compare", "gz", "size", "codesign"]
+__all__ = ["simulate", "compare", "gz", "size", "codesign", "decay"]
 
 
 def simulate(scenario: Scenario, controller: str | None = None, duration: float | None = None):
@@ -69,3 +69,16 @@ def codesign(scenario: Scenario, options=None):
     from gyrostab.sizing.dynamic import solve_dynamic  # lazy: start-up (SciPy)
 
     return solve_dynamic(scenario, _sizing_options(options))
+
+
+def decay(scenario: Scenario, roll_deg: float = 10.0, gyro: str = "locked",
+          duration: float = 30.0, series=None):
+    """The free roll decay of the hull from ``roll_deg`` (deg) for ``duration`` (s), gyro
+    ``"locked"`` or ``"none"``, analysed as a tank test (ITTC 7.5-02-07-04.5); with ``series``
+    (a CSV file of ``time_s, roll_deg``) that measured decay is fitted instead. A
+    :class:`studies.roll_decay.DecayResult` (docs/damping.md#the-decay-command)."""
+    from gyrostab.studies.roll_decay import analyse_series, simulate_decay  # lazy: module doc
+
+    if series is not None:
+        return analyse_series(scenario, series)
+    return simulate_decay(scenario, roll_deg, gyro, duration)
