@@ -212,16 +212,23 @@ def test_killed_build_leaves_no_compiler_and_next_start_removes_its_folder(cache
     os.killpg(run.pid, signal.SIGKILL)
     run.wait()
     assert _gone(int(pidfile.read_text()))
-    group = []
-    for entry in filter(str.isdigit, os.listdir("/proc")):
-        try:
-            with open(f"/proc/{entry}/stat") as fh:
-                fields = fh.read().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        if int(fields[2]) == run.pid and fields[0] != "Z":
-            group.append(int(entry))
-    assert group == []
+    def group_members():
+        members = []
+        for entry in filter(str.isdigit, os.listdir("/proc")):
+            try:
+                with open(f"/proc/{entry}/stat") as fh:
+                    fields = fh.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[2]) == run.pid and fields[0] not in ("Z", "X"):
+                members.append(int(entry))
+        return members
+
+    # SIGKILL is delivered asynchronously: give the kernel a moment to tear the group down
+    deadline = time.time() + 10
+    while group_members() and time.time() < deadline:
+        time.sleep(0.05)
+    assert group_members() == []
     left = list(cache.rglob("tmp-build-*"))
     assert len(left) == 1 and f"tmp-build-{run.pid}-" in left[0].name
     out, warned = fresh_load(probe())  # the next start, with the real compiler
