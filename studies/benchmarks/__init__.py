@@ -12,6 +12,7 @@ BENCH_GROUPS = {
     "sizing": "static sizing, dynamic co-design, 20-point mass-power front",
     "sweep": "pole-placement sweep throughput on all local cores (400 points per study)",
     "study": "the default study end to end (minutes; opt-in)",
+    "bem": "Capytaine BEM solve of a mesh hull (sway/roll radiation and excitation)",
 }
 BENCH_MODULES = tuple(BENCH_GROUPS)
 
