@@ -6,6 +6,12 @@ precession angle, its rate, roll angle, its rate. Input ``u``: gimbal motor torq
 Disturbance ``d = [M_wave, F_w dW]``: the wave roll moment (N m) and the wind force times its
 arm (N m), the wind moment being ``F_w dW cos(rho)`` (thesis eq. 5.14).
 
+With sway-roll hydrodynamics (``vessel.hydrodynamics`` ``"constant"`` or ``"bem"``,
+docs/hydro_model.md) the roll is about G, the state gains the sway velocity of G (m/s) and the
+radiation memory states (Cummins 1962, fitted as in Perez and Fossen 2009), and ``d`` gains the
+wave sway force (N): ``x = [theta, theta_dot, rho, rho_dot, v, x_r...]``, ``d = [M_wave,
+F_w dW, F_sway]``. The model's :attr:`GyroRollModel.nx`, ``nd`` and ``state_names`` say which.
+
 Everything else (the linearisation, the energy and power, the gyro's counter torque, the
 plant and closed-loop integrators of the simulator in :mod:`models.integrators`, the NMPC's
 prediction model, the sizing constraints) is derived from the expressions built here; nothing
@@ -20,7 +26,7 @@ import casadi as ca
 import numpy as np
 
 from gyrostab.models.constants import GRAVITY_M_S2
-from gyrostab.models.hydrostatics import gz_key, vessel_gz_restoring
+from gyrostab.models.hydrostatics import gz_key, vessel_gz_curve, vessel_gz_restoring
 from gyrostab.models.params import Scenario
 
 G = GRAVITY_M_S2  # m/s^2 (models.constants)
@@ -42,9 +48,29 @@ PARAM_NAMES = (
     "gyro_cg_height",       # dG, m
     "g",                    # gravity, m/s^2
     "gyro_shape_factor",    # k of IG33 = k mG rG^2: 0.5 solid disk (thesis), -> 1 thin rim
+    "roll_gyradius",        # k44, m: dry roll radius of gyration about G; 0: from components
 )
 STATE_NAMES = ("theta", "theta_dot", "rho", "rho_dot")
+#: The thesis model's sizes (``vessel.hydrodynamics = "none"``); a model with sway-roll
+#: hydrodynamics has more states and disturbances (:attr:`GyroRollModel.nx`, ``nd``).
 NX, NU, ND, NP = 4, 1, 2, len(PARAM_NAMES)
+
+
+def point_mass_height(scenario: Scenario) -> float:
+    """dP, m above the pivot: ``vessel.point_mass_height``, or when unset the height that puts
+    the craft's centre of gravity at KG: ``(m_all zG - mB dB - mG dG) / mP`` with ``zG = KG - T``
+    above the waterline in water (T the draught the hull floats at) and ``KG`` in land mode."""
+    v, gy = scenario.vessel, scenario.gyro
+    if v.point_mass_height is not None:
+        return float(v.point_mass_height)
+    if v.point_mass <= 0:
+        return 0.0
+    z_g = v.kg
+    if scenario.mode == "water":
+        key = gz_key(scenario)
+        z_g -= v.draught if key is None else float(vessel_gz_curve(*key).draught_m)
+    return (scenario.displacement_kg * z_g - v.body_mass * v.body_cg_height
+            - gy.mass * gy.cg_height) / v.point_mass
 
 
 def parameter_vector(scenario: Scenario) -> np.ndarray:
@@ -52,8 +78,9 @@ def parameter_vector(scenario: Scenario) -> np.ndarray:
     v, gy = scenario.vessel, scenario.gyro
     return np.array([
         v.body_mass, v.point_mass, 1.0 if v.point_mass_in_inertia else 0.0,
-        v.point_mass_height, v.width, v.height, v.body_cg_height, v.gm0,
+        point_mass_height(scenario), v.width, v.height, v.body_cg_height, v.gm0,
         gy.mass, gy.radius, gy.thickness, gy.spin, gy.cg_height, G, gy.shape_factor,
+        v.roll_gyradius,
     ], dtype=float)
 
 
@@ -85,6 +112,29 @@ def inertias(p: ca.SX) -> Inertias:
     return Inertias(IG11, IG11, IG33, IB11, IG33 * P["spin"])
 
 
+def _dry_inertia_g(P: dict, J: Inertias):
+    """Dry roll inertia about G with the gimbal upright, kg m^2: ``m_all k44^2`` for a given
+    radius of gyration, else the components by the parallel-axis theorem, hull box
+    ``IB11 + mB (dB - zG)^2``, flywheel ``IG11 + mG (dG - zG)^2`` and, when counted, the point
+    load ``mP (dP - zG)^2``, with ``zG = (mB dB + mG dG + mP dP) / m_all``."""
+    m_all = P["body_mass"] + P["gyro_mass"] + P["point_mass"]
+    z_g = (P["body_mass"] * P["body_cg_height"] + P["gyro_mass"] * P["gyro_cg_height"]
+           + P["point_mass"] * P["point_mass_height"]) / m_all
+    parts = (J.IB11 + P["body_mass"] * (P["body_cg_height"] - z_g) ** 2 + J.IG11
+             + P["gyro_mass"] * (P["gyro_cg_height"] - z_g) ** 2
+             + P["point_mass_counted"] * P["point_mass"] * (P["point_mass_height"] - z_g) ** 2)
+    k = P["roll_gyradius"]
+    return ca.if_else(k > 0, m_all * k ** 2, parts)
+
+
+def dry_roll_inertia_about_g(p) -> float:
+    """:func:`_dry_inertia_g` of a numeric parameter vector, kg m^2."""
+    sym = ca.SX.sym("p", NP)
+    f = ca.Function("I44", [sym], [_dry_inertia_g(dict(zip(PARAM_NAMES, ca.vertsplit(sym))),
+                                                  inertias(sym))])
+    return float(f(np.asarray(p, float)))
+
+
 class GyroRollModel:
     """One symbolic model of roll and precession for one mode and restoring law.
 
@@ -95,32 +145,48 @@ class GyroRollModel:
         with the hull's large-angle curve; needs ``gz``).
     gz : an object with ``gz(rho)`` and ``potential(rho)`` giving CasADi expressions with
         ``d potential / d rho == gz`` (see :mod:`models.gz_restoring`), for ``restoring="gz"``.
+    hydro : a :class:`models.hydro_model.HydroModel` (water mode), or None for the thesis's
+        dry model.
     """
 
-    def __init__(self, mode: str = "water", restoring: str = "gm0", gz=None):
+    def __init__(self, mode: str = "water", restoring: str = "gm0", gz=None, hydro=None):
         if mode not in ("water", "land"):
             raise ValueError(f"mode must be 'water' or 'land', not {mode!r}")
         if restoring == "gz" and gz is None:
             raise ValueError("restoring='gz' needs a GZ restoring object")
-        self.mode, self.restoring = mode, restoring
-        x = ca.SX.sym("x", NX)
+        if hydro is not None and mode != "water":
+            raise ValueError("hydrodynamics need mode='water'")
+        self.mode, self.restoring, self.hydro = mode, restoring, hydro
+        sway = hydro is not None and hydro.sway
+        n_mem = 0 if hydro is None else hydro.n_memory
+        self.nx = NX + (1 if sway else 0) + n_mem
+        self.nd = ND + (1 if sway else 0)
+        self.state_names = STATE_NAMES + (("v",) if sway else ()) + tuple(
+            f"x_r{i}" for i in range(n_mem))
+        x = ca.SX.sym("x", self.nx)
         u = ca.SX.sym("u")
-        d = ca.SX.sym("d", ND)
+        d = ca.SX.sym("d", self.nd)
         p = ca.SX.sym("p", NP)
         P = dict(zip(PARAM_NAMES, ca.vertsplit(p)))
-        theta, theta_dot, rho, rho_dot = ca.vertsplit(x)
+        theta, theta_dot, rho, rho_dot = ca.vertsplit(x[:NX])
         c, s = ca.cos(theta), ca.sin(theta)
         J = inertias(p)
         g = P["g"]
         counted = P["point_mass_counted"]
         m_all = P["body_mass"] + P["gyro_mass"] + P["point_mass"]
 
-        # Roll inertia about the pivot, physics.md section 1 (thesis imp3_func.m denominator);
-        # the point load enters only when counted (the thesis code leaves it out).
-        I_rho = (J.IB11 + P["body_mass"] * P["body_cg_height"] ** 2
-                 + P["gyro_mass"] * P["gyro_cg_height"] ** 2
-                 + counted * P["point_mass"] * P["point_mass_height"] ** 2
-                 + J.IG11 * c ** 2 + J.IG33 * s ** 2)
+        if hydro is None:
+            # Roll inertia about the pivot, physics.md section 1 (thesis imp3_func.m
+            # denominator); the point load enters only when counted (the thesis code leaves
+            # it out).
+            I_rho = (J.IB11 + P["body_mass"] * P["body_cg_height"] ** 2
+                     + P["gyro_mass"] * P["gyro_cg_height"] ** 2
+                     + counted * P["point_mass"] * P["point_mass_height"] ** 2
+                     + J.IG11 * c ** 2 + J.IG33 * s ** 2)
+        else:
+            # Roll about G (the BEM coefficients' axis): the dry inertia with the gimbal
+            # upright plus the flywheel's change with precession, (IG33 - IG11) sin^2(theta).
+            I_rho = _dry_inertia_g(P, J) + (J.IG33 - J.IG11) * s ** 2
 
         # Restoring moment M_restore(rho) and its potential V, dV/drho = -M_restore.
         if mode == "land":
@@ -146,14 +212,25 @@ class GyroRollModel:
         counter = -J.H * c * theta_dot                      # gyro counter torque on the hull
         # Equations of motion, thesis imp3_func.m (physics.md section 2).
         theta_ddot = (u + J.H * c * rho_dot + rho_dot ** 2 * c * s * dI) / J.IG22
-        rho_ddot = (M_restore + M_wind + M_wave - 2 * c * s * dI * theta_dot * rho_dot
-                    + counter) / I_rho
-        xdot = ca.vertcat(theta_dot, theta_ddot, rho_dot, rho_ddot)
+        roll_load = (M_restore + M_wind + M_wave - 2 * c * s * dI * theta_dot * rho_dot
+                     + counter)
+        radiated = ca.SX(0)
+        if hydro is None:
+            rho_ddot = roll_load / I_rho
+            xdot = ca.vertcat(theta_dot, theta_ddot, rho_dot, rho_ddot)
+            kinetic = 0.5 * I_rho * rho_dot ** 2
+            external = (M_wind + M_wave) * rho_dot
+        else:
+            xdot, kinetic, radiated, external = self._hydro_terms(
+                hydro, x, d, m_all, I_rho, roll_load, theta_dot, theta_ddot, rho_dot,
+                M_wind + M_wave)
 
         # Energy and supplied power, physics.md section 2 / thesis section 5.4:
-        # E = 1/2 IG22 theta_dot^2 + 1/2 I_rho rho_dot^2 + V,  dE/dt = u theta_dot + M_d rho_dot.
-        energy = 0.5 * J.IG22 * theta_dot ** 2 + 0.5 * I_rho * rho_dot ** 2 + V
-        power = u * theta_dot + (M_wind + M_wave) * rho_dot
+        # E = 1/2 IG22 theta_dot^2 + 1/2 I_rho rho_dot^2 + V,  dE/dt = u theta_dot + M_d rho_dot;
+        # with hydrodynamics the kinetic energy is 1/2 nu' (M_RB + A) nu, nu = [v, rho_dot],
+        # and dE/dt loses the radiated power nu' (B nu + mu) (docs/hydro_model.md#energy).
+        energy = 0.5 * J.IG22 * theta_dot ** 2 + kinetic + V
+        power = u * theta_dot + external - radiated
 
         self.x, self.u, self.d, self.p = x, u, d, p
         self.xdot, self.energy_expr, self.power_expr = xdot, energy, power
@@ -163,6 +240,8 @@ class GyroRollModel:
         self.f = ca.Function("f", [x, u, d, p], [xdot], ["x", "u", "d", "p"], ["xdot"])
         self.energy = ca.Function("energy", [x, p], [energy], ["x", "p"], ["E"])
         self.power = ca.Function("power", [x, u, d, p], [power], ["x", "u", "d", "p"], ["P"])
+        self.radiated_power = ca.Function("radiated_power", [x, p], [radiated], ["x", "p"],
+                                          ["P_rad"])
         self.counter_torque = ca.Function("counter_torque", [x, p], [counter], ["x", "p"], ["tau"])
         self.roll_inertia = ca.Function("roll_inertia", [x, p], [I_rho], ["x", "p"], ["I_rho"])
         self.restoring_moment = ca.Function("restoring_moment", [x, p], [M_restore])
@@ -173,24 +252,75 @@ class GyroRollModel:
             [ca.jacobian(xdot, x), ca.jacobian(xdot, u), ca.jacobian(xdot, d)],
             ["x", "u", "d", "p"], ["A", "B", "E"])
 
+    @staticmethod
+    def _hydro_terms(hydro, x, d, m_all, I_rho, roll_load, theta_dot, theta_ddot, rho_dot,
+                     roll_disturbance):
+        """Sway-roll about G (docs/hydro_model.md): ``(M_RB + A) nu' = F - B nu - Cr x_r``,
+        ``x_r' = Ar x_r + Br nu``, ``M_RB = diag(m_all, I44(theta))``; returns ``(xdot,
+        kinetic energy, radiated power, external power)``."""
+        A = [[float(a) for a in row] for row in np.asarray(hydro.added_mass, float)]
+        Bc = [[float(b) for b in row] for row in np.asarray(hydro.damping, float)]
+        n_mem = hydro.n_memory
+        if hydro.sway:
+            v = x[NX]
+            nu = ca.vertcat(v, rho_dot)
+            mu = ca.mtimes(ca.DM(hydro.Cr), x[NX + 1:]) if n_mem else ca.SX.zeros(2)
+            r = ca.mtimes(ca.DM(Bc), nu) + mu           # radiation loads, N and N m
+            M00, M01, M11 = m_all + A[0][0], A[0][1], I_rho + A[1][1]
+            f0, f1 = d[2] - r[0], roll_load - r[1]
+            det = M00 * M11 - M01 ** 2
+            v_dot = (M11 * f0 - M01 * f1) / det
+            rho_ddot = (M00 * f1 - M01 * f0) / det
+            parts = [theta_dot, theta_ddot, rho_dot, rho_ddot, v_dot]
+            if n_mem:
+                parts.append(ca.mtimes(ca.DM(hydro.Ar), x[NX + 1:]) + ca.mtimes(ca.DM(hydro.Br),
+                                                                                 nu))
+            kinetic = 0.5 * (M00 * v ** 2 + 2 * M01 * v * rho_dot + M11 * rho_dot ** 2)
+            radiated = nu[0] * r[0] + nu[1] * r[1]
+            external = roll_disturbance * rho_dot + d[2] * v
+        else:
+            r1 = Bc[1][1] * rho_dot
+            M11 = I_rho + A[1][1]
+            rho_ddot = (roll_load - r1) / M11
+            parts = [theta_dot, theta_ddot, rho_dot, rho_ddot]
+            kinetic = 0.5 * M11 * rho_dot ** 2
+            radiated = rho_dot * r1
+            external = roll_disturbance * rho_dot
+        return ca.vertcat(*parts), kinetic, radiated, external
+
     # -- linearisation -------------------------------------------------------------------
     def linearise(self, p, x=None, u: float = 0.0, d=None) -> tuple[np.ndarray, np.ndarray]:
         """(A, B) of ``xdot = A dx + B du`` at ``(x, u, d)``, upright and calm by default."""
-        x = np.zeros(NX) if x is None else np.asarray(x, float)
-        d = np.zeros(ND) if d is None else np.asarray(d, float)
+        x = np.zeros(self.nx) if x is None else np.asarray(x, float)
+        d = np.zeros(self.nd) if d is None else np.asarray(d, float)
         A, B, _ = self.jacobians(x, u, d, np.asarray(p, float))
         return np.array(A), np.array(B)
 
 
 @functools.lru_cache(maxsize=32)
-def _cached_model(mode: str, restoring: str, key) -> GyroRollModel:
+def _cached_model(mode: str, restoring: str, key, hydro=None) -> GyroRollModel:
     gz = None
     if restoring == "gz" and mode == "water":
         gz = vessel_gz_restoring(*key)
-    return GyroRollModel(mode, restoring if mode == "water" else "gm0", gz)
+    return GyroRollModel(mode, restoring if mode == "water" else "gm0", gz, hydro)
 
 
-def model_for(scenario: Scenario) -> GyroRollModel:
-    """The (cached) model of a scenario's mode and restoring law."""
+def model_for(scenario: Scenario, hydrodynamics: str | None = None) -> GyroRollModel:
+    """The (cached) model of a scenario's mode, restoring law and ``vessel.hydrodynamics``
+    (or ``hydrodynamics`` when given: ``"none"``, ``"constant"``, ``"bem"``,
+    ``"roll-constant"``)."""
+    from gyrostab.models.hydro_model import hydro_model_for
+
     restoring = scenario.vessel.restoring if scenario.mode == "water" else "gm0"
-    return _cached_model(scenario.mode, restoring, gz_key(scenario))
+    hydro = hydro_model_for(scenario, hydrodynamics)
+    return _cached_model(scenario.mode, restoring, gz_key(scenario), hydro)
+
+
+def design_model_for(scenario: Scenario) -> GyroRollModel:
+    """The 4-state model the controllers and sizing are designed on: :func:`model_for` for
+    ``vessel.hydrodynamics = "none"`` (the thesis's), else the roll-only reduction with the
+    BEM added inertia and damping at the roll natural frequency (``"roll-constant"``,
+    docs/hydro_model.md#design-model)."""
+    if scenario.mode != "water" or scenario.vessel.hydrodynamics == "none":
+        return model_for(scenario)
+    return model_for(scenario, "roll-constant")

@@ -51,7 +51,9 @@ class Vessel:
     point_mass: float = _f(140.0, "kg", "mP, pilots and engine, counted in the displacement")
     point_mass_in_inertia: bool = _f(False, "-", "whether mP counts in the roll inertia "
                                                  "(thesis code: false)")
-    point_mass_height: float = _f(0.0, "m", "height of mP above the pivot (used when counted)")
+    point_mass_height: Optional[float] = _f(None, "m", "height of mP above the pivot (used "
+                                             "when counted); unset: the height that puts the "
+                                             "craft's centre of gravity at vessel.kg")
     width: float = _f(1.0, "m", "wB, beam of the box hull")
     height: float = _f(1.3, "m", "hB, depth of the box hull")
     length: float = _f(2.5, "m", "L, length of the hull")
@@ -69,11 +71,23 @@ class Vessel:
     water_density: float = _f(SEA_WATER_DENSITY_KG_M3, "kg/m^3", "density of the water the hull "
                               "floats in: its draught and GZ curve and the wave moment (sea "
                               "1025, fresh 1000)")
+    hydrodynamics: str = _f("none", "-", "sway-roll hydrodynamics: 'none' (thesis: dry roll "
+                                         "inertia, no added mass or damping), 'constant' (BEM "
+                                         "added mass and damping at the roll natural frequency) "
+                                         "or 'bem' (Cummins' equation, fitted radiation memory); "
+                                         "docs/hydro_model.md")
+    roll_gyradius: float = _f(0.0, "m", "dry roll radius of gyration about G with the gimbal "
+                                        "upright (hydrodynamics 'constant'/'bem'); 0: the roll "
+                                        "inertia from the components")
 
     def __post_init__(self):
         s = "vessel"
         _positive(s, self, "body_mass", "width", "height", "length", "draught")
-        _non_negative(s, self, "point_mass", "point_mass_height")
+        _non_negative(s, self, "point_mass", "roll_gyradius")
+        if self.point_mass_height is not None:
+            check_number(f"{s}.point_mass_height", self.point_mass_height, -self.height,
+                         self.height)
+        _choice(s, self, "hydrodynamics", ("none", "constant", "bem"))
         _finite(s, self, "kg", "gm0", "body_cg_height", "lcg")
         _positive(s, self, "water_density")
         check_bool(f"{s}.point_mass_in_inertia", self.point_mass_in_inertia)
@@ -140,14 +154,23 @@ class Wave:
     height: float = _f(0.2, "m", "Hs, significant wave height (regular: twice the amplitude)")
     period: float = _f(1.6, "s", "Tz, mean zero-crossing period (regular: the wave period)")
     seed: int = _f(1, "-", "random seed of the irregular sea's phases and frequencies")
-    model: str = _f("thesis", "-", "'thesis' (eq. 5.16-5.17, bottom pressure) or "
-                                   "'froude-krylov' (full box form about G)")
+    model: str = _f("thesis", "-", "'thesis' (eq. 5.16-5.17, bottom pressure), "
+                                   "'froude-krylov' (full box form about G) or 'bem' (the hull's "
+                                   "BEM excitation: roll moment and sway force)")
     components: int = _f(200, "-", "number of harmonic components of an irregular sea")
+    spectrum: str = _f("ittc", "-", "irregular sea spectrum: 'ittc' (two-parameter, Hs and Tz) "
+                                    "or 'jonswap' (Hs, Tz and wave.gamma; wave.model 'bem')")
+    gamma: float = _f(3.3, "-", "JONSWAP peak enhancement factor (1: Pierson-Moskowitz)")
 
     def __post_init__(self):
         s = "wave"
         _choice(s, self, "kind", ("none", "constant", "regular", "irregular"))
-        _choice(s, self, "model", ("thesis", "froude-krylov"))
+        _choice(s, self, "model", ("thesis", "froude-krylov", "bem"))
+        _choice(s, self, "spectrum", ("ittc", "jonswap"))
+        _in_range(s, self, "gamma", 1.0, 7.0)  # DNV-RP-C205 3.5.5.5
+        if self.spectrum == "jonswap" and self.model != "bem":
+            raise ParameterError(f"{s}.spectrum", self.spectrum, "'ittc' unless wave.model = "
+                                 "'bem'", reason="the thesis and box moments use the ITTC sea")
         _non_negative(s, self, "height")
         _positive(s, self, "period")
         if not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0:

@@ -1,0 +1,177 @@
+"""The sway-roll hydrodynamics the CasADi model takes as build-time constants (docs/hydro_model.md).
+
+From the hull's BEM coefficients (:mod:`models.hydro_coefficients`, sway/roll about G):
+
+* ``"constant"``: added mass ``A(w_n)`` and damping ``B(w_n)`` (2x2) at the roll natural
+  frequency ``w_n = sqrt(C44 / (I44 + A44(w_n)))``, no memory states;
+* ``"bem"``: Cummins (1962), ``(M + A_inf) nu' + mu + ... = F`` with the memory ``mu = Cr x_r``,
+  ``x_r' = Ar x_r + Br nu`` fitted to ``A(w)`` and ``B(w)`` in the manner of Perez and Fossen
+  (2009) (:func:`models.radiation.fit_radiation`), its errors over the band reported;
+* ``"roll-constant"``: the 4-state reduced model for controller design (pole, LQR, NMPC
+  prediction, sizing): roll only, ``A44(w_n)`` and ``B44(w_n)``, no sway.
+
+Frequencies rad/s; added mass kg, kg m, kg m^2; damping per second.
+"""
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from gyrostab.models.errors import ParameterError
+from gyrostab.models.params import Scenario
+
+MODES = ("constant", "bem", "roll-constant")
+
+
+@dataclass(frozen=True, eq=False)
+class HydroModel:
+    """Numeric sway-roll hydrodynamics of one hull and loading (index 0 sway, 1 roll, about G).
+
+    ``added_mass`` (2, 2): ``A_inf`` for ``"bem"``, ``A(w_n)`` otherwise; ``damping`` (2, 2):
+    ``B(w_n)`` (zero for ``"bem"``, whose damping is the memory); ``Ar`` (n, n), ``Br`` (n, 2),
+    ``Cr`` (2, n) the fitted memory (n = 0 without). ``sway``: whether the sway velocity is a
+    state (False for ``"roll-constant"``).
+    """
+
+    mode: str
+    added_mass: np.ndarray
+    damping: np.ndarray
+    Ar: np.ndarray
+    Br: np.ndarray
+    Cr: np.ndarray
+    roll_natural_frequency_rad_s: float
+    hull: str
+    fit: object = None            # models.radiation.RadiationFit for "bem"
+    coefficients: object = None   # models.hydro_coefficients.HydroCoefficients
+
+    @property
+    def sway(self) -> bool:
+        return self.mode != "roll-constant"
+
+    @property
+    def n_memory(self) -> int:
+        return int(self.Ar.shape[0])
+
+    def summary(self) -> dict:
+        """Keys for result files: mode, w_n, the 2x2 matrices and the fit's errors and band."""
+        out = {"hydrodynamics": self.mode, "hull": self.hull,
+               "roll_natural_frequency_rad_s": self.roll_natural_frequency_rad_s,
+               "added_mass": self.added_mass.tolist(), "damping": self.damping.tolist(),
+               "memory_states": self.n_memory}
+        if self.fit is not None:
+            f = self.fit
+            out.update(fit_band_rad_s=list(f.band_rad_s), fit_error_added_mass=f.error_added_mass,
+                       fit_error_damping=f.error_damping, fit_meets_target=bool(f.meets_target),
+                       fit_passive=bool(f.passive))
+        return out
+
+
+def _symmetric(M: np.ndarray) -> np.ndarray:
+    """``(M + M^T) / 2`` over the last two axes (BEM reciprocity, Newman 1977 sec. 6.15)."""
+    return 0.5 * (M + np.swapaxes(M, -1, -2))
+
+
+def _coefficient_key(scenario: Scenario) -> tuple:
+    from gyrostab.models.hydro_coefficients import GRAVITY
+
+    if scenario.mode != "water":
+        raise ParameterError("mode", scenario.mode, "'water'", "hydrodynamics need the hull afloat")
+    v = scenario.vessel
+    return (v.hull, v.length, v.width, v.height, scenario.displacement_kg, v.kg, v.lcg_m,
+            v.water_density, GRAVITY)
+
+
+def scenario_coefficients(scenario: Scenario):
+    """The BEM coefficients of the scenario's hull (``vessel.hull`` at its length, width and
+    height) at its displacement, KG, LCG and ``vessel.water_density``: cache, shipped data or a
+    Capytaine solve (:func:`models.hydro_coefficients.hydro_coefficients`)."""
+    return _coefficients(_coefficient_key(scenario))
+
+
+@functools.lru_cache(maxsize=16)
+def _coefficients(key: tuple):
+    from gyrostab.models.hull import load_hull
+    from gyrostab.models.hydro_coefficients import hydro_coefficients
+
+    hull_spec, length, width, height, mass, kg, lcg, rho, g = key
+    hull = load_hull(hull_spec, length, width, height)
+    return hydro_coefficients(hull, mass, kg, lcg, rho, None, None, g)
+
+
+def roll_stiffness(scenario: Scenario, coefficients) -> float:
+    """``C44 = m_all g GM0``, N m/rad: ``vessel.gm0`` for ``restoring = 'gm0'``, else the hull's
+    upright GM0 from the BEM mesh's hydrostatics."""
+    from gyrostab.models.constants import GRAVITY_M_S2
+
+    v = scenario.vessel
+    gm0 = v.gm0 if v.restoring == "gm0" else float(coefficients.gm0_m)
+    return scenario.displacement_kg * GRAVITY_M_S2 * gm0
+
+
+def natural_frequency(omega, a44, inertia: float, stiffness: float) -> float:
+    """``w_n = sqrt(C44 / (I44 + A44(w_n)))`` by fixed point, A44 interpolated on ``omega``
+    (increasing, held at the ends), rad/s."""
+    if not stiffness > 0:
+        raise ParameterError("vessel.gm0", stiffness, "> 0 (a positive roll stiffness)",
+                             reason="the roll natural frequency needs a restoring moment")
+    w = math.sqrt(stiffness / inertia)
+    for _ in range(200):
+        wn = math.sqrt(stiffness / (inertia + float(np.interp(w, omega, a44))))
+        if abs(wn - w) < 1e-12 * wn:
+            break
+        w = wn
+    return wn
+
+
+def build_hydro_model(mode: str, coefficients, dry_roll_inertia: float, stiffness: float
+                      ) -> HydroModel:
+    """The :class:`HydroModel` of ``mode`` from ``coefficients`` (HydroCoefficients), the dry
+    roll inertia about G (kg m^2, gimbal upright) and the roll stiffness (N m/rad)."""
+    from gyrostab.models.radiation import fit_radiation
+
+    if mode not in MODES:
+        raise ParameterError("vessel.hydrodynamics", mode, "'constant' or 'bem'")
+    order = np.argsort(-np.asarray(coefficients.periods_s))
+    omega = 2 * math.pi / np.asarray(coefficients.periods_s, float)[order]
+    A = _symmetric(np.asarray(coefficients.added_mass, float)[order])
+    B = _symmetric(np.asarray(coefficients.damping, float)[order])
+    wn = natural_frequency(omega, A[:, 1, 1], dry_roll_inertia, stiffness)
+
+    def at(M):
+        return np.array([[np.interp(wn, omega, M[:, i, j]) for j in range(2)] for i in range(2)])
+
+    empty = (np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((2, 0)))
+    fit = None
+    if mode == "bem":
+        fit = fit_radiation(omega, A, B)
+        Ma, Bc = np.asarray(fit.a_inf, float), np.zeros((2, 2))
+        mem = (np.asarray(fit.Ar, float), np.asarray(fit.Br, float).reshape(-1, 2),
+               np.asarray(fit.Cr, float).reshape(2, -1))
+    elif mode == "constant":
+        Ma, Bc, mem = at(A), at(B), empty
+    else:
+        Ma, Bc, mem = np.diag([0.0, at(A)[1, 1]]), np.diag([0.0, at(B)[1, 1]]), empty
+    return HydroModel(mode, Ma, Bc, *mem, roll_natural_frequency_rad_s=wn,
+                      hull=str(coefficients.hull), fit=fit, coefficients=coefficients)
+
+
+def hydro_model_for(scenario: Scenario, mode: str | None = None) -> HydroModel | None:
+    """The scenario's hydrodynamics (``vessel.hydrodynamics`` unless ``mode`` is given), or
+    None for ``"none"`` or land mode (cached per hull, loading and mode)."""
+    mode = scenario.vessel.hydrodynamics if mode is None else mode
+    if mode == "none" or scenario.mode != "water":
+        return None
+    from gyrostab.models.dynamics import dry_roll_inertia_about_g, parameter_vector
+
+    key = _coefficient_key(scenario)
+    c = _coefficients(key)
+    inertia = dry_roll_inertia_about_g(parameter_vector(scenario))
+    return _hydro_model(mode, key, round(inertia, 12), round(roll_stiffness(scenario, c), 12))
+
+
+@functools.lru_cache(maxsize=32)
+def _hydro_model(mode: str, key: tuple, inertia: float, stiffness: float) -> HydroModel:
+    return build_hydro_model(mode, _coefficients(key), inertia, stiffness)
