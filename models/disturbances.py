@@ -88,7 +88,10 @@ class Disturbance:
     """``d(t) = [M_wave(t), F_w(t) dW]`` as a sum of harmonics plus steady parts.
 
     ``M_wave(t) = wave_steady + sum(wave_amp * cos(wave_freq t + wave_phase))`` and
-    ``F_w dW (t) = wind_steady + wind_amp cos(wind_freq t)``; units N m and rad/s.
+    ``F_w dW (t) = wind_steady + wind_amp cos(wind_freq t)``; units N m and rad/s. At the same
+    frequencies: the wave sway force ``sum(sway_amp cos(wave_freq t + sway_phase))`` (N;
+    ``wave.model = "bem"``) and the elevation at G ``sum(elevation_amp cos(wave_freq t +
+    elevation_phase))`` (m) the loads belong to.
     """
 
     wave_steady: float = 0.0
@@ -98,6 +101,35 @@ class Disturbance:
     wind_steady: float = 0.0
     wind_amp: float = 0.0
     wind_freq: float = 0.0
+    sway_amp: tuple = ()
+    sway_phase: tuple = ()
+    elevation_amp: tuple = ()
+    elevation_phase: tuple = ()
+
+    @staticmethod
+    def _harmonics(t, amp, freq, phase) -> np.ndarray:
+        """``sum amp cos(freq t + phase)`` at times ``t``, chunked to bound memory."""
+        flat = np.asarray(t, float).reshape(-1)
+        out = np.zeros_like(flat)
+        if amp:
+            a, w, ph = np.asarray(amp), np.asarray(freq), np.asarray(phase)
+            for i in range(0, flat.size, 20000):
+                out[i:i + 20000] = np.cos(np.outer(flat[i:i + 20000], w) + ph) @ a
+        return out.reshape(np.shape(t))
+
+    def sway(self, t) -> np.ndarray:
+        """The wave sway force at times ``t`` (s), N."""
+        return self._harmonics(t, self.sway_amp, self.wave_freq, self.sway_phase)
+
+    def elevation(self, t) -> np.ndarray:
+        """The wave elevation at G at times ``t`` (s), m (zero without a wave)."""
+        return self._harmonics(t, self.elevation_amp, self.wave_freq, self.elevation_phase)
+
+    def samples(self, t, nd: int = 2) -> np.ndarray:
+        """``d`` for a model with ``nd`` disturbances (2, or 3 with the sway force):
+        shape ``(nd,) + t.shape``."""
+        d = self(t)
+        return np.concatenate([d, self.sway(t)[None]]) if nd == 3 else d
 
     def __call__(self, t) -> np.ndarray:
         """The disturbance at times ``t`` (array, s): shape ``(2,) + t.shape``, N m."""
@@ -160,18 +192,26 @@ def disturbance_for(scenario: Scenario) -> Disturbance:
         omega_z = 2 * math.pi / wave.period
         amplitude = wave.height / 2  # thesis eq. 5.16: zeta_a = Hs / 2
         # The thesis's moment goes as cos(w t) (eq. 5.19); the Froude-Krylov moment of an
-        # incident zeta_a cos(w t - k y) goes as sin(w t) (physics.md section 3).
+        # incident zeta_a cos(w t - k y) goes as sin(w t) (physics.md section 3). The
+        # elevation reported leads the moment by a quarter period for both (the
+        # Froude-Krylov relation, which the thesis's bottom-pressure form shares).
         lag = -math.pi / 2 if wave.model == "froude-krylov" else 0.0
-        if wave.kind in ("constant", "regular"):
+        if wave.model == "bem":
+            from gyrostab.models.wave_bem import bem_wave_terms
+
+            kw.update(bem_wave_terms(scenario))
+        elif wave.kind in ("constant", "regular"):
             m0 = float(amplitude * wave_moment_per_amplitude(scenario, omega_z))
             if wave.kind == "constant":
                 kw["wave_steady"] = m0                       # thesis 5.3.1: M_wave = F0
             else:
-                kw.update(wave_amp=(m0,), wave_freq=(omega_z,), wave_phase=(lag,))  # eq. 5.19
+                kw.update(wave_amp=(m0,), wave_freq=(omega_z,), wave_phase=(lag,),  # eq. 5.19
+                          elevation_amp=(amplitude,), elevation_phase=(lag + math.pi / 2,))
         else:
             a, w_i, ph = irregular_components(wave.height, wave.period, wave.components, wave.seed)
             m = a * wave_moment_per_amplitude(scenario, w_i)
-            kw.update(wave_amp=tuple(m), wave_freq=tuple(w_i), wave_phase=tuple(ph + lag))
+            kw.update(wave_amp=tuple(m), wave_freq=tuple(w_i), wave_phase=tuple(ph + lag),
+                      elevation_amp=tuple(a), elevation_phase=tuple(ph + lag + math.pi / 2))
     if wind.kind != "none":
         arm_force = wind.force * wind.arm                   # thesis eq. 5.14, 5.18
         if wind.kind == "constant":

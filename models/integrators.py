@@ -14,7 +14,15 @@ import functools
 import casadi as ca
 
 from gyrostab.models.compile_cache import compiled
-from gyrostab.models.dynamics import ND, NP, NX, GyroRollModel
+from gyrostab.models.dynamics import NP, GyroRollModel
+
+
+def _symbol(model: GyroRollModel):
+    """``ca.SX.sym`` for the thesis's model (its steps inlined, as before), ``ca.MX.sym`` for
+    a model with sway-roll hydrodynamics: its RK4 stages then call ``model.f`` instead of
+    inlining it, so the C code of a step with the radiation states stays small and compiles
+    in seconds (docs/hydro_model.md#speed)."""
+    return ca.SX.sym if model.hydro is None else ca.MX.sym
 
 
 @functools.lru_cache(maxsize=16)
@@ -22,22 +30,28 @@ def plant_step_function(model: GyroRollModel, dt: float, substeps: int) -> ca.Fu
     """Plant over one control period: ``(x, u, D, p) -> (x_next, q)``.
 
     Classic RK4 with ``substeps`` steps of ``h = dt / substeps``, the torque ``u`` held
-    (zero-order hold, as the thesis's restarted ode45). ``D`` (2 x (2 substeps + 1)) holds
+    (zero-order hold, as the thesis's restarted ode45). ``D`` (nd x (2 substeps + 1)) holds
     the disturbance at the RK4 stage times ``t + i h / 2``. ``q = [work, impulse]``: the
     integrals over the period of the supplied power (J) and of the gyro's counter torque
     (N m s), by the same scheme, so the energy identity and the stroke impulse identity
     ``integral(tau) = -H (sin theta_2 - sin theta_1)`` (the integral of ``-H cos(theta)
     theta_dot``) close to integrator accuracy.
     """
-    x = ca.SX.sym("x", NX)
-    u = ca.SX.sym("u")
-    D = ca.SX.sym("D", ND, 2 * substeps + 1)
-    p = ca.SX.sym("p", NP)
+    NX, ND = model.nx, model.nd
+    sym = _symbol(model)
+    x = sym("x", NX)
+    u = sym("u")
+    D = sym("D", ND, 2 * substeps + 1)
+    p = sym("p", NP)
     h = dt / substeps
     f = model.f
-    quad = ca.Function("quadratures", [x, u, model.d, p],
-                       [ca.vertcat(model.power(x, u, model.d, p),
-                                  model.counter_torque(x, p))])
+    if model.hydro is None:
+        quad = ca.Function("quadratures", [x, u, model.d, p],
+                           [ca.vertcat(model.power(x, u, model.d, p),
+                                      model.counter_torque(x, p))])
+    else:
+        quad = ca.Function("quadratures", [model.x, model.u, model.d, model.p],
+                           [ca.vertcat(model.power_expr, model.counter_torque_expr)])
     xk, q = x, 0
     for j in range(substeps):
         d0, d1, d2 = D[:, 2 * j], D[:, 2 * j + 1], D[:, 2 * j + 2]
@@ -65,8 +79,8 @@ def plant_step(model: GyroRollModel, dt: float, substeps: int) -> ca.Function:
 def feedback_simulator(model: GyroRollModel, dt: float, substeps: int, steps: int) -> ca.Function:
     """Whole closed loop under ``u = sat(-K x)`` as one CasADi call (``mapaccum``).
 
-    ``(x0, D, p, K, umax) -> (X, U, Q)``: ``D`` is (2 (2 substeps + 1)) x steps, one
-    column per period; ``K`` is 1 x 4; ``umax`` <= 0 means unlimited. ``X`` holds the
+    ``(x0, D, p, K, umax) -> (X, U, Q)``: ``D`` is (nd (2 substeps + 1)) x steps, one
+    column per period; ``K`` is 1 x nx (``model.nx``, ``model.nd``); ``umax`` <= 0 means unlimited. ``X`` holds the
     states after each period, ``U`` the held torques, ``Q`` (2 x steps) the work and the
     counter-torque impulse of each period.
     """
@@ -77,11 +91,13 @@ def feedback_simulator(model: GyroRollModel, dt: float, substeps: int, steps: in
 def closed_loop_step(model: GyroRollModel, dt: float, substeps: int) -> ca.Function:
     """One period of ``u = sat(-K x)``: ``(x, Dcol, p, K, umax) -> (x_next, u, q)``."""
     step = plant_step_function(model, dt, substeps)
-    x = ca.SX.sym("x", NX)
-    Dcol = ca.SX.sym("D", ND * (2 * substeps + 1))
-    p = ca.SX.sym("p", NP)
-    K = ca.SX.sym("K", 1, NX)
-    umax = ca.SX.sym("umax")
+    NX, ND = model.nx, model.nd
+    sym = _symbol(model)
+    x = sym("x", NX)
+    Dcol = sym("D", ND * (2 * substeps + 1))
+    p = sym("p", NP)
+    K = sym("K", 1, NX)
+    umax = sym("umax")
     raw = -ca.mtimes(K, x)
     u = ca.if_else(umax > 0, ca.fmin(ca.fmax(raw, -umax), umax), raw)
     x_next, q = step(x, u, ca.reshape(Dcol, ND, 2 * substeps + 1), p)
@@ -105,6 +121,7 @@ def feedback_batch_simulator(model: GyroRollModel, dt: float, substeps: int, ste
         chunk = feedback_batch_simulator(model, dt, substeps, steps, runs // threads)
         return chunk.map(threads, "thread", threads)
     cl = closed_loop_step(model, dt, substeps).map(runs)
+    NX, ND = model.nx, model.nd
     X = ca.MX.sym("X", NX, runs)
     Dcol = ca.MX.sym("D", ND * (2 * substeps + 1))
     p = ca.MX.sym("p", NP)

@@ -74,10 +74,13 @@ class Plant:
 class SimulationResult:
     """Time series at the control instants and the run's metrics.
 
-    ``t`` (n+1) s; ``x`` (n+1, 4) rad, rad/s; ``u`` (n) N m held over each period;
+    ``t`` (n+1) s; ``x`` (n+1, nx) rad, rad/s (the first four [theta, theta_dot, rho,
+    rho_dot], then with hydrodynamics the sway velocity m/s and the radiation states);
+    ``u`` (n) N m held over each period;
     ``gyro_torque`` (n+1) N m, the counter torque ``-H cos(theta) theta_dot`` on the hull;
-    ``energy`` and ``work`` (n+1) J; ``impulse`` (n+1) N m s, the running integral of the
-    counter torque; ``disturbance`` (n+1, 2) N m.
+    ``energy`` and ``work`` (n+1) J (the work net of the radiated energy); ``impulse`` (n+1)
+    N m s, the running integral of the counter torque; ``disturbance`` (n+1, nd) N m (and the
+    sway force, N); ``elevation`` (n+1) m, the wave elevation at G the loads belong to.
     """
 
     scenario: str
@@ -101,10 +104,14 @@ class SimulationResult:
     metrics: dict = field(default_factory=dict)
     diverged_at_s: float | None = None
     divergence_hint: str | None = None
+    elevation: np.ndarray | None = None
+    hydrodynamics: dict = field(default_factory=dict)
 
     def to_dict(self, series: bool = False) -> dict:
         out = {"scenario": self.scenario, "controller": self.controller, "gains": self.gains,
                "duration_s": self.duration, "dt_s": self.dt, **self.metrics}
+        if self.hydrodynamics:
+            out["hydrodynamics"] = self.hydrodynamics
         if self.controller_stats:
             out["controller_stats"] = self.controller_stats
         if series:
@@ -114,6 +121,13 @@ class SimulationResult:
     def series(self) -> dict:
         """Columns for CSV and JSON: time, angles in degrees, torques in N m."""
         u = np.append(self.u, np.nan)
+        extra = {}
+        if self.elevation is not None:
+            extra["wave_elevation_m"] = self.elevation
+        if self.disturbance.shape[1] > 2:
+            extra["sway_force_N"] = self.disturbance[:, 2]
+        if self.x.shape[1] > 4:
+            extra["sway_velocity_m_s"] = self.x[:, 4]
         return {
             "t_s": self.t, "precession_deg": np.degrees(self.x[:, 0]),
             "precession_rate_deg_s": np.degrees(self.x[:, 1]),
@@ -122,6 +136,7 @@ class SimulationResult:
             "wave_moment_Nm": self.disturbance[:, 0],
             "wind_moment_Nm": self.disturbance[:, 1] * np.cos(self.x[:, 2]),
             "energy_J": self.energy, "work_J": self.work, "impulse_Nms": self.impulse,
+            **extra,
         }
 
 
@@ -201,27 +216,31 @@ JACOBIAN_CHUNK = 256  # states per call of the compiled, mapped plant Jacobian
 @functools.lru_cache(maxsize=16)
 def _jacobian_chunk(model: GyroRollModel):
     """The model's ``d xdot / d x`` mapped over :data:`JACOBIAN_CHUNK` states, compiled."""
-    x = ca.SX.sym("x", 4)
-    d = ca.SX.sym("d", 2)
+    x = ca.SX.sym("x", model.nx)
+    d = ca.SX.sym("d", model.nd)
     p = ca.SX.sym("p", model.p.numel())
     A = model.jacobians(x, 0.0, d, p)[0]  # u enters additively: A does not depend on it
-    one = ca.Function("plant_jacobian", [x, d, p], [ca.reshape(A, 16, 1)])
+    one = ca.Function("plant_jacobian", [x, d, p], [ca.reshape(A, model.nx ** 2, 1)])
+    if model.hydro is not None:
+        # nx^2 outputs with the radiation states: compiling would take minutes; CasADi's
+        # virtual machine evaluates the (mostly constant) Jacobian in milliseconds.
+        return one.map(JACOBIAN_CHUNK)
     return compiled(one.map(JACOBIAN_CHUNK))
 
 
 def _jacobians(model: GyroRollModel, p, X: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """``d xdot / d x`` (n x 4 x 4) at the rows of ``X`` (n x 4) and ``d`` (n x 2)."""
-    n = X.shape[0]
+    """``d xdot / d x`` (n x nx x nx) at the rows of ``X`` (n x nx) and ``d`` (n x nd)."""
+    n, nx = X.shape[0], model.nx
     if n == 1:  # one state (the controller loop's check): no padded chunk
         return np.array(model.jacobians(X[0], 0.0, d[0], p)[0])[None, :, :]
     pad = -n % JACOBIAN_CHUNK
-    Xp = np.vstack([X, np.zeros((pad, 4))]).T
-    dp = np.vstack([d, np.zeros((pad, 2))]).T
+    Xp = np.vstack([X, np.zeros((pad, nx))]).T
+    dp = np.vstack([d, np.zeros((pad, model.nd))]).T
     jac = _jacobian_chunk(model)
     out = [np.array(jac(Xp[:, i:i + JACOBIAN_CHUNK], dp[:, i:i + JACOBIAN_CHUNK], p))
            for i in range(0, n + pad, JACOBIAN_CHUNK)]
     # column j holds A(x_j) column-major (CasADi reshape)
-    return np.hstack(out)[:, :n].T.reshape(n, 4, 4).transpose(0, 2, 1)
+    return np.hstack(out)[:, :n].T.reshape(n, nx, nx).transpose(0, 2, 1)
 
 
 @functools.lru_cache(maxsize=64)
@@ -298,7 +317,8 @@ def divergence_hint(model: GyroRollModel, p, scenario: Scenario, lam: float, t: 
         return text + (f": the step cannot resolve it; raise simulation.substeps to at least "
                        f"{need}, or lower simulation.dt or gyro.spin")
     if gains is not None:
-        K = np.asarray(gains, float).reshape(1, 4)
+        K = np.zeros((1, model.nx))
+        K[0, :np.size(gains)] = np.ravel(gains)
         pole = float(np.max(np.abs(np.linalg.eigvals(A - B @ K))))
         text += (f"; the gains K = {[float(f'{k:.4g}') for k in K.ravel()]} put the fastest "
                  f"closed-loop pole at |lambda| = {pole:.3g} 1/s, |lambda| dt = "
@@ -344,10 +364,10 @@ class Simulator:
         return Plant(self.scenario, self.model, self.p, self.disturbance, self.dt)
 
     def disturbance_samples(self, steps: int) -> np.ndarray:
-        """Disturbance at every RK4 stage time: (2, steps, 2 substeps + 1), N m (cached)."""
+        """Disturbance at every RK4 stage time: (nd, steps, 2 substeps + 1), N m (cached)."""
         if steps not in self._dist_cache:
             times = _stage_times(0.0, self.dt, self.substeps, steps)
-            self._dist_cache = {steps: self.disturbance(times)}
+            self._dist_cache = {steps: self.disturbance.samples(times, self.model.nd)}
         return self._dist_cache[steps]
 
     # ------------------------------------------------------------------------------------
@@ -355,7 +375,7 @@ class Simulator:
             name: str | None = None) -> SimulationResult:
         """Simulate ``controller`` from ``x0`` (the scenario's initial state by default)."""
         steps = self._steps(duration)
-        x0 = np.asarray(self.scenario.initial.state if x0 is None else x0, float)
+        x0 = self._full_state(self.scenario.initial.state if x0 is None else x0)
         D = self.disturbance_samples(steps)
         if hasattr(controller, "setup"):
             controller.setup(self.plant)
@@ -370,18 +390,34 @@ class Simulator:
         t = self.dt * np.arange(X.shape[0])
         return self._result(controller, name, t, X, U, W, D, steps, wall)
 
+    def _full_state(self, x0) -> np.ndarray:
+        """``x0`` with the hydrodynamic states (sway velocity, memory) appended at rest when
+        only the first four are given."""
+        x0 = np.asarray(x0, float)
+        if x0.shape[-1] == self.model.nx:
+            return x0
+        out = np.zeros(x0.shape[:-1] + (self.model.nx,))
+        out[..., :x0.shape[-1]] = x0
+        return out
+
+    def _gains(self, K) -> np.ndarray:
+        """The feedback row over the model's state: gains on the first four, zeros after."""
+        out = np.zeros((1, self.model.nx))
+        out[0, :np.size(K)] = np.ravel(np.asarray(K, float))
+        return out
+
     def _run_feedback(self, feedback, x0, D, steps):
         K, umax = feedback
         sim = feedback_simulator(self.model, self.dt, self.substeps, steps)
         # Column k is D[:, k, :] flattened column-major, as CasADi's reshape reads it.
         Dflat = D.transpose(2, 0, 1).reshape(-1, steps)
-        X, U, W = sim(x0, Dflat, self.p, np.asarray(K, float).reshape(1, 4), umax or 0.0)
+        X, U, W = sim(x0, Dflat, self.p, self._gains(K), umax or 0.0)
         X = np.vstack([x0, np.array(X).T])
         return X, np.array(U).ravel(), np.array(W).T
 
     def _run_loop(self, controller, x0, D, steps):
         step = plant_step(self.model, self.dt, self.substeps)
-        X = np.empty((steps + 1, 4))
+        X = np.empty((steps + 1, self.model.nx))
         U = np.empty(steps)
         W = np.empty((steps, 2))
         X[0] = x0
@@ -407,7 +443,7 @@ class Simulator:
         return bool(lam[0] * h <= RK4_STABILITY_LIMIT)
 
     def _sample_disturbance(self, D, n: int) -> np.ndarray:
-        """The disturbance (n x 2, N m) at the first ``n`` control instants."""
+        """The disturbance (n x nd, N m) at the first ``n`` control instants."""
         return np.vstack([D[:, :, 0].T, D[:, -1:, -1].T])[:n]
 
     def _result(self, controller, name, t, X, U, W, D, steps, wall) -> SimulationResult:
@@ -435,6 +471,7 @@ class Simulator:
         energy = np.where(good, np.array(self.model.energy(Xg, self.p)).ravel(), np.nan)
         tau = np.where(good, np.array(self.model.counter_torque(Xg, self.p)).ravel(), np.nan)
         dist = dist[:k_end + 1]
+        elevation = self.disturbance.elevation(t)
         metrics = run_metrics(t, X, U, tau, energy, work, stop, endurance)
         metrics["diverged_at_s"], metrics["divergence_hint"] = diverged_at, hint
         metrics["wall_time_s"] = wall
@@ -447,7 +484,8 @@ class Simulator:
             dt=self.dt, duration=float(steps * self.dt), stop_reason=stop, endurance_s=endurance,
             loss_angle_deg=sc.gyro.loss_angle_deg,
             roll_limit_deg=sc.simulation.roll_limit_deg, controller_stats=stats, metrics=metrics,
-            diverged_at_s=diverged_at, divergence_hint=hint)
+            diverged_at_s=diverged_at, divergence_hint=hint, elevation=elevation,
+            hydrodynamics={} if self.model.hydro is None else self.model.hydro.summary())
 
     # ------------------------------------------------------------------------------------
     def run_batch(self, K, torque_limit: float, x0s, duration: float | None = None) -> dict:
@@ -459,8 +497,8 @@ class Simulator:
         stop) and the final states (NaN for a diverged run).
         """
         steps = self._steps(duration)
-        x0s = np.atleast_2d(np.asarray(x0s, float))
-        n = x0s.shape[0]
+        x0s = self._full_state(np.atleast_2d(np.asarray(x0s, float)))
+        n, nx = x0s.shape
         D = self.disturbance_samples(steps)
         Dflat = D.transpose(2, 0, 1).reshape(-1, steps)
         threads = max(1, min(os.cpu_count() or 1, n // BATCH_CHUNK_MIN))
@@ -468,18 +506,17 @@ class Simulator:
         padded = np.vstack([x0s, np.repeat(x0s[-1:], threads * m - n, axis=0)])
         batch = feedback_batch_simulator(self.model, self.dt, self.substeps, steps,
                                          threads * m, threads)
-        X = batch(padded.T, Dflat, self.p, np.asarray(K, float).reshape(1, 4),
-                  torque_limit or 0.0)
-        # chunk-major, period-major -> (4, run, period)
-        X = np.array(X).reshape(4, threads, steps, m).transpose(0, 1, 3, 2)
-        X = X.reshape(4, threads * m, steps)[:, :n]
+        X = batch(padded.T, Dflat, self.p, self._gains(K), torque_limit or 0.0)
+        # chunk-major, period-major -> (nx, run, period)
+        X = np.array(X).reshape(nx, threads, steps, m).transpose(0, 1, 3, 2)
+        X = X.reshape(nx, threads * m, steps)[:, :n]
         X = np.concatenate([x0s.T[:, :, None], X], axis=2)
         t = self.dt * np.arange(steps + 1)
         theta, rho = X[0], X[2]
         reason, endurance, k_end = stop_of(t, theta, rho, self.theta_limit, self.rho_limit)
         dist = np.tile(self._sample_disturbance(D, steps + 1), (n, 1))
         h = self.dt / self.substeps
-        lam = fastest_local_modes(self.model, self.p, X.reshape(4, -1).T, dist,
+        lam = fastest_local_modes(self.model, self.p, X.reshape(nx, -1).T, dist,
                                   RK4_STABILITY_LIMIT / h)
         k_div = first_unresolved(lam.reshape(n, steps + 1), h)
         diverged = (k_div >= 0) & (k_div < k_end)

@@ -10,7 +10,7 @@ import math
 import casadi as ca
 import numpy as np
 
-from gyrostab.models.dynamics import NX, model_for, parameter_vector
+from gyrostab.models.dynamics import design_model_for, model_for, parameter_vector
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.controller import Controller
 from gyrostab.models.params import Scenario
@@ -35,7 +35,7 @@ def saturated_lqr(scenario: Scenario):
     """LQR (``controller.lqr_weights``, ``lqr_input_weight``) saturated at the NMPC's torque
     limit, so both see the same actuator."""
     spec = scenario.controller
-    model, p = model_for(scenario), parameter_vector(scenario)
+    model, p = design_model_for(scenario), parameter_vector(scenario)
     return lqr(model, p, spec.lqr_weights, spec.lqr_input_weight, nmpc_torque_limit(scenario),
                name="lqr-sat")
 
@@ -61,9 +61,9 @@ class LockedGyro(Controller):
 
     def setup(self, plant) -> None:
         model = plant.model
-        x = ca.SX.sym("x", NX)
+        x = ca.SX.sym("x", model.nx)
         u = ca.SX.sym("u")
-        d = ca.SX.sym("d", 2)
+        d = ca.SX.sym("d", model.nd)
         p = ca.SX.sym("p", plant.p.size)
         w = ca.SX.sym("w")
         acc = model.f(x, u, d, p)[1]
@@ -72,7 +72,7 @@ class LockedGyro(Controller):
         target = -w ** 2 * x[0] - 2 * w * x[1]
         self._fn = ca.Function("locked_torque", [x, d, p, w], [(target - a) / b])
         self.p, self.w = plant.p, self.omega_dt / plant.dt
-        self.disturbance = plant.disturbance
+        self.disturbance, self._nd = plant.disturbance, model.nd
 
     def reset(self) -> None:
         self.max_abs_theta = 0.0
@@ -80,7 +80,7 @@ class LockedGyro(Controller):
     def __call__(self, t, x):
         x = np.asarray(x, float)
         self.max_abs_theta = max(self.max_abs_theta, abs(float(x[0])))
-        d = self.disturbance(np.array([t]))[:, 0]
+        d = self.disturbance.samples(np.array([t]), self._nd)[:, 0]
         return float(self._fn(x, d, self.p, self.w))
 
     def stats(self) -> dict:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from gyrostab.models.controller import Controller
-from gyrostab.models.dynamics import model_for, parameter_vector
+from gyrostab.models.dynamics import design_model_for, parameter_vector
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import Scenario
 from gyrostab.mpc import baselines
@@ -106,10 +106,10 @@ def build_controller(scenario: Scenario, name: str | None = None,
         if spec.gains is not None and spec.poles is None:
             controller = StateFeedback(np.array(spec.gains), spec.torque_limit, name="pole")
         else:
-            controller = pole_placement(model_for(scenario), parameter_vector(scenario),
+            controller = pole_placement(design_model_for(scenario), parameter_vector(scenario),
                                         spec.poles or THESIS_POLES, spec.torque_limit)
     elif entry.kind == "lqr":
-        controller = lqr(model_for(scenario), parameter_vector(scenario), spec.lqr_weights,
+        controller = lqr(design_model_for(scenario), parameter_vector(scenario), spec.lqr_weights,
                          spec.lqr_input_weight, spec.torque_limit)
     elif entry.kind == "none":
         controller = NoControl()

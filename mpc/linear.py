@@ -26,7 +26,8 @@ class StateFeedback(Controller):
         self.state_feedback = (K, self.torque_limit)
 
     def __call__(self, t, x):
-        return saturate(-float(self.gains @ np.asarray(x, float)), self.torque_limit)
+        # The gains act on [theta, theta_dot, rho, rho_dot]; hydrodynamic states get none.
+        return saturate(-float(self.gains @ np.asarray(x, float)[:4]), self.torque_limit)
 
 
 def place_gains(A, B, poles) -> np.ndarray:

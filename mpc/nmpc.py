@@ -22,7 +22,8 @@ import numpy as np
 from gyrostab.models.compile_cache import jit_enabled
 from gyrostab.models.controller import Controller
 from gyrostab.models.disturbances import Disturbance, disturbance_for
-from gyrostab.models.dynamics import PARAM_NAMES, GyroRollModel, model_for, parameter_vector
+from gyrostab.models.dynamics import (ND, NX, PARAM_NAMES, GyroRollModel, design_model_for,
+                                      model_for, parameter_vector)
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import Scenario
 from gyrostab.mpc import ocp
@@ -116,7 +117,12 @@ class NMPC(Controller):
         if self._built_for == plant_key:
             return
         t0 = time.perf_counter()
-        self.model, self.p, self.dt = plant.model, np.asarray(plant.p, float), float(plant.dt)
+        # A plant with sway-roll hydrodynamics is predicted by its 4-state roll-only
+        # reduction (docs/hydro_model.md#design-model); the thesis's plant by itself.
+        self.model = plant.model
+        if plant.model.nx != NX or plant.model.nd != ND:
+            self.model = design_model_for(plant.scenario)
+        self.p, self.dt = np.asarray(plant.p, float), float(plant.dt)
         self.disturbance = plant.disturbance
         H = float(self.model.angular_momentum(self.p))
         o = self.options = NMPCOptions.resolve(self.spec, self.dt, self.disturbance, H)
@@ -214,7 +220,7 @@ class NMPC(Controller):
 
     def __call__(self, t: float, x) -> float:
         t_start = time.perf_counter()
-        x = np.asarray(x, float)
+        x = np.asarray(x, float)[:NX]
         if self.observer is not None:
             self.observer.update(t, x, self._u_prev)
         z = x / self.xs
@@ -304,6 +310,9 @@ class NMPC(Controller):
             "max_precession_violation_deg": math.degrees(max(self.max_precession_violation, 0.0)),
             "max_rate_violation_rad_s": float(max(self.max_rate_violation, 0.0)),
             "rho_ref_deg": math.degrees(self.rho_ref()) if o else None,
+            **({"prediction_model": "roll-constant (docs/hydro_model.md#design-model)"}
+               if getattr(self, "model", None) is not None and self.model.hydro is not None
+               else {}),
         }
 
 

@@ -3,7 +3,8 @@
 Beyond the thesis (issue 5). Decision variables: flywheel mass m, radius r, spin Omega (as in
 :mod:`sizing.static`) and a piecewise-constant gimbal motor torque ``u_k`` on N intervals over one
 period T of the scenario's regular wave (with its steady wind if any). The dynamics are the core
-model's ``model.f(x, u, d, p)`` (:func:`models.dynamics.model_for`) with the parameter vector
+model's ``model.f(x, u, d, p)`` (:func:`models.dynamics.design_model_for`: the scenario's
+model, or its 4-state roll-only reduction with sway-roll hydrodynamics) with the parameter vector
 symbolic in the gyro's mass, radius, thickness (``m / (rho pi r^2)``, or the annulus's for the
 rim wheel) and spin, with the wheel's shape factor (``SizingOptions.wheel``); they are
 transcribed by direct multiple shooting (classic RK4, ``substeps`` steps per interval, the
@@ -41,7 +42,7 @@ import numpy as np
 from gyrostab.models.controller import Controller
 from gyrostab.models.disturbances import disturbance_for
 from gyrostab.models.constants import GRAVITY_M_S2 as G
-from gyrostab.models.dynamics import NX, model_for, parameter_vector
+from gyrostab.models.dynamics import NX, design_model_for, parameter_vector
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import Scenario
 from gyrostab.models.scenario import replace
@@ -158,7 +159,7 @@ class _Transcription:
         _check_scenario(scenario, dyn)
         self.ctx = ctx = build_context(scenario, options.replace(required_gz_added_m=0.0))
         self.scenario, self.options, self.dyn = scenario, options, dyn
-        self.model = model = model_for(scenario)
+        self.model = model = design_model_for(scenario)
         N, S = dyn.intervals, dyn.substeps
         self.T = T = scenario.wave.period
         h = T / N
@@ -350,7 +351,7 @@ class PeriodicTorqueController(Controller):
         j = int(math.floor(t / self.h + 1e-6))
         if j != self._interval:
             k = j % self.N
-            u = self.u[k] - float(self.K[k] @ (np.asarray(x, float) - self.x[k]))
+            u = self.u[k] - float(self.K[k] @ (np.asarray(x, float)[:NX] - self.x[k]))
             if self.limit > 0:
                 u = float(np.clip(u, -self.limit, self.limit))
             self._interval, self._held = j, u
@@ -365,7 +366,7 @@ def periodic_lqr_gains(result: DynamicSizingResult, scenario: Scenario,
     the motor limit."""
     dyn = DynamicOptions.from_dict(result.dynamic_options)
     fw = result.flywheel
-    model = model_for(scenario)
+    model = design_model_for(scenario)
     p = np.array(design_parameter_vector(parameter_vector(scenario), fw["mass_kg"], fw["radius_m"],
                                          fw["thickness_m"], fw["spin_rad_s"],
                                          fw.get("shape_factor", 0.5))).ravel()
