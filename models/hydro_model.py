@@ -126,6 +126,26 @@ def natural_frequency(omega, a44, inertia: float, stiffness: float) -> float:
     return wn
 
 
+#: Highest table frequencies the fit may leave out to meet its 5 % target (the band it claims
+#: then ends below them; radiation.ERROR_TARGET).
+MAX_DROPPED_FREQUENCIES = 6
+
+
+def _fit_within_target(fit_radiation, omega, A, B):
+    """The fit over the whole table, or, if it misses the 5 % target there, over the widest
+    band from the lowest frequency that meets it (dropping the highest frequencies one by one,
+    where the BEM panels resolve the short waves least); the best found if none does."""
+    best = fit_radiation(omega, A, B)
+    for drop in range(1, MAX_DROPPED_FREQUENCIES + 1):
+        if best.meets_target:
+            break
+        fit = fit_radiation(omega, A, B, band=(omega[0], 0.5 * (omega[-drop - 1] + omega[-drop])))
+        if fit.meets_target or max(fit.error_added_mass, fit.error_damping) < max(
+                best.error_added_mass, best.error_damping):
+            best = fit
+    return best
+
+
 def build_hydro_model(mode: str, coefficients, dry_roll_inertia: float, stiffness: float
                       ) -> HydroModel:
     """The :class:`HydroModel` of ``mode`` from ``coefficients`` (HydroCoefficients), the dry
@@ -146,7 +166,7 @@ def build_hydro_model(mode: str, coefficients, dry_roll_inertia: float, stiffnes
     empty = (np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((2, 0)))
     fit = None
     if mode == "bem":
-        fit = fit_radiation(omega, A, B)
+        fit = _fit_within_target(fit_radiation, omega, A, B)
         Ma, Bc = np.asarray(fit.a_inf, float), np.zeros((2, 2))
         mem = (np.asarray(fit.Ar, float), np.asarray(fit.Br, float).reshape(-1, 2),
                np.asarray(fit.Cr, float).reshape(2, -1))
