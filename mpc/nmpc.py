@@ -324,14 +324,14 @@ def closed_loop_cost(scenario: Scenario, t, x, u) -> float:
     weights and the preview steady heel (the same reference for every controller compared).
     """
     spec = scenario.controller
-    model, p = model_for(scenario), parameter_vector(scenario)
+    model, p = design_model_for(scenario), parameter_vector(scenario)  # the NMPC's own model
     dist = disturbance_for(scenario)
     H = float(model.angular_momentum(p))
     dt = scenario.simulation.dt
     o = NMPCOptions.resolve(spec, dt, dist, H)
     rho_ref = SteadyHeel(model, p)(np.array([dist.wave_steady, dist.wind_steady]))
     xs = np.asarray(o.x_scale)
-    x = np.asarray(x, float)[: len(u)]
+    x = np.asarray(x, float)[: len(u), :NX]
     z = x / xs
     z[:, 2] -= rho_ref / xs[2]
     v = np.asarray(u, float) / o.u_scale           # the applied torque, scaled
