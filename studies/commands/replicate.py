@@ -29,7 +29,8 @@ def register(sub) -> None:
                                    "note explaining every disagreement.")
     p.add_argument("--json", action="store_true", help="print the rows as JSON")
     p.add_argument("--section", action="append", metavar="NAME",
-                   help="only this section (chapter4, sizing, chapter5); may be repeated")
+                   help="only this section (chapter4, sizing, chapter5, wave_moment); may be "
+                        "repeated")
     add_csv_arg(p, "the rows (" + ", ".join(CSV_COLUMNS) + ")")
     p.add_argument("--quiet", action="store_true", help="no summary line on standard error")
     p.set_defaults(func=run)

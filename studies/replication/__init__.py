@@ -3,4 +3,4 @@
 ``SECTIONS`` lists the modules (each with ``rows() -> list[ReplicationRow]``) in report order.
 """
 
-SECTIONS = ("chapter4", "sizing", "chapter5")
+SECTIONS = ("chapter4", "sizing", "chapter5", "wave_moment")
