@@ -220,11 +220,14 @@ def _jacobian_chunk(model: GyroRollModel):
     d = ca.SX.sym("d", model.nd)
     p = ca.SX.sym("p", model.p.numel())
     A = model.jacobians(x, 0.0, d, p)[0]  # u enters additively: A does not depend on it
-    one = ca.Function("plant_jacobian", [x, d, p], [ca.reshape(A, model.nx ** 2, 1)])
     if model.hydro is not None:
-        # nx^2 outputs with the radiation states: compiling would take minutes; CasADi's
-        # virtual machine evaluates the (mostly constant) Jacobian in milliseconds.
-        return one.map(JACOBIAN_CHUNK)
+        # With the radiation states: only the structural nonzeros (the memory blocks are
+        # sparse), evaluated by CasADi's virtual machine (compiling the mapped nx^2 Jacobian
+        # takes minutes); rows and columns of the nonzeros returned beside it.
+        rows, cols = A.sparsity().get_triplet()
+        one = ca.Function("plant_jacobian_nz", [x, d, p], [ca.vertcat(*A.nonzeros())])
+        return one.map(JACOBIAN_CHUNK), np.asarray(rows), np.asarray(cols)
+    one = ca.Function("plant_jacobian", [x, d, p], [ca.reshape(A, model.nx ** 2, 1)])
     return compiled(one.map(JACOBIAN_CHUNK))
 
 
@@ -237,6 +240,13 @@ def _jacobians(model: GyroRollModel, p, X: np.ndarray, d: np.ndarray) -> np.ndar
     Xp = np.vstack([X, np.zeros((pad, nx))]).T
     dp = np.vstack([d, np.zeros((pad, model.nd))]).T
     jac = _jacobian_chunk(model)
+    if model.hydro is not None:
+        jac, rows, cols = jac
+        nz = np.hstack([np.array(jac(Xp[:, i:i + JACOBIAN_CHUNK], dp[:, i:i + JACOBIAN_CHUNK],
+                                     p)) for i in range(0, n + pad, JACOBIAN_CHUNK)])[:, :n]
+        out = np.zeros((n, nx, nx))
+        out[:, rows, cols] = nz.T
+        return out
     out = [np.array(jac(Xp[:, i:i + JACOBIAN_CHUNK], dp[:, i:i + JACOBIAN_CHUNK], p))
            for i in range(0, n + pad, JACOBIAN_CHUNK)]
     # column j holds A(x_j) column-major (CasADi reshape)

@@ -19,6 +19,9 @@ from gyrostab.mpc.factory import make_controller
 #: The benchmark case: 20 s at 100 Hz, pole placement (the thesis's published gains), held
 #: for the whole run, with periodic wave and wind.
 CASE = "thesis-disturbed-periodic"
+#: The BEM case: the default study's hull and sea (sway-roll with the fitted radiation memory,
+#: BEM wave loads), 20 s of pole placement.
+BEM_CASE = "newt-stockholm"
 
 
 def _median_time(fn, repeat: int) -> float:
@@ -57,7 +60,9 @@ def restarted_solve_ivp(sim: Simulator, controller, rtol: float, atol: float) ->
 def run(repeat: int = 5) -> dict:
     """Keys: ``simulate_20s_ms``, ``simulate_batch_1000_s``, ``reference_solve_ivp_20s_ms``,
     ``speedup_vs_solve_ivp``, ``accuracy_rad`` and ``reference_accuracy_rad`` (largest error
-    in precession and roll against a fine RK4 run, rad), ``reference_rtol``."""
+    in precession and roll against a fine RK4 run, rad), ``reference_rtol``,
+    ``simulate_20s_bem_ms`` (the 20 s closed loop with the radiation states) and
+    ``bem_model_states``."""
     scenario = load_scenario(CASE, ["simulation.duration=20"])
     sim = Simulator(scenario)
     controller = make_controller(scenario)
@@ -84,7 +89,14 @@ def run(repeat: int = 5) -> dict:
             break
     ref = _median_time(lambda: restarted_solve_ivp(sim, controller, chosen, chosen * 1e-2),
                        max(1, min(3, repeat)))
+    bem = load_scenario(BEM_CASE, ["simulation.duration=20", "controller.kind=pole"])
+    sim_bem = Simulator(bem)
+    ctrl_bem = make_controller(bem)
+    sim_bem.run(ctrl_bem)  # warm-up: builds and compiles
+    one_bem = _median_time(lambda: sim_bem.run(ctrl_bem), max(repeat, 10))
     return {
+        "simulate_20s_bem_ms": one_bem * 1e3,
+        "bem_model_states": sim_bem.model.nx,
         "simulate_20s_ms": one * 1e3,
         "simulate_batch_1000_s": batch,
         "reference_solve_ivp_20s_ms": ref * 1e3,

@@ -14,6 +14,7 @@ from gyrostab.studies.common import (add_csv_arg, check_outputs, note_written, p
 #: Targets on the 2-core reference machine (issues 2-6): key -> (bound, "max" or "min").
 TARGETS = {
     "simulate_20s_ms": (20.0, "max"), "simulate_batch_1000_s": (5.0, "max"),
+    "simulate_20s_bem_ms": (30.0, "max"),
     "speedup_vs_solve_ivp": (50.0, "min"), "gz_curve_ms": (500.0, "max"),
     "nmpc_rti_step_ms_median": (1.0, "max"), "nmpc_rti_step_ms_p99": (3.0, "max"),
     "nmpc_speedup_vs_ipopt": (10.0, "min"), "nmpc_rti_cost_ratio": (1.05, "max"),
