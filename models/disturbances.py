@@ -14,6 +14,7 @@ import numpy as np
 
 from gyrostab.models.constants import GRAVITY_M_S2 as G
 from gyrostab.models.constants import SEA_WATER_DENSITY_KG_M3
+from gyrostab.models.errors import ParameterError
 from gyrostab.models.hydrostatics import gz_key, vessel_gz_curve
 from gyrostab.models.params import Scenario
 
@@ -151,6 +152,7 @@ class Disturbance:
 
     @property
     def is_zero(self) -> bool:
+        """Whether every part is zero (no wave, no wind)."""
         return (self.wave_steady == 0 and not any(self.wave_amp) and self.wind_steady == 0
                 and self.wind_amp == 0)
 
@@ -197,10 +199,10 @@ def disturbance_for(scenario: Scenario) -> Disturbance:
         # Froude-Krylov relation, which the thesis's bottom-pressure form shares).
         lag = -math.pi / 2 if wave.model == "froude-krylov" else 0.0
         if wave.model == "bem":
-            from gyrostab.models.wave_bem import bem_wave_terms
-
-            kw.update(bem_wave_terms(scenario))
-        elif wave.kind in ("constant", "regular"):
+            raise ParameterError("wave.model", wave.model, "'thesis' or 'froude-krylov' here",
+                                 reason="the BEM loads come from "
+                                        "models.wave_bem.scenario_disturbance")
+        if wave.kind in ("constant", "regular"):
             m0 = float(amplitude * wave_moment_per_amplitude(scenario, omega_z))
             if wave.kind == "constant":
                 kw["wave_steady"] = m0                       # thesis 5.3.1: M_wave = F0

@@ -26,6 +26,7 @@ import casadi as ca
 import numpy as np
 
 from gyrostab.models.constants import GRAVITY_M_S2
+from gyrostab.models.hydro_model import hydro_model_for
 from gyrostab.models.hydrostatics import gz_key, vessel_gz_curve, vessel_gz_restoring
 from gyrostab.models.params import Scenario
 
@@ -309,10 +310,12 @@ def model_for(scenario: Scenario, hydrodynamics: str | None = None) -> GyroRollM
     """The (cached) model of a scenario's mode, restoring law and ``vessel.hydrodynamics``
     (or ``hydrodynamics`` when given: ``"none"``, ``"constant"``, ``"bem"``,
     ``"roll-constant"``)."""
-    from gyrostab.models.hydro_model import hydro_model_for
-
     restoring = scenario.vessel.restoring if scenario.mode == "water" else "gm0"
-    hydro = hydro_model_for(scenario, hydrodynamics)
+    mode = scenario.vessel.hydrodynamics if hydrodynamics is None else hydrodynamics
+    hydro = None
+    if mode != "none" and scenario.mode == "water":
+        hydro = hydro_model_for(scenario, mode, dry_roll_inertia_about_g(
+            parameter_vector(scenario)))
     return _cached_model(scenario.mode, restoring, gz_key(scenario), hydro)
 
 

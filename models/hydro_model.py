@@ -20,8 +20,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gyrostab.models.constants import GRAVITY_M_S2
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.hull import load_hull
+from gyrostab.models.hydro_coefficients import GRAVITY, hydro_coefficients
 from gyrostab.models.params import Scenario
+from gyrostab.models.radiation import fit_radiation
 
 MODES = ("constant", "bem", "roll-constant")
 
@@ -49,10 +53,12 @@ class HydroModel:
 
     @property
     def sway(self) -> bool:
+        """Whether the sway velocity is a state (not for the roll-only design model)."""
         return self.mode != "roll-constant"
 
     @property
     def n_memory(self) -> int:
+        """Number of radiation memory states."""
         return int(self.Ar.shape[0])
 
     def summary(self) -> dict:
@@ -75,8 +81,6 @@ def _symmetric(M: np.ndarray) -> np.ndarray:
 
 
 def _coefficient_key(scenario: Scenario) -> tuple:
-    from gyrostab.models.hydro_coefficients import GRAVITY
-
     if scenario.mode != "water":
         raise ParameterError("mode", scenario.mode, "'water'", "hydrodynamics need the hull afloat")
     v = scenario.vessel
@@ -93,9 +97,6 @@ def scenario_coefficients(scenario: Scenario):
 
 @functools.lru_cache(maxsize=16)
 def _coefficients(key: tuple):
-    from gyrostab.models.hull import load_hull
-    from gyrostab.models.hydro_coefficients import hydro_coefficients
-
     hull_spec, length, width, height, mass, kg, lcg, rho, g = key
     hull = load_hull(hull_spec, length, width, height)
     return hydro_coefficients(hull, mass, kg, lcg, rho, None, None, g)
@@ -104,8 +105,6 @@ def _coefficients(key: tuple):
 def roll_stiffness(scenario: Scenario, coefficients) -> float:
     """``C44 = m_all g GM0``, N m/rad: ``vessel.gm0`` for ``restoring = 'gm0'``, else the hull's
     upright GM0 from the BEM mesh's hydrostatics."""
-    from gyrostab.models.constants import GRAVITY_M_S2
-
     v = scenario.vessel
     gm0 = v.gm0 if v.restoring == "gm0" else float(coefficients.gm0_m)
     return scenario.displacement_kg * GRAVITY_M_S2 * gm0
@@ -131,7 +130,7 @@ def natural_frequency(omega, a44, inertia: float, stiffness: float) -> float:
 MAX_DROPPED_FREQUENCIES = 6
 
 
-def _fit_within_target(fit_radiation, omega, A, B):
+def _fit_within_target(omega, A, B):
     """The fit over the whole table, or, if it misses the 5 % target there, over the widest
     band from the lowest frequency that meets it (dropping the highest frequencies one by one,
     where the BEM panels resolve the short waves least); the best found if none does."""
@@ -150,8 +149,6 @@ def build_hydro_model(mode: str, coefficients, dry_roll_inertia: float, stiffnes
                       ) -> HydroModel:
     """The :class:`HydroModel` of ``mode`` from ``coefficients`` (HydroCoefficients), the dry
     roll inertia about G (kg m^2, gimbal upright) and the roll stiffness (N m/rad)."""
-    from gyrostab.models.radiation import fit_radiation
-
     if mode not in MODES:
         raise ParameterError("vessel.hydrodynamics", mode, "'constant' or 'bem'")
     order = np.argsort(-np.asarray(coefficients.periods_s))
@@ -166,7 +163,7 @@ def build_hydro_model(mode: str, coefficients, dry_roll_inertia: float, stiffnes
     empty = (np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((2, 0)))
     fit = None
     if mode == "bem":
-        fit = _fit_within_target(fit_radiation, omega, A, B)
+        fit = _fit_within_target(omega, A, B)
         Ma, Bc = np.asarray(fit.a_inf, float), np.zeros((2, 2))
         mem = (np.asarray(fit.Ar, float), np.asarray(fit.Br, float).reshape(-1, 2),
                np.asarray(fit.Cr, float).reshape(2, -1))
@@ -178,17 +175,16 @@ def build_hydro_model(mode: str, coefficients, dry_roll_inertia: float, stiffnes
                       hull=str(coefficients.hull), fit=fit, coefficients=coefficients)
 
 
-def hydro_model_for(scenario: Scenario, mode: str | None = None) -> HydroModel | None:
-    """The scenario's hydrodynamics (``vessel.hydrodynamics`` unless ``mode`` is given), or
-    None for ``"none"`` or land mode (cached per hull, loading and mode)."""
+def hydro_model_for(scenario: Scenario, mode: str | None, inertia: float) -> HydroModel | None:
+    """The scenario's hydrodynamics (``vessel.hydrodynamics`` unless ``mode`` is given) for
+    the dry roll inertia about G ``inertia`` (kg m^2, :func:`models.dynamics.
+    dry_roll_inertia_about_g`), or None for ``"none"`` or land mode (cached per hull, loading
+    and mode)."""
     mode = scenario.vessel.hydrodynamics if mode is None else mode
     if mode == "none" or scenario.mode != "water":
         return None
-    from gyrostab.models.dynamics import dry_roll_inertia_about_g, parameter_vector
-
     key = _coefficient_key(scenario)
     c = _coefficients(key)
-    inertia = dry_roll_inertia_about_g(parameter_vector(scenario))
     return _hydro_model(mode, key, round(inertia, 12), round(roll_stiffness(scenario, c), 12))
 
 

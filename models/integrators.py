@@ -80,8 +80,8 @@ def feedback_simulator(model: GyroRollModel, dt: float, substeps: int, steps: in
     """Whole closed loop under ``u = sat(-K x)`` as one CasADi call (``mapaccum``).
 
     ``(x0, D, p, K, umax) -> (X, U, Q)``: ``D`` is (nd (2 substeps + 1)) x steps, one
-    column per period; ``K`` is 1 x nx (``model.nx``, ``model.nd``); ``umax`` <= 0 means unlimited. ``X`` holds the
-    states after each period, ``U`` the held torques, ``Q`` (2 x steps) the work and the
+    column per period; ``K`` is 1 x nx (``model.nx``, ``model.nd``); ``umax`` <= 0 means
+    unlimited. ``X`` holds the states after each period, ``U`` the held torques, ``Q`` (2 x steps) the work and the
     counter-torque impulse of each period.
     """
     return closed_loop_step(model, dt, substeps).mapaccum("closed_loop", steps)

@@ -36,12 +36,13 @@ import casadi as ca
 import numpy as np
 import scipy.linalg
 
-from gyrostab.models.disturbances import Disturbance, disturbance_for
+from gyrostab.models.disturbances import Disturbance
 from gyrostab.models.compile_cache import compiled
 from gyrostab.models.dynamics import GyroRollModel, model_for, parameter_vector
 from gyrostab.models.integrators import feedback_batch_simulator, feedback_simulator, plant_step
 from gyrostab.models.limits import check_run_length
 from gyrostab.models.params import Scenario
+from gyrostab.models.wave_bem import scenario_disturbance
 
 RECOVERY_BAND_DEG = 1.0  # |roll| below this counts as recovered (issue 2)
 RECOVERY_HOLD_S = 1.0    # ... if it stays there at least this long before the run ends
@@ -355,7 +356,8 @@ class Simulator:
         self.scenario = scenario
         self.model = model or model_for(scenario)
         self.p = parameter_vector(scenario)
-        self.disturbance = disturbance if disturbance is not None else disturbance_for(scenario)
+        self.disturbance = (disturbance if disturbance is not None
+                            else scenario_disturbance(scenario))
         sim = scenario.simulation
         self.dt, self.substeps = sim.dt, sim.substeps
         self.theta_limit = math.radians(scenario.gyro.loss_angle_deg)

@@ -11,11 +11,17 @@ method, e.g. Fossen 2011 ch. 8) over the spectrum's band clipped to the BEM tabl
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
+from gyrostab.models.disturbances import (Disturbance, disturbance_for, ittc_spectrum,
+                                          wave_moment_per_amplitude)
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.hydro_model import scenario_coefficients
 from gyrostab.models.params import Scenario
+from gyrostab.models.wave_excitation import ExcitationTransfer, spectrum_components
+from gyrostab.models.wave_spectra import jonswap, jonswap_tp
 
 #: Irregular band in multiples of the spectral peak frequency (as models.disturbances).
 BAND_OVER_PEAK = (0.5, 5.0)
@@ -24,9 +30,6 @@ BAND_OVER_PEAK = (0.5, 5.0)
 def excitation_transfer(scenario: Scenario):
     """The scenario hull's excitation ``|X|`` (N/m sway, N m/m roll) and phase (rad) per
     frequency: an :class:`models.wave_excitation.ExcitationTransfer` with columns (sway, roll)."""
-    from gyrostab.models.hydro_model import scenario_coefficients
-    from gyrostab.models.wave_excitation import ExcitationTransfer
-
     c = scenario_coefficients(scenario)
     X = np.asarray(c.excitation, complex)
     return ExcitationTransfer.from_periods(c.periods_s, np.abs(X), -np.angle(X))
@@ -35,10 +38,6 @@ def excitation_transfer(scenario: Scenario):
 def sea_components(scenario: Scenario, omega_range: tuple):
     """The irregular sea of ``wave.spectrum`` as :class:`models.wave_excitation.SeaComponents`,
     its band clipped to ``omega_range`` (rad/s); reproducible from ``wave.seed``."""
-    from gyrostab.models.disturbances import ittc_spectrum
-    from gyrostab.models.wave_excitation import spectrum_components
-    from gyrostab.models.wave_spectra import jonswap, jonswap_tp
-
     w = scenario.wave
     if w.spectrum == "jonswap":
         tp = jonswap_tp(w.period, w.gamma)
@@ -89,10 +88,20 @@ def bem_wave_terms(scenario: Scenario) -> dict:
 def wave_moment_ratio(scenario: Scenario, omega) -> np.ndarray:
     """The thesis's roll moment (eq. 5.16-5.17, on the scenario's box dimensions) over the BEM
     roll excitation of the scenario's hull, per metre of amplitude, at ``omega`` (rad/s)."""
-    from dataclasses import replace
-
-    from gyrostab.models.disturbances import wave_moment_per_amplitude
-
     thesis = replace(scenario, wave=replace(scenario.wave, model="thesis"))
     amp, _ = excitation_transfer(scenario)(omega)
     return np.abs(wave_moment_per_amplitude(thesis, omega)) / amp[..., 1]
+
+
+def scenario_disturbance(scenario: Scenario) -> Disturbance:
+    """The scenario's wave and wind disturbance: :func:`models.disturbances.disturbance_for`,
+    with the BEM wave loads, sway force and elevation when ``wave.model = "bem"`` (water
+    mode, a wave of non-zero height)."""
+    w = scenario.wave
+    if w.model != "bem":
+        return disturbance_for(scenario)
+    calm = replace(scenario, wave=replace(w, kind="none", model="thesis"))
+    base = disturbance_for(calm)                  # the wind part
+    if scenario.mode != "water" or w.kind == "none" or w.height <= 0:
+        return base
+    return replace(base, **bem_wave_terms(scenario))

@@ -106,7 +106,8 @@ def build_controller(scenario: Scenario, name: str | None = None,
         if spec.gains is not None and spec.poles is None:
             controller = StateFeedback(np.array(spec.gains), spec.torque_limit, name="pole")
         else:
-            controller = pole_placement(design_model_for(scenario), parameter_vector(scenario),
+            controller = pole_placement(design_model_for(scenario),
+                                        parameter_vector(scenario),
                                         spec.poles or THESIS_POLES, spec.torque_limit)
     elif entry.kind == "lqr":
         controller = lqr(design_model_for(scenario), parameter_vector(scenario), spec.lqr_weights,

@@ -21,7 +21,8 @@ import numpy as np
 
 from gyrostab.models.compile_cache import jit_enabled
 from gyrostab.models.controller import Controller
-from gyrostab.models.disturbances import Disturbance, disturbance_for
+from gyrostab.models.disturbances import Disturbance
+from gyrostab.models.wave_bem import scenario_disturbance
 from gyrostab.models.dynamics import (ND, NX, PARAM_NAMES, GyroRollModel, design_model_for,
                                       model_for, parameter_vector)
 from gyrostab.models.errors import ParameterError
@@ -325,7 +326,7 @@ def closed_loop_cost(scenario: Scenario, t, x, u) -> float:
     """
     spec = scenario.controller
     model, p = design_model_for(scenario), parameter_vector(scenario)  # the NMPC's own model
-    dist = disturbance_for(scenario)
+    dist = scenario_disturbance(scenario)
     H = float(model.angular_momentum(p))
     dt = scenario.simulation.dt
     o = NMPCOptions.resolve(spec, dt, dist, H)

@@ -40,7 +40,7 @@ import casadi as ca
 import numpy as np
 
 from gyrostab.models.controller import Controller
-from gyrostab.models.disturbances import disturbance_for
+from gyrostab.models.wave_bem import scenario_disturbance
 from gyrostab.models.constants import GRAVITY_M_S2 as G
 from gyrostab.models.dynamics import NX, design_model_for, parameter_vector
 from gyrostab.models.errors import ParameterError
@@ -117,7 +117,7 @@ def _check_scenario(scenario: Scenario, dyn: DynamicOptions):
 
 def _disturbance_samples(scenario: Scenario, dyn: DynamicOptions, T: float) -> np.ndarray:
     """Disturbance at the RK4 stage times of every interval: (N, 2, 2 substeps + 1), N m."""
-    dist = disturbance_for(scenario)
+    dist = scenario_disturbance(scenario)
     if not dyn.include_wind:
         dist = dc_replace(dist, wind_steady=0.0, wind_amp=0.0)
     N, S = dyn.intervals, dyn.substeps

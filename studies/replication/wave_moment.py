@@ -12,7 +12,9 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
+from gyrostab.models.disturbances import wave_moment_per_amplitude
 from gyrostab.models.scenario import load_scenario
+from gyrostab.models.wave_bem import excitation_transfer
 from gyrostab.studies.replication.row import ReplicationRow
 
 PRESET = "thesis-disturbed-periodic-wave"
@@ -21,9 +23,6 @@ PERIODS_S = (("Lidingobron", 1.6), ("Nacka Strand", 1.9), ("Slussen", 2.0))
 
 def rows() -> list[ReplicationRow]:
     """One row per period: the thesis's moment amplitude against the BEM one, N m."""
-    from gyrostab.models.disturbances import wave_moment_per_amplitude
-    from gyrostab.models.wave_bem import excitation_transfer
-
     base = load_scenario(PRESET)
     zeta = base.wave.height / 2
     out = []

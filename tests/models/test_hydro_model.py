@@ -9,9 +9,13 @@ import pytest
 from gyrostab.models.dynamics import (dry_roll_inertia_about_g, model_for, parameter_vector,
                                       point_mass_height)
 from gyrostab.models.errors import ParameterError
-from gyrostab.models.hydro_model import _symmetric, hydro_model_for, scenario_coefficients
+from gyrostab.models.hydro_model import _symmetric, scenario_coefficients
 from gyrostab.models.scenario import load_scenario
 from gyrostab.models.simulator import Simulator
+
+
+def hydro_model_for(s, mode=None):
+    return model_for(s, mode).hydro
 
 
 def _bem(preset="design-wave-hold", *sets):
