@@ -88,7 +88,7 @@ def bem_wave_terms(scenario: Scenario) -> dict:
 def wave_moment_ratio(scenario: Scenario, omega) -> np.ndarray:
     """The thesis's roll moment (eq. 5.16-5.17, on the scenario's box dimensions) over the BEM
     roll excitation of the scenario's hull, per metre of amplitude, at ``omega`` (rad/s)."""
-    thesis = replace(scenario, wave=replace(scenario.wave, model="thesis"))
+    thesis = replace(scenario, wave=replace(scenario.wave, model="thesis", spectrum="ittc"))
     amp, _ = excitation_transfer(scenario)(omega)
     return np.abs(wave_moment_per_amplitude(thesis, omega)) / amp[..., 1]
 
@@ -100,7 +100,7 @@ def scenario_disturbance(scenario: Scenario) -> Disturbance:
     w = scenario.wave
     if w.model != "bem":
         return disturbance_for(scenario)
-    calm = replace(scenario, wave=replace(w, kind="none", model="thesis"))
+    calm = replace(scenario, wave=replace(w, kind="none", model="thesis", spectrum="ittc"))
     base = disturbance_for(calm)                  # the wind part
     if scenario.mode != "water" or w.kind == "none" or w.height <= 0:
         return base

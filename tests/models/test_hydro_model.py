@@ -149,3 +149,19 @@ def test_point_mass_counts_at_its_real_height_and_gyradius_sets_the_inertia():
     assert I1 - I0 == pytest.approx(v.point_mass * dP ** 2, rel=1e-12)
     k = load_scenario("thesis-water-a", ["vessel.roll_gyradius=0.45"])
     assert dry_roll_inertia_about_g(parameter_vector(k)) == pytest.approx(450 * 0.45 ** 2)
+
+
+def test_replicate_states_how_much_the_thesis_moment_overstates_the_bem_one():
+    from gyrostab.models.wave_bem import wave_moment_ratio
+    from gyrostab.studies.replication.wave_moment import rows
+
+    out = rows()
+    assert [r.case.split("(")[1][:-1] for r in out] == ["Lidingobron", "Nacka Strand", "Slussen"]
+    for r in out:
+        assert r.thesis > r.ours > 0 and not r.agrees
+        assert f"{r.thesis / r.ours:.1f} times" in r.note or abs(
+            float(r.note.split(" times")[0].split()[-1]) - r.thesis / r.ours) < 0.1
+    s = load_scenario("thesis-disturbed-periodic-wave")
+    ratio = float(wave_moment_ratio(s, 2 * math.pi / 1.6))
+    assert ratio == pytest.approx(out[0].thesis / out[0].ours, rel=1e-3)
+    assert ratio > 10
