@@ -23,7 +23,8 @@ import numpy as np
 from gyrostab.models.constants import GRAVITY_M_S2
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.hull import load_hull
-from gyrostab.models.hydro_coefficients import GRAVITY, hydro_coefficients
+from gyrostab.models.hydro_coefficients import (GRAVITY, from_record, hydro_coefficients,
+                                                 shipped_records)
 from gyrostab.models.params import Scenario
 from gyrostab.models.radiation import fit_radiation
 
@@ -95,10 +96,37 @@ def scenario_coefficients(scenario: Scenario):
     return _coefficients(_coefficient_key(scenario))
 
 
+#: A shipped record serves a loading this close to its own (relative displacement, KG in m,
+#: LCG in m) instead of a new BEM solve: a flywheel's few kilograms (sizing, the mass-endurance
+#: front) change the draught by about a third of their share of the displacement and the
+#: coefficients by less (docs/hydro_model.md#loading).
+NEAR_LOADING = (0.05, 0.02, 0.05)
+
+
+def _near_shipped(hull_name: str, mass, kg, lcg, rho, g):
+    """The shipped coefficients of ``hull_name`` at the loading nearest to (``mass`` kg,
+    ``kg``, ``lcg`` m) within :data:`NEAR_LOADING`, same water and gravity, or None."""
+    best, best_dm = None, None
+    for rec in shipped_records():
+        k = rec["key"]
+        lcg_rec = k["lcg_m"]
+        dm = abs(k["displacement_kg"] - mass) / mass
+        if (rec.get("hull") == hull_name and dm <= NEAR_LOADING[0]
+                and abs(k["kg_m"] - kg) <= NEAR_LOADING[1]
+                and (lcg is None or abs(lcg_rec - lcg) <= NEAR_LOADING[2])
+                and math.isclose(k["water_density"], rho) and math.isclose(k["g"], g)
+                and (best_dm is None or dm < best_dm)):
+            best, best_dm = rec, dm
+    return None if best is None else from_record(best, "shipped")
+
+
 @functools.lru_cache(maxsize=16)
 def _coefficients(key: tuple):
     hull_spec, length, width, height, mass, kg, lcg, rho, g = key
     hull = load_hull(hull_spec, length, width, height)
+    near = _near_shipped(hull.name, mass, kg, lcg if lcg is not None else 0.5 * length, rho, g)
+    if near is not None:
+        return near
     return hydro_coefficients(hull, mass, kg, lcg, rho, None, None, g)
 
 
