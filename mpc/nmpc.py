@@ -21,8 +21,10 @@ import numpy as np
 
 from gyrostab.models.compile_cache import jit_enabled
 from gyrostab.models.controller import Controller
-from gyrostab.models.disturbances import Disturbance, disturbance_for
-from gyrostab.models.dynamics import PARAM_NAMES, GyroRollModel, model_for, parameter_vector
+from gyrostab.models.disturbances import Disturbance
+from gyrostab.models.wave_bem import scenario_disturbance
+from gyrostab.models.dynamics import (ND, NX, PARAM_NAMES, GyroRollModel, design_model_for,
+                                      parameter_vector)
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import Scenario
 from gyrostab.mpc import ocp
@@ -118,7 +120,12 @@ class NMPC(Controller):
         if self._built_for == plant_key:
             return
         t0 = time.perf_counter()
-        self.model, self.p, self.dt = plant.model, np.asarray(plant.p, float), float(plant.dt)
+        # A plant with sway-roll hydrodynamics is predicted by its 4-state roll-only
+        # reduction (docs/hydro_model.md#design-model); the thesis's plant by itself.
+        self.model = plant.model
+        if plant.model.nx != NX or plant.model.nd != ND:
+            self.model = design_model_for(plant.scenario)
+        self.p, self.dt = np.asarray(plant.p, float), float(plant.dt)
         self.disturbance = plant.disturbance
         H = float(self.model.angular_momentum(self.p))
         o = self.options = NMPCOptions.resolve(self.spec, self.dt, self.disturbance, H)
@@ -217,7 +224,7 @@ class NMPC(Controller):
 
     def __call__(self, t: float, x) -> float:
         t_start = time.perf_counter()
-        x = np.asarray(x, float)
+        x = np.asarray(x, float)[:NX]
         if self.observer is not None:
             self.observer.update(t, x, self._u_prev)
         z = x / self.xs
@@ -307,6 +314,9 @@ class NMPC(Controller):
             "max_precession_violation_deg": math.degrees(max(self.max_precession_violation, 0.0)),
             "max_rate_violation_rad_s": float(max(self.max_rate_violation, 0.0)),
             "rho_ref_deg": math.degrees(self.rho_ref()) if o else None,
+            **({"prediction_model": "roll-constant (docs/hydro_model.md#design-model)"}
+               if getattr(self, "model", None) is not None and self.model.hydro is not None
+               else {}),
         }
 
 
@@ -318,14 +328,14 @@ def closed_loop_cost(scenario: Scenario, t, x, u) -> float:
     weights and the preview steady heel (the same reference for every controller compared).
     """
     spec = scenario.controller
-    model, p = model_for(scenario), parameter_vector(scenario)
-    dist = disturbance_for(scenario)
+    model, p = design_model_for(scenario), parameter_vector(scenario)  # the NMPC's own model
+    dist = scenario_disturbance(scenario)
     H = float(model.angular_momentum(p))
     dt = scenario.simulation.dt
     o = NMPCOptions.resolve(spec, dt, dist, H)
     rho_ref = SteadyHeel(model, p)(np.array([dist.wave_steady, dist.wind_steady]))
     xs = np.asarray(o.x_scale)
-    x = np.asarray(x, float)[: len(u)]
+    x = np.asarray(x, float)[: len(u), :NX]
     z = x / xs
     z[:, 2] -= rho_ref / xs[2]
     v = np.asarray(u, float) / o.u_scale           # the applied torque, scaled

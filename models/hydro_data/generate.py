@@ -29,9 +29,9 @@ def generate(stem: str, preset: str) -> Path:
     v = s.vessel
     hull = load_hull(v.hull, v.length, v.width, v.height)
     periods = period_grid()
-    c = hydro_coefficients(hull, s.displacement_kg, v.kg, v.lcg_m, s.wave.water_density,
+    c = hydro_coefficients(hull, s.displacement_kg, v.kg, v.lcg_m, s.vessel.water_density,
                            periods, None, GRAVITY, use_cache=False, use_shipped=False)
-    mesh = wetted_mesh(hull, s.displacement_kg, v.kg, v.lcg_m, s.wave.water_density, periods)
+    mesh = wetted_mesh(hull, s.displacement_kg, v.kg, v.lcg_m, s.vessel.water_density, periods)
     rec = to_record(c, _key_fields(mesh, periods, GRAVITY))
     rec["preset"] = preset
     path = HERE / f"{stem}.json"

@@ -22,7 +22,7 @@ def run(repeat: int = 5) -> dict:
     s = load_scenario("newt-stockholm")
     v = s.vessel
     args = (load_hull(v.hull, v.length, v.width, v.height), s.displacement_kg, v.kg, v.lcg_m,
-            s.wave.water_density, period_grid())
+            s.vessel.water_density, period_grid())
     old = os.environ.get("GYROSTAB_CACHE")
     with tempfile.TemporaryDirectory() as tmp:
         os.environ["GYROSTAB_CACHE"] = tmp
