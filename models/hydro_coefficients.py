@@ -24,9 +24,7 @@ import numpy as np
 from gyrostab.models import bem
 from gyrostab.models.atomic import write_text_atomic
 from gyrostab.models.constants import GRAVITY_M_S2, SEA_WATER_DENSITY_KG_M3
-from gyrostab.models.dynamics import model_for, parameter_vector
 from gyrostab.models.errors import ParameterError
-from gyrostab.models.hull import load_hull
 from gyrostab.models.wetted_mesh import wetted_mesh
 
 GRAVITY = GRAVITY_M_S2  # m/s^2 (models.constants)
@@ -287,24 +285,3 @@ def hydro_coefficients(hull, displacement_kg: float, kg_m: float, lcg_m: float |
 
 def _named(c: HydroCoefficients, hull) -> HydroCoefficients:
     return replace(c, hull=hull.name)
-
-
-def scenario_hydro(scenario, periods_s=None, panels: int | None = None, use_cache: bool = True,
-                   use_shipped: bool = True, progress=None) -> tuple[HydroCoefficients, dict]:
-    """The coefficients of a scenario's hull (``vessel.hull`` at length, width, height) and
-    loading, and the locked-gyro natural roll period with the added inertia:
-    ``{"natural_roll_period_s", "roll_inertia_kgm2", "restoring_gm0_m"}``. The roll inertia is
-    the model's I_rho at zero precession (models.dynamics, thesis imp3_func.m); the
-    stiffness m_all g GM0 with GM0 = vessel.gm0 for ``restoring = 'gm0'``, else the hull's."""
-    if scenario.mode != "water":
-        raise ParameterError("mode", scenario.mode, "'water'", "hydrodynamics need the hull afloat")
-    v = scenario.vessel
-    hull = load_hull(v.hull, v.length, v.width, v.height)
-    c = hydro_coefficients(hull, scenario.displacement_kg, v.kg, v.lcg_m,
-                           scenario.vessel.water_density, periods_s, panels, GRAVITY, use_cache,
-                           use_shipped, progress)
-    model = model_for(scenario)
-    inertia = float(model.roll_inertia(np.zeros(4), parameter_vector(scenario)))
-    gm0 = v.gm0 if v.restoring == "gm0" else c.gm0_m
-    Tn = c.natural_roll_period_s(inertia, scenario.displacement_kg * GRAVITY * gm0)
-    return c, {"natural_roll_period_s": Tn, "roll_inertia_kgm2": inertia, "restoring_gm0_m": gm0}

@@ -11,7 +11,8 @@ import argparse
 import numpy as np
 
 from gyrostab.models.atomic import savefig_atomic
-from gyrostab.models.hydro_coefficients import DEFAULT_PERIODS, parse_periods, scenario_hydro
+from gyrostab.models.hydro_coefficients import DEFAULT_PERIODS, parse_periods
+from gyrostab.models.hydro_scenario import scenario_hydro
 from gyrostab.studies.common import (add_scenario_args, check_outputs, print_json, print_table,
                                      scenario_from_args, write_csv as write_rows_csv)
 from gyrostab.studies.progress import Progress

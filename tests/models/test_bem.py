@@ -12,7 +12,8 @@ import pytest
 from gyrostab.models.errors import GyrostabError, ParameterError
 from gyrostab.models.hull import box_hull, load_hull
 from gyrostab.models.hydro_coefficients import (cache_root, hydro_coefficients, parse_periods,
-                                                period_grid, scenario_hydro, shipped_records)
+                                                period_grid, shipped_records)
+from gyrostab.models.hydro_scenario import scenario_hydro
 from gyrostab.models.mesh import hull_mesh
 from gyrostab.models.wetted_mesh import wetted_mesh, wetted_volume_m3
 
