@@ -27,7 +27,7 @@ def scenario_hydro(scenario, periods_s=None, panels: int | None = None, use_cach
                            scenario.vessel.water_density, periods_s, panels, GRAVITY, use_cache,
                            use_shipped, progress)
     model = model_for(scenario)
-    inertia = float(model.roll_inertia(np.zeros(4), parameter_vector(scenario)))
+    inertia = float(model.roll_inertia(np.zeros(model.nx), parameter_vector(scenario)))
     gm0 = v.gm0 if v.restoring == "gm0" else c.gm0_m
     Tn = c.natural_roll_period_s(inertia, scenario.displacement_kg * GRAVITY * gm0)
     return c, {"natural_roll_period_s": Tn, "roll_inertia_kgm2": inertia, "restoring_gm0_m": gm0}
