@@ -1,5 +1,5 @@
-"""Britfair (.bri) hull files, KTH flavour: read and write (physics.md section 5,
-notes/hydro.md section 1).
+"""Britfair (.bri) hull files, KTH flavour: read and write (docs/hydrostatics.md,
+docs/hydrostatics.md#britfair-files).
 
 Line 1 a name; line 2 the type code (1 = sections); then a blank-separated number stream: per
 curve a header ``n CI X`` (n points, curve id, section x in m; ``X = -999`` continues the

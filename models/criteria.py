@@ -1,6 +1,6 @@
 """Intact-stability criteria on a GZ curve, and the least constant added lever that passes them.
 
-Sets (physics.md section 5, notes/hydro.md section 2):
+Sets (docs/criteria.md#criteria-sets):
 - ``msa-small-workboat``: the thesis's five (UK MSA small workboats, chapter 11.1.3; = IMO 2008 IS
   Code A 2.2 without GM): area to 30 deg >= 0.055 m rad, to 40 deg >= 0.090, 30-40 deg >= 0.030,
   GZ >= 0.20 m at some heel >= 30 deg, heel of maximum GZ >= 25 deg.

@@ -1,9 +1,9 @@
-"""Wave and wind roll moments as functions of time (thesis section 5.3, physics.md section 3).
+"""Wave and wind roll moments as functions of time (thesis section 5.3, docs/disturbances.md).
 
 A :class:`Disturbance` gives ``d(t) = [M_wave(t), F_w(t) dW]`` (N m) for arrays of times; the
 model multiplies the wind part by ``cos(rho)`` (thesis eq. 5.14). Wave moments per unit wave
 amplitude come from :func:`thesis_wave_moment` or :func:`froude_krylov_moment`; an irregular
-sea superposes ITTC-spectrum components (physics.md section 3).
+sea superposes ITTC-spectrum components (docs/disturbances.md#irregular-seas).
 """
 from __future__ import annotations
 
@@ -39,7 +39,8 @@ def thesis_wave_moment(k, amplitude, length, width, draught,
 
 def froude_krylov_moment(k, amplitude, length, width, draught, kg,
                          water_density=SEA_WATER_DENSITY_KG_M3):
-    """Full Froude-Krylov roll moment amplitude of a box about G, N m (physics.md section 3).
+    """Full Froude-Krylov roll moment amplitude of a box about G, N m
+    (docs/disturbances.md#froude-krylov-box-moment).
 
     ``M_O = 2 rho g zeta_a L [exp(-kT)(sin(k b2) - k b2 cos(k b2))/k^2
     + sin(k b2)(exp(-kT)(T/k + 1/k^2) - 1/k^2)]``, ``F_y = -2 rho g zeta_a L (1 - exp(-kT))
@@ -57,7 +58,8 @@ def froude_krylov_moment(k, amplitude, length, width, draught, kg,
 
 
 def ittc_spectrum(omega, hs, tz):
-    """ITTC two-parameter spectrum S(w) = A w^-5 exp(-B w^-4), m^2 s (physics.md section 3).
+    """ITTC two-parameter spectrum S(w) = A w^-5 exp(-B w^-4), m^2 s
+    (docs/disturbances.md#irregular-seas).
 
     ``A = 4 pi^3 Hs^2 / Tz^4``, ``B = 16 pi^3 / Tz^4``.
     """
@@ -194,7 +196,8 @@ def disturbance_for(scenario: Scenario) -> Disturbance:
         omega_z = 2 * math.pi / wave.period
         amplitude = wave.height / 2  # thesis eq. 5.16: zeta_a = Hs / 2
         # The thesis's moment goes as cos(w t) (eq. 5.19); the Froude-Krylov moment of an
-        # incident zeta_a cos(w t - k y) goes as sin(w t) (physics.md section 3). The
+        # incident zeta_a cos(w t - k y) goes as sin(w t)
+        # (docs/disturbances.md#phase-convention). The
         # elevation reported leads the moment by a quarter period for both (the
         # Froude-Krylov relation, which the thesis's bottom-pressure form shares).
         lag = -math.pi / 2 if wave.model == "froude-krylov" else 0.0

@@ -1,7 +1,8 @@
 """The coupled roll and precession equations of motion, written once in CasADi symbols.
 
 Source: thesis Appendix D (``imp3_func.m``), eq. 5.1-5.2 (land) and 5.12-5.15 (water), as
-restated in physics.md section 2. State ``x = [theta, theta_dot, rho, rho_dot]`` (rad, rad/s):
+restated in docs/physics.md#equations-of-motion.
+State ``x = [theta, theta_dot, rho, rho_dot]`` (rad, rad/s):
 precession angle, its rate, roll angle, its rate. Input ``u``: gimbal motor torque, N m.
 Disturbance ``d = [M_wave, F_w dW]``: the wave roll moment (N m) and the wind force times its
 arm (N m), the wind moment being ``F_w dW cos(rho)`` (thesis eq. 5.14).
@@ -87,7 +88,7 @@ def parameter_vector(scenario: Scenario) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Inertias:
-    """Symbolic inertias (physics.md section 1): flywheel as an axisymmetric wheel (a solid
+    """Symbolic inertias (docs/physics.md#inertias): flywheel as an axisymmetric wheel (a solid
     cylinder by default, the thesis's), hull as a box."""
 
     IG11: ca.SX   # transverse flywheel inertia, kg m^2: IG33 / 2 + mG tG^2 / 12
@@ -178,7 +179,7 @@ class GyroRollModel:
         m_all = P["body_mass"] + P["gyro_mass"] + P["point_mass"]
 
         if hydro is None:
-            # Roll inertia about the pivot, physics.md section 1 (thesis imp3_func.m
+            # Roll inertia about the pivot, docs/physics.md#inertias (thesis imp3_func.m
             # denominator); the point load enters only when counted (the thesis code leaves
             # it out).
             I_rho = (J.IB11 + P["body_mass"] * P["body_cg_height"] ** 2
@@ -202,7 +203,7 @@ class GyroRollModel:
             M_restore = -m_all * g * P["gm0"] * ca.sin(rho)
             V = m_all * g * P["gm0"] * (1 - ca.cos(rho))
         elif restoring == "gz":
-            # physics.md section 2, general form: -m_all g GZ(rho), large-angle GZ curve.
+            # docs/physics.md#restoring-moment: -m_all g GZ(rho), large-angle GZ curve.
             M_restore = -m_all * g * gz.gz(rho)
             V = m_all * g * gz.potential(rho)
         else:
@@ -212,7 +213,7 @@ class GyroRollModel:
         M_wind = wind_moment_arm * ca.cos(rho)             # thesis eq. 5.14
         dI = J.IG33 - J.IG11
         counter = -J.H * c * theta_dot                      # gyro counter torque on the hull
-        # Equations of motion, thesis imp3_func.m (physics.md section 2).
+        # Equations of motion, thesis imp3_func.m (docs/physics.md#equations-of-motion).
         theta_ddot = (u + J.H * c * rho_dot + rho_dot ** 2 * c * s * dI) / J.IG22
         roll_load = (M_restore + M_wind + M_wave - 2 * c * s * dI * theta_dot * rho_dot
                      + counter)
@@ -227,7 +228,7 @@ class GyroRollModel:
                 hydro, x, d, m_all, I_rho, roll_load, theta_dot, theta_ddot, rho_dot,
                 M_wind + M_wave)
 
-        # Energy and supplied power, physics.md section 2 / thesis section 5.4:
+        # Energy and supplied power, docs/physics.md#energy-identity / thesis section 5.4:
         # E = 1/2 IG22 theta_dot^2 + 1/2 I_rho rho_dot^2 + V,  dE/dt = u theta_dot + M_d rho_dot;
         # with hydrodynamics the kinetic energy is 1/2 nu' (M_RB + A) nu, nu = [v, rho_dot],
         # and dE/dt loses the radiated power nu' (B nu + mu) (docs/hydro_model.md#energy).

@@ -1,7 +1,8 @@
 """The hull's GZ curve as a smooth CasADi restoring lever for the dynamics
 (``vessel.restoring = "gz"``).
 
-physics.md section 2: ``M_restore = -m_all g GZ(rho)`` and the energy ``E = ... + V(rho)`` with
+docs/physics.md#restoring-moment: ``M_restore = -m_all g GZ(rho)`` and the
+energy ``E = ... + V(rho)`` with
 ``dV/drho = -M_restore``, so ``V = m_all g P(rho)`` where P(rho) = int_0^rho GZ (m rad) is the
 potential built here. Construction: the curve (0..pi) is resampled on a 0.25 deg grid (linear), P is
 its exact integral there, mirrored even over -pi..pi and extended periodically a little beyond, and

@@ -35,12 +35,13 @@ class UprightHydrostatics:
 
 @dataclass(frozen=True)
 class GZCurve:
-    """A GZ curve: heels (deg and rad), GZ in m, and its summary (physics.md section 5).
+    """A GZ curve: heels (deg and rad), GZ in m, and its summary (docs/hydrostatics.md).
 
     ``vanishing_angle_deg``: first heel above the angle of maximum GZ where GZ falls to 0 (linear
     interpolation); the end of the range if GZ stays positive (GZ(180 deg) = 0 for a symmetric
     hull); 0 if GZ is never positive. ``deck_edge_angle_deg``/``bilge_angle_deg`` only for a box:
-    tan = 2 (D - T)/B and 2 T/B (notes/hydro.md section 3). ``trims_deg``: trim at each heel.
+    tan = 2 (D - T)/B and 2 T/B (docs/hydrostatics.md#section-clipping). ``trims_deg``: trim
+    at each heel.
     """
 
     hull: str

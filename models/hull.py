@@ -1,6 +1,6 @@
 """Hull geometry: transverse sections as closed counter-clockwise rings in (y, z) at stations x.
 
-Conventions (physics.md section 5, notes/hydro.md section 1, thesis Appendix A): x from the aft end
+Conventions (docs/hydrostatics.md#hull-sources, thesis Appendix A): x from the aft end
 forwards, y the starboard half-breadth (the port half is the mirror image), z up from the keel;
 all lengths in metres. A half-section runs from the keel (on the centreline, y = 0) up to the
 sheer; the ring is the KTH one (``ReadHullGeometry``): starboard points, then (0, z_top), then
@@ -161,7 +161,7 @@ def read_gz_table_csv(path, gm0_m: float | None = None) -> GZTable:
 
     A missing 0 deg row is added with GZ = 0. ``gm0_m`` (the slope at 0, m/rad) is taken from a
     comment ``# gm0_m = value`` if the file has one, else from ``gm0_m``, else fitted as
-    GZ = GM0 phi + a phi^3 (odd, physics.md section 5) to the points up to 10 deg.
+    GZ = GM0 phi + a phi^3 (odd, docs/hydrostatics.md#hull-sources) to the points up to 10 deg.
     """
     rows = _read_csv_numbers(path, 2, "heel_deg, gz_m")
     text = read_text(path, "a GZ table CSV file")

@@ -1,6 +1,6 @@
 """Upright hydrostatics, large-angle GZ curves with free or fixed trim, and cross curves (KN).
 
-Method (physics.md section 5, notes/hydro.md section 3). At heel phi every section is cut by the
+Method (docs/hydrostatics.md#section-clipping). At heel phi every section is cut by the
 half-plane ``-y sin(phi) + z cos(phi) <= c_s``; with trim theta (positive bow down) the water normal
 in body axes is n = (-sin theta, -sin phi cos theta, cos phi cos theta), so section s at x_s is
 cut at ``c_s = (c + x_s sin theta) / cos theta``. In the heeled section frame
@@ -327,7 +327,7 @@ def upright_hydrostatics(hull: Hull, displacement_kg: float, kg_m: float,
     """Draught, trim (solved so LCB = LCG), KB, BM = I_T / V, GM0 = KB + BM - KG, A_wp, LCB.
 
     Draughts are measured from z = 0 (the keel/baseline of the hull file) at mid-length and at the
-    end stations. physics.md section 5; BM = I_T/V is the textbook metacentric radius.
+    end stations. docs/hydrostatics.md#gz-curve; BM = I_T/V is the textbook metacentric radius.
     A mesh hull (:class:`models.mesh.MeshHull`) goes to :mod:`models.mesh_hydrostatics`.
     """
     if _is_mesh(hull):
@@ -400,7 +400,7 @@ def cross_curves(hull: Hull, displacements_kg, angles_rad, lcg_m: float | None =
     """KN (m), shape (len(displacements_kg), len(angles_rad)): GZ = KN - KG sin(phi).
 
     KN is the GZ of G on the keel line (z = hull.z_min, y = 0); with free trim the trim is solved
-    for that G (its small dependence on KG is neglected). physics.md section 5.
+    for that G (its small dependence on KG is neglected). docs/hydrostatics.md#gz-curve.
     """
     if _is_mesh(hull):
         return mesh_cross_curves(hull, displacements_kg, angles_rad, lcg_m, water_density,

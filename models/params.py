@@ -112,7 +112,7 @@ class Vessel:
 
 @dataclass(frozen=True)
 class Gyro:
-    """The flywheel (solid cylinder, physics.md section 1) and its gimbal."""
+    """The flywheel (solid cylinder, docs/physics.md#inertias) and its gimbal."""
 
     mass: float = _f(20.0, "kg", "mG, flywheel mass")
     radius: float = _f(0.2, "m", "rG, flywheel radius")
@@ -144,13 +144,13 @@ class Gyro:
 
     @property
     def angular_momentum(self) -> float:
-        """H = IG33 Omega = k mG rG^2 Omega, N m s (physics.md section 1; k = 1/2 disk)."""
+        """H = IG33 Omega = k mG rG^2 Omega, N m s (docs/physics.md#inertias; k = 1/2 disk)."""
         return self.shape_factor * self.mass * self.radius ** 2 * self.spin
 
 
 @dataclass(frozen=True)
 class Wave:
-    """Beam-sea wave roll moment (thesis eq. 5.16-5.17, 5.19-5.20; physics.md section 3)."""
+    """Beam-sea wave roll moment (thesis eq. 5.16-5.17, 5.19-5.20; docs/disturbances.md)."""
 
     kind: str = _f("none", "-", "'none', 'constant', 'regular' or 'irregular'")
     height: float = _f(0.2, "m", "Hs, significant wave height (regular: twice the amplitude)")
@@ -369,7 +369,7 @@ class Scenario:
             raise ParameterError("mode", self.mode, "'water' or 'land'")
         g = self.gyro
         # The flywheel must fit in the hull: its diameter within the beam, its thickness
-        # within the depth (physics.md section 6, "radius within the space the hull offers").
+        # within the depth (docs/sizing.md#static-sizing: the radius within the hull's beam).
         if 2.0 * g.radius > self.vessel.width:
             raise ParameterError("gyro.radius", g.radius,
                                  f"at most vessel.width / 2 = {self.vessel.width / 2:g} m "

@@ -79,7 +79,8 @@ class Hull:
         return self.z_max_m - self.z_min_m
 
     def section_areas(self) -> np.ndarray:
-        """Full (both sides) area of every section, m^2 (shoelace, notes/hydro.md section 3)."""
+        """Full (both sides) area of every section, m^2 (shoelace,
+        docs/hydrostatics.md#section-clipping)."""
         return np.array([_shoelace(r)[0] for r in self.rings()])
 
     def volume_m3(self) -> float:
@@ -148,7 +149,8 @@ def _positive(key, value) -> float:
 
 
 def _shoelace(ring: np.ndarray) -> tuple[float, float, float]:
-    """Area, y_c, z_c of a closed ring (notes/hydro.md section 3, shoelace formulas)."""
+    """Area, y_c, z_c of a closed ring (docs/hydrostatics.md#section-clipping, shoelace
+    formulas)."""
     y, z = ring[:, 0], ring[:, 1]
     y1, z1 = np.roll(y, -1), np.roll(z, -1)
     cross = y * z1 - y1 * z
@@ -192,7 +194,7 @@ def _self_intersects(poly: np.ndarray) -> bool:
 def validate_sections(x: np.ndarray, halves, where: str = "hull") -> None:
     """Reject sections that are open, self-intersecting, non-monotone or badly ordered.
 
-    Rules (physics.md section 5, thesis Appendix A): stations strictly increasing; each half-section
+    Rules (docs/hydrostatics.md, thesis Appendix A): stations strictly increasing; each half-section
     has at least 2 points, starts on the centreline (y = 0, else the section is open at the keel),
     has y >= 0, z non-decreasing from keel to sheer, and does not cross itself.
     """

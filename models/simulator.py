@@ -2,8 +2,9 @@
 
 The thesis restarts ``ode45`` at every control period (Appendix D, ``imp3.m``); here the plant
 is integrated by the model's fixed-step RK4 inside each period (``simulation.substeps`` steps),
-with the supplied work integrated alongside so that the energy identity of physics.md
-section 2 can be checked. A run ends at its duration, or when ``|theta|`` reaches the
+with the supplied work integrated alongside so that the energy identity of
+docs/physics.md#energy-identity can be checked.
+A run ends at its duration, or when ``|theta|`` reaches the
 gyro's loss angle (``gyro.loss_angle_deg``) or ``|rho|`` the roll limit, whichever comes
 first, or when the numbers break (``stop_reason = "diverged"``, below).
 
@@ -206,7 +207,7 @@ def run_metrics(t, x, u, gyro_torque, energy, work, stop_reason, endurance) -> d
             # An undamped swing that happens to end inside the band has not recovered.
             if t[-1] - settled >= min(RECOVERY_HOLD_S, 0.5 * t[-1]):
                 recovery = settled
-    # Energy identity, physics.md section 2: E(t) - E(0) = integral of supplied power.
+    # Energy identity, docs/physics.md#energy-identity: E(t) - E(0) = integral of supplied power.
     de = energy[finite] - energy[0]
     wk = work[finite]
     # Relative to the energy in play: the change, the work, and the energy itself (a run

@@ -8,7 +8,7 @@ moment: ``m g GM0 sin(rho) = M_wave + F_w dW cos(rho)`` in the thesis form, thes
 5.12-5.14; any restoring law the model holds, GZ included). At ``x_ref`` the precession
 equation gives ``theta_ddot = u / IG22 = 0``, so it is an exact equilibrium and a cost that
 regulates to it keeps the gimbal centred on average instead of spending its stroke on a
-moment it can only hold for ``2 H sin(theta_max) / M`` seconds (physics.md section 6).
+moment it can only hold for ``2 H sin(theta_max) / M`` seconds (docs/physics.md#impulse-identity).
 """
 from __future__ import annotations
 

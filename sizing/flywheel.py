@@ -9,7 +9,7 @@ in (:func:`design_parameter_vector`); ``IG33 = k m r^2``.
 
 Two wheels (``SizingOptions.wheel``, issue 5):
 
-- ``"disk"``: a solid cylinder (physics.md section 1), ``k = 1/2``, ``t = m / (rho pi r^2)``,
+- ``"disk"``: a solid cylinder (docs/flywheel.md), ``k = 1/2``, ``t = m / (rho pi r^2)``,
   largest stress at the centre ``rho (r Omega)^2 (3 + nu) / 8``.
 - ``"rim"``: a rim-weighted wheel modelled as a plain annulus of outer radius ``r`` and inner
   (bore) radius ``r_i``; its shape factor ``k = (1 + (r_i/r)^2) / 2`` fixes ``r_i = r
@@ -99,8 +99,8 @@ def annulus_mass(radius, thickness, density, shape_factor):
 
 
 def disk_thickness(mass, radius, density):
-    """Thickness of a solid disk, m: ``t = m / (rho pi r^2)`` (solid cylinder, physics.md
-    sec. 1)."""
+    """Thickness of a solid disk, m: ``t = m / (rho pi r^2)`` (solid cylinder,
+    docs/physics.md#inertias)."""
     return mass / (density * math.pi * radius ** 2)
 
 
@@ -117,8 +117,8 @@ def rim_speed(radius, spin):
 
 def rim_stress(density, radius, spin, poisson_ratio):
     """Largest stress of a spinning solid disk, Pa, at its centre (sigma_t = sigma_r there):
-    ``sigma = rho (r Omega)^2 (3 + nu) / 8`` (physics.md section 6; Mechanical Engineer's Data
-    Handbook section 1.2.7, notes/gyro.md section 3)."""
+    ``sigma = rho (r Omega)^2 (3 + nu) / 8`` (docs/flywheel.md#rim-stress; Mechanical Engineer's
+    Data Handbook section 1.2.7)."""
     return density * (radius * spin) ** 2 * (3.0 + poisson_ratio) / 8.0
 
 
@@ -165,7 +165,7 @@ def rim_speed_limit(material: Material, safety_factor: float, wheel: str = "disk
                     shape_factor=None) -> float:
     """Rim speed at which the wheel's largest stress reaches allowable / safety factor, m/s:
     ``v_max = sqrt(sigma / (c rho))`` with ``c`` of :func:`stress_coefficient`; for the disk
-    ``sqrt(8 sigma / ((3 + nu) rho))`` (notes/gyro.md section 3)."""
+    ``sqrt(8 sigma / ((3 + nu) rho))`` (docs/flywheel.md#rim-stress)."""
     sigma = material.allowable_stress_Pa / safety_factor
     c = stress_coefficient(material.poisson_ratio, wheel, shape_factor)
     return math.sqrt(sigma / (c * material.density_kg_m3))
@@ -175,35 +175,36 @@ def rim_speed_limit(material: Material, safety_factor: float, wheel: str = "disk
 def gas_density(pressure_Pa, temperature_K=ROOM_TEMPERATURE_K,
                 gas_constant=AIR_GAS_CONSTANT_J_KGK):
     """Ideal gas density ``rho = p / (R T)``, kg/m^3 (a partial vacuum lowers it in proportion
-    to pressure, physics.md section 6)."""
+    to pressure, docs/flywheel.md#windage)."""
     return pressure_Pa / (gas_constant * temperature_K)
 
 
 def windage_reynolds(gas_density_kg_m3, spin, radius, viscosity_Pa_s):
-    """Disk Reynolds number ``Re = rho Omega r^2 / mu`` (Daily and Nece 1960; physics.md sec. 6)."""
+    """Disk Reynolds number ``Re = rho Omega r^2 / mu`` (Daily and Nece 1960;
+    docs/flywheel.md#windage)."""
     return gas_density_kg_m3 * spin * radius ** 2 / viscosity_Pa_s
 
 
 def windage_moment_coefficient(reynolds, gap_ratio):
     """Daily and Nece (1960) enclosed disk, both faces, turbulent flow with separate boundary
-    layers (their regime IV): ``C_M = 0.102 (s/r)^0.1 Re^-0.2`` (physics.md section 6).
+    layers (their regime IV): ``C_M = 0.102 (s/r)^0.1 Re^-0.2`` (docs/flywheel.md#windage).
 
     Validity: turbulent flow (Re of order 1e5 and above); at deep vacuum the flow becomes
-    laminar or rarefied and this correlation is an extrapolation (notes/gyro.md section 3).
+    laminar or rarefied and this correlation is an extrapolation (docs/flywheel.md#windage).
     """
     return 0.102 * gap_ratio ** 0.1 * reynolds ** -0.2
 
 
 def windage_torque(gas_density_kg_m3, spin, radius, gap_m, viscosity_Pa_s):
     """Windage torque of both faces, N m: ``C_M 1/2 rho_gas Omega^2 r^5`` (Daily and Nece
-    1960; physics.md section 6). The rim's own drag is not included."""
+    1960; docs/flywheel.md#windage). The rim's own drag is not included."""
     re = windage_reynolds(gas_density_kg_m3, spin, radius, viscosity_Pa_s)
     cm = windage_moment_coefficient(re, gap_m / radius)
     return cm * 0.5 * gas_density_kg_m3 * spin ** 2 * radius ** 5
 
 
 def windage_power(gas_density_kg_m3, spin, radius, gap_m, viscosity_Pa_s):
-    """Windage power, W: :func:`windage_torque` times Omega (physics.md section 6)."""
+    """Windage power, W: :func:`windage_torque` times Omega (docs/flywheel.md#windage)."""
     return windage_torque(gas_density_kg_m3, spin, radius, gap_m, viscosity_Pa_s) * spin
 
 
@@ -211,30 +212,30 @@ def windage_power(gas_density_kg_m3, spin, radius, gap_m, viscosity_Pa_s):
 def bearing_load(mass, gyro_moment_Nm=0.0, span_m=0.15, g=GRAVITY_M_S2):
     """Total load on the two spin bearings, N: the flywheel's weight ``m g`` (axial, spin axis
     vertical) plus the gyroscopic reaction moment carried as a couple, ``M / span`` on each
-    bearing (notes/gyro.md section 3: "model it as mu (|K_g phi_dot cos alpha| / span) d/2
+    bearing (docs/flywheel.md: "model it as mu (|K_g phi_dot cos alpha| / span) d/2
     omega")."""
     return mass * g + 2.0 * gyro_moment_Nm / span_m
 
 
 def bearing_friction_torque(mu, load_N, bore_m):
     """Rolling-bearing friction torque, N m: ``mu F d / 2`` (SKF simplified model; mu about
-    0.0015 deep groove, 0.0020 angular contact; physics.md section 6, notes/gyro.md sec. 3)."""
+    0.0015 deep groove, 0.0020 angular contact; docs/flywheel.md#bearing-friction)."""
     return mu * load_N * bore_m / 2.0
 
 
 def bearing_power(mu, load_N, bore_m, spin):
-    """Bearing friction power, W: torque times Omega (physics.md section 6)."""
+    """Bearing friction power, W: torque times Omega (docs/flywheel.md#bearing-friction)."""
     return bearing_friction_torque(mu, load_N, bore_m) * spin
 
 
 # -------------------------------------------------------------------------------- spin-up
 def spin_up_energy(IG33, spin):
-    """Kinetic energy of the spinning wheel, J: ``1/2 IG33 Omega^2`` (physics.md section 6)."""
+    """Kinetic energy of the spinning wheel, J: ``1/2 IG33 Omega^2`` (docs/flywheel.md#spin-up)."""
     return 0.5 * IG33 * spin ** 2
 
 
 def spin_up_time(energy_J, motor_power_W):
-    """Spin-up time, s: energy / motor power (physics.md section 6; losses during the run-up
+    """Spin-up time, s: energy / motor power (docs/flywheel.md#spin-up; losses during the run-up
     are neglected, so this is a lower bound)."""
     return energy_J / motor_power_W
 

@@ -4,12 +4,13 @@ The allowable stress is the material's design stress *before* the sizing safety 
 (:attr:`sizing.options.SizingOptions.safety_factor` divides it). Every figure can be overridden
 (:func:`material`), e.g. for a particular alloy grade or a measured laminate.
 
-Sources (notes/gyro.md section 3):
+Sources (docs/flywheel.md#materials):
 - [ET] Engineering ToolBox, "Stress in rotating disc/ring" (engineeringtoolbox.com/
   stress-rotation-disc-ring-body-d_1752.html): design stresses and densities of flywheel
   materials (maraging steel 900 MPa / 8000 kg/m^3, CFRP 750 / 1550, titanium 650 / 4500).
-- [GY] notes/gyro.md section 3, rim-speed bound: steel 7850 kg/m^3, nu = 0.3, sigma = 300 MPa
-  (physics.md section 6: "steel a few hundred MPa with a safety factor").
+- [ST] general structural steel, handbook values: 7850 kg/m^3, nu = 0.3, and a working
+  stress of 300 MPa (a few hundred MPa, divided by the sizing's safety factor;
+  docs/flywheel.md#materials).
 - [HB] generic handbook value, not checked against a primary source (marked so in the table).
   CFRP is anisotropic; the isotropic solid-disk stress formula is only an approximation for it.
 """
@@ -51,7 +52,7 @@ class Material:
 #: Named materials (lower-case keys).
 MATERIALS: dict[str, Material] = {
     "steel": Material("steel", 7850.0, 300e6, 0.30,
-                      "[GY] notes/gyro.md sec. 3: 7850 kg/m^3, nu 0.3, 300 MPa working stress"),
+                      "[ST] handbook: 7850 kg/m^3, nu 0.3, 300 MPa working stress"),
     "maraging-steel": Material("maraging-steel", 8000.0, 900e6, 0.30,
                                "[ET] density and design stress; nu [HB]"),
     "titanium": Material("titanium", 4500.0, 650e6, 0.34,

@@ -67,7 +67,7 @@ def parse_fixed(items) -> tuple[tuple[str, float], ...]:
 
 @dataclass(frozen=True)
 class SizingOptions:
-    """Options of the static sizing problem (issue 5; physics.md sections 5-6)."""
+    """Options of the static sizing problem (issue 5; docs/sizing.md#static-sizing)."""
 
     # -- material and strength ---------------------------------------------------------
     material: str = _f("steel", "-", "flywheel material: " + ", ".join(MATERIALS))
@@ -210,7 +210,7 @@ class SizingOptions:
 
     @property
     def gas_density_kg_m3(self) -> float:
-        """Ideal gas, rho = p / (R T) (physics.md section 6: proportional to pressure)."""
+        """Ideal gas, rho = p / (R T) (docs/flywheel.md#windage: proportional to pressure)."""
         return self.enclosure_pressure_Pa / (self.gas_constant_J_kgK * self.gas_temperature_K)
 
     def replace(self, **changes) -> "SizingOptions":

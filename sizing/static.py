@@ -315,7 +315,7 @@ def build_context(scenario: Scenario, options: SizingOptions) -> SizingContext:
 # ================================================================================ problem
 def limit_rows(q: dict, opt: SizingOptions) -> list[tuple]:
     """The flywheel's physical limits as scaled rows ``(name, expr, lo, hi)`` on the quantities
-    ``q`` of :func:`sizing.flywheel.flywheel_quantities` (physics.md section 6): rim stress within
+    ``q`` of :func:`sizing.flywheel.flywheel_quantities` (docs/flywheel.md): rim stress within
     allowable / safety factor, thickness within its bounds, spin-up time within its limit."""
     allow = opt.material_data.allowable_stress_Pa / opt.safety_factor
     return [("rim_stress", q["rim_stress_Pa"] / allow, -ca.inf, 1.0),

@@ -1,7 +1,7 @@
 """Regenerate the shipped hull files (run: ``python models/hulls/generate.py``).
 
 - ``thesis_box.bri``: the thesis's box, 2.5 x 1.0 x 1.3 m (chapter 4, Table 4.2.1), as a Britfair
-  file with the bilge knuckle (physics.md section 5 format).
+  file with the bilge knuckle (docs/hydrostatics.md#britfair-files).
 - ``newt_round_bilge.bri``: :func:`models.hull.round_bilge_hull` with its defaults, 40 sections of
   NEWT's main dimensions (2.5 m, 1.0 m, 1.3 m): a stand-in for the thesis's NEWT.bri, which is
   not available.

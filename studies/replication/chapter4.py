@@ -28,7 +28,7 @@ THESIS_OLD = {"area_0_30": 0.0073, "area_0_40": 0.0143, "area_30_40": 0.006,
 THESIS_NEW = {"area_0_30": 0.0793, "area_0_40": 0.1102, "area_30_40": 0.03,
               "gz_at_30_or_more": 0.46}
 THESIS_LEVER_M = 0.1374
-THESIS_LEVER_NM = 606.0  # physics.md section 5: 0.1374 m x 450 kg x g
+THESIS_LEVER_NM = 606.0  # thesis Table 4.3.1, docs/criteria.md#added-lever: 0.1374 m x 450 kg x g
 # The published 0.006 m rad has 3 decimals (+-0.0005), i.e. +-0.003 m of lever through 10 deg.
 LEVER_TOL_M = 0.0005 / math.radians(10.0)
 

@@ -66,7 +66,7 @@ def max_recoverable_roll_deg(name: str, step_deg: float = 0.5, top_deg: float = 
 
 def gain_rows() -> list[ReplicationRow]:
     """Ackermann on the listing's overwritten coefficients reproduces the published gains;
-    on the model's own linearisation it does not (physics.md section 2)."""
+    on the model's own linearisation it does not (docs/physics.md#linearisation)."""
     scenario = load_scenario("thesis-disturbed-constant")
     A, B = model_for(scenario).linearise(parameter_vector(scenario))
     A_listing = A.copy()

@@ -1,4 +1,4 @@
-"""Criteria sets on the reference boxes of notes/hydro.md, and the exact least added lever."""
+"""Criteria sets on the reference boxes of docs/hydrostatics.md, and the exact least added lever."""
 import math
 
 import numpy as np

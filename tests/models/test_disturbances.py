@@ -1,4 +1,4 @@
-"""Wave and wind moments against their closed forms (thesis eq. 5.16-5.18, physics.md 3)."""
+"""Wave and wind moments against their closed forms (thesis eq. 5.16-5.18, docs/disturbances.md)."""
 import math
 
 import numpy as np
@@ -19,7 +19,7 @@ def test_thesis_wave_moment_value():
 
 
 def test_froude_krylov_long_wave_limit():
-    """M_G -> rho g V GM k zeta_a for long waves (physics.md section 3)."""
+    """M_G -> rho g V GM k zeta_a for long waves (docs/disturbances.md#froude-krylov-box-moment)."""
     B, T, KG, L, zeta = 3.0, 0.6, 1.0, 10.0, 0.5
     GM = T / 2 + B ** 2 / (12 * T) - KG
     V = L * B * T
@@ -31,7 +31,8 @@ def test_froude_krylov_long_wave_limit():
 @pytest.mark.parametrize("lam, gamma", [(3, 0.197), (5, 0.308), (10, 0.539), (20, 0.738),
                                         (50, 0.888), (500, 0.988)])
 def test_froude_krylov_reduction_factor(lam, gamma):
-    """Reduction factor against notes/hydro.md's table for B 3, T 0.6, KG 1.0."""
+    """Reduction factor against the table for B 3, T 0.6, KG 1.0 in
+    docs/disturbances.md#froude-krylov-box-moment."""
     B, T, KG = 3.0, 0.6, 1.0
     GM = T / 2 + B ** 2 / (12 * T) - KG
     k = 2 * math.pi / lam
@@ -40,7 +41,7 @@ def test_froude_krylov_reduction_factor(lam, gamma):
 
 
 def test_irregular_sea_has_its_significant_height():
-    """Hs = 4 sqrt(m0), m0 = sum a_i^2 / 2 (ITTC spectrum, physics.md section 3)."""
+    """Hs = 4 sqrt(m0), m0 = sum a_i^2 / 2 (ITTC spectrum, docs/disturbances.md#irregular-seas)."""
     a, w, ph = irregular_components(0.2, 1.9, 400, seed=3)
     assert 4 * math.sqrt(np.sum(a ** 2) / 2) == pytest.approx(0.2, rel=0.03)
     m0 = np.trapezoid(ittc_spectrum(np.linspace(0.05, 60, 200000), 0.2, 1.9),
@@ -64,7 +65,8 @@ def test_disturbance_kinds(preset):
 
 
 def test_froude_krylov_regular_wave_goes_as_sine(preset):
-    """An incident zeta_a cos(w t) gives a moment in sin(w t) (physics.md section 3)."""
+    """An incident zeta_a cos(w t) gives a moment in sin(w t)
+    (docs/disturbances.md#phase-convention)."""
     s = preset("thesis-disturbed-periodic-wave", "wave.model='froude-krylov'", "wind.kind=none")
     d = disturbance_for(s)
     w = 2 * math.pi / s.wave.period

@@ -56,7 +56,8 @@ def test_linearisation_matches_thesis_appendix_b(preset, name):
 
 
 def test_energy_rate_equals_supplied_power(preset):
-    """dE/dt = u theta_dot + M_d rho_dot exactly (physics.md section 2), at random points."""
+    """dE/dt = u theta_dot + M_d rho_dot exactly, at random points
+    (docs/physics.md#energy-identity)."""
     import casadi as ca
 
     s = preset("thesis-disturbed-periodic")

@@ -1,4 +1,4 @@
-"""Hydrostatics and GZ against closed forms and the reference values of notes/hydro.md section 3."""
+"""Hydrostatics and GZ against closed forms and the reference values of docs/hydrostatics.md."""
 import math
 
 import numpy as np
@@ -18,7 +18,8 @@ def _box_mass(L, B, T):
 
 
 def exact_box_gz(B, D, T, KG, phi):
-    """notes/hydro.md section 3, exact box formulas [derived], four regimes; 0 < phi < 90 deg."""
+    """Exact box formulas, four regimes; 0 < phi < 90 deg
+    (docs/hydrostatics.md#checks-and-reference-values)."""
     b, f, t = B / 2, D - T, math.tan(phi)
     if t <= min(2 * f / B, 2 * T / B):                                   # 1: wall-sided
         return math.sin(phi) * (T / 2 + B * B / (12 * T) - KG + B * B / (24 * T) * t * t)

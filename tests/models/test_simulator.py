@@ -44,7 +44,8 @@ def test_mirror_symmetry(preset, name):
 @pytest.mark.parametrize("name", ["thesis-water-a", "thesis-land", "thesis-disturbed-periodic",
                                   "thesis-disturbed-constant"])
 def test_energy_identity_over_10_s(preset, name):
-    """E(t) - E(0) = integral of u theta_dot + M_d rho_dot dt (thesis 5.4, physics.md 2)."""
+    """E(t) - E(0) = integral of u theta_dot + M_d rho_dot dt (thesis 5.4,
+    docs/physics.md#energy-identity)."""
     s = preset(name, "simulation.duration=10", "gyro.loss_angle_deg=180",
                "simulation.roll_limit_deg=180")
     r = Simulator(s).run(make_controller(s))
@@ -161,7 +162,7 @@ def test_energy_identity_with_gz_restoring(preset, name):
                                   "thesis-water-b"])
 def test_stroke_impulse_identity(preset, name):
     """integral of the counter torque over a stroke = -H (sin theta_2 - sin theta_1): the
-    bound on what a gyro can give (physics.md section 6), to integrator accuracy."""
+    bound on what a gyro can give (docs/physics.md#impulse-identity), to integrator accuracy."""
     s = preset(name, "simulation.duration=10")
     r = Simulator(s).run(make_controller(s))
     H = s.gyro.angular_momentum

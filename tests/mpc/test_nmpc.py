@@ -180,7 +180,8 @@ def test_wave_too_large_is_a_reported_soft_violation_not_an_exception():
     assert st["solver_failures"] == 0
 
 
-#: The thesis's Stockholm sites (physics.md section 4): Lidingobron, Nacka Strand, Slussen.
+#: The thesis's Stockholm sites (docs/study.md#stockholm-sea-states): Lidingobron,
+#: Nacka Strand, Slussen.
 STOCKHOLM_TZ = (1.6, 1.9, 2.0)
 IRREGULAR_S = 10.0
 

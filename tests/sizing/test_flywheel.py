@@ -32,7 +32,7 @@ def test_rim_stress_closed_form_and_speed_limit():
     assert s == pytest.approx(7850 * 209.4 ** 2 * 3.3 / 8, rel=1e-12)   # ~142 MPa
     v = fw.rim_speed_limit(steel, 2.0)
     assert fw.rim_stress(7850.0, 1.0, v, 0.3) == pytest.approx(150e6, rel=1e-12)
-    # notes/gyro.md: 304 m/s at 300 MPa for steel
+    # docs/flywheel.md#rim-stress: 304 m/s at 300 MPa for steel
     assert fw.rim_speed_limit(steel, 1.0) == pytest.approx(304.0, abs=0.5)
 
 
