@@ -5,22 +5,8 @@ from __future__ import annotations
 import typing
 
 from gyrostab.models.errors import ParameterError
+from gyrostab.models.overrides import read_value
 
-try:
-    import tomllib
-except ModuleNotFoundError:  # Python 3.10
-    import tomli as tomllib
-
-
-def _value(raw: str):
-    """A value for comparison: as TOML reads it (so ``10`` equals ``10.0``), else the text."""
-    raw = raw.strip()
-    if raw.lower() in ("none", "null"):
-        return None
-    try:
-        return tomllib.loads(f"v = {raw}")["v"]
-    except tomllib.TOMLDecodeError:
-        return raw
 
 
 def _same(a, b) -> bool:
@@ -43,7 +29,7 @@ def check_repeats(flag: str, items: typing.Iterable[str]) -> list[str]:
         if not sep:
             out.append(text)
             continue
-        value = _value(raw)
+        value = read_value(raw)
         if key in seen:
             first_value, first_raw = seen[key]
             if not _same(first_value, value):

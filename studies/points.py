@@ -20,11 +20,7 @@ import typing
 import numpy as np
 
 from gyrostab.models.errors import ParameterError
-
-try:
-    import tomllib
-except ModuleNotFoundError:  # Python 3.10
-    import tomli as tomllib
+from gyrostab.models.overrides import read_value
 from gyrostab.models.params import SECTIONS
 from gyrostab.models.scenario import _coerce, apply_overrides, scenario_from_dict
 from gyrostab.studies import runners
@@ -92,17 +88,6 @@ def point_scenario(base: dict, overrides):
         return scenario_from_dict(apply_overrides(base, overrides), "point")
 
 
-def _value(raw: str):
-    """An override's value as ``models.scenario`` reads it: none/null, TOML, else a string."""
-    raw = raw.strip()
-    if raw.lower() in ("none", "null"):
-        return None
-    try:
-        return tomllib.loads(f"v = {raw}")["v"]
-    except tomllib.TOMLDecodeError:
-        return raw
-
-
 @functools.lru_cache(maxsize=8)
 def _base_scenario(key: str):
     return scenario_from_dict(json.loads(key), "base scenario")
@@ -120,7 +105,7 @@ def _fast_scenario(base: dict, overrides):
         path, raw = text.split("=", 1)
         section, key = path.strip().split(".")
         hint = _hints(section)[key]  # KeyError: unknown key, full path reports it
-        changes.setdefault(section, {})[key] = _coerce(path.strip(), _value(raw), hint)
+        changes.setdefault(section, {})[key] = _coerce(path.strip(), read_value(raw, hint), hint)
     sections = {name: dataclasses.replace(getattr(scenario, name), **changes[name])
                 for name in SECTIONS if name in changes}
     return dataclasses.replace(scenario, **sections) if sections else scenario
@@ -256,7 +241,7 @@ def run_study_part(base: dict, overrides, options: dict) -> dict:
     parts = [o.split("=", 1) for o in overrides]
     if len(parts) != 1 or parts[0][0].strip() != PART_KEY:
         raise ParameterError("part", list(overrides), 'one override part="KEY"')
-    key = _value(parts[0][1])
+    key = read_value(parts[0][1])
     return run_part(str(key), base, options.get("config") or {}).to_dict()
 
 
