@@ -37,15 +37,9 @@ def evaluate(fn) -> np.ndarray:
 
 
 @pytest.fixture
-def cache(tmp_path, monkeypatch):
-    """An empty cache folder of this test, compiling on, nothing loaded in this process."""
-    if shutil.which(os.environ.get("CC", "gcc")) is None:
-        pytest.skip("no C compiler")
-    monkeypatch.setenv("GYROSTAB_CACHE", str(tmp_path / "cache"))
-    monkeypatch.setenv("GYROSTAB_JIT", "1")
-    monkeypatch.setattr(cc, "_LOADED", {})
-    monkeypatch.setattr(cc, "_SWEPT", set())
-    return tmp_path / "cache"
+def cache(empty_compile_cache):
+    """An empty cache folder of this test (tests/conftest.py)."""
+    return empty_compile_cache
 
 
 def library_of(fn) -> Path:

@@ -1,7 +1,6 @@
 """`gyrostab cache info|clear` on a cache folder of the test."""
 import json
 import os
-import shutil
 
 import casadi as ca
 import pytest
@@ -11,13 +10,8 @@ from gyrostab.studies.cli import main
 
 
 @pytest.fixture
-def cache(tmp_path, monkeypatch):
-    if shutil.which(os.environ.get("CC", "gcc")) is None:
-        pytest.skip("no C compiler")
-    monkeypatch.setenv("GYROSTAB_CACHE", str(tmp_path / "cache"))
-    monkeypatch.setenv("GYROSTAB_JIT", "1")
-    monkeypatch.setattr(cc, "_LOADED", {})
-    monkeypatch.setattr(cc, "_SWEPT", set())
+def cache(empty_compile_cache):
+    """The test's empty cache with two compiled probe functions in it."""
     x = ca.SX.sym("x")
     fns = [ca.Function("cli_probe", [x], [a * x]) for a in (2.0, 3.0)]
     libs = [cc._verified_library(f, cc.build_key(f),
