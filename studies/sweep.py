@@ -8,9 +8,7 @@ the points already recorded (:mod:`studies.executors`).
 """
 from __future__ import annotations
 
-import csv
 import hashlib
-import io
 import itertools
 import json
 import math
@@ -25,7 +23,7 @@ from gyrostab.models.overrides import read_value, split_item
 from gyrostab.models.scenario import (TOP_KEYS, apply_overrides, key_type, renamed_key,
                                       scenario_from_dict)
 from gyrostab.models.repeats import check_repeats
-from gyrostab.studies.common import to_json, write_text_atomic
+from gyrostab.studies.common import to_json, write_csv, write_text_atomic
 
 WHAT = ("simulate", "size", "compare", "gz")
 #: Columns every result row has, before the varied keys and the metrics.
@@ -376,25 +374,11 @@ class ResultTable:
 
     def write_csv(self, path) -> None:
         """Write the table as CSV to ``path`` (atomically; floats exact, non-finite ones empty)."""
-        cols = self.columns
-        buf = io.StringIO()
-        w = csv.writer(buf)
-        w.writerow(cols)
-        for r in self.rows:
-            w.writerow(["" if r.get(c) is None else _csv_cell(r.get(c)) for c in cols])
-        write_text_atomic(path, buf.getvalue())
+        write_csv(path, self.rows, self.columns)
 
     def write_json(self, path) -> None:
         """Write :meth:`to_dict` as JSON to ``path`` (atomically)."""
         write_text_atomic(path, to_json(self.to_dict()) + "\n")
-
-
-def _csv_cell(value):
-    if isinstance(value, float):
-        return repr(value) if math.isfinite(value) else ""
-    if isinstance(value, (list, tuple)):
-        return json.dumps(list(value))
-    return value
 
 
 def collect(definition: StudyDefinition, records: typing.Iterable[dict]) -> ResultTable:
