@@ -1,4 +1,5 @@
-"""Shared fixtures: scenarios from the presets with overrides; an empty compile cache."""
+"""Shared fixtures: scenarios from the presets with overrides; an empty compile cache; a
+synthetic roll decay."""
 import os
 import shutil
 
@@ -31,3 +32,23 @@ def empty_compile_cache(tmp_path, monkeypatch):
     monkeypatch.setattr(cc, "_LOADED", {})
     monkeypatch.setattr(cc, "_SWEPT", set())
     return tmp_path / "cache"
+
+
+@pytest.fixture
+def synthetic_decay():
+    """``decay(b1, b2, inertia, stiffness, phi0, duration, dt) -> (t, phi)``: the free decay of
+    ``I phi'' + B1 phi' + B2 phi' |phi'| + C phi = 0`` from rest at ``phi0`` (rad), sampled every
+    ``dt`` (s), by scipy's DOP853 at tight tolerances."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    def decay(b1, b2, inertia, stiffness, phi0, duration, dt):
+        def rhs(_, y):
+            return [y[1], -(b1 * y[1] + b2 * y[1] * abs(y[1]) + stiffness * y[0]) / inertia]
+
+        t = np.arange(0.0, duration, dt)
+        sol = solve_ivp(rhs, (0.0, duration), [phi0, 0.0], t_eval=t, method="DOP853",
+                        rtol=1e-10, atol=1e-12)
+        return t, sol.y[0]
+
+    return decay

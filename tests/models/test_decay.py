@@ -3,7 +3,6 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
 from gyrostab.models.decay import analyse_decay, analyse_series_file, find_peaks, read_series_csv
 from gyrostab.models.errors import InputFileError, ParameterError
@@ -12,15 +11,13 @@ INERTIA, STIFFNESS = 300.0, 2000.0  # kg m^2 (with added inertia), N m/rad
 OMEGA0 = math.sqrt(STIFFNESS / INERTIA)
 
 
-def decay(b1, b2, phi0=0.4, duration=60.0, dt=0.02):
-    """Free decay of I phi'' + B1 phi' + B2 phi' |phi'| + C phi = 0 from rest at phi0 (rad)."""
-    def rhs(_, y):
-        return [y[1], -(b1 * y[1] + b2 * y[1] * abs(y[1]) + STIFFNESS * y[0]) / INERTIA]
+@pytest.fixture
+def decay(synthetic_decay):
+    """``decay(b1, b2, phi0, duration, dt)``: the free decay of the test's hull (conftest)."""
+    def run(b1, b2, phi0=0.4, duration=60.0, dt=0.02):
+        return synthetic_decay(b1, b2, INERTIA, STIFFNESS, phi0, duration, dt)
 
-    t = np.arange(0.0, duration, dt)
-    sol = solve_ivp(rhs, (0.0, duration), [phi0, 0.0], t_eval=t, method="DOP853", rtol=1e-10,
-                    atol=1e-12)
-    return t, sol.y[0]
+    return run
 
 
 def test_peaks_are_found_between_samples():
@@ -34,7 +31,7 @@ def test_peaks_are_found_between_samples():
     assert np.sign(pp) == pytest.approx(np.array([-1, 1] * 4 + [-1]))
 
 
-def test_linear_damping_ratio_and_period_are_the_models_own():
+def test_linear_damping_ratio_and_period_are_the_models_own(decay):
     zeta = 0.05
     b1 = 2 * zeta * math.sqrt(INERTIA * STIFFNESS)
     t, phi = decay(b1, 0.0, phi0=0.3)
@@ -50,7 +47,7 @@ def test_linear_damping_ratio_and_period_are_the_models_own():
 
 
 @pytest.mark.parametrize("b1, b2", [(50.0, 400.0), (100.0, 800.0)])
-def test_quadratic_coefficient_is_recovered(b1, b2):
+def test_quadratic_coefficient_is_recovered(b1, b2, decay):
     t, phi = decay(b1, b2)
     r = analyse_decay(t, phi, INERTIA, STIFFNESS)
     assert r.quadratic == pytest.approx(b2, rel=0.05)
@@ -60,7 +57,7 @@ def test_quadratic_coefficient_is_recovered(b1, b2):
     assert abs(r.quadratic - b2) <= abs(r.extinction_quadratic - b2)
 
 
-def test_noisy_measured_series_recovers_the_coefficients(tmp_path):
+def test_noisy_measured_series_recovers_the_coefficients(tmp_path, decay):
     b1, b2 = 50.0, 400.0
     t, phi = decay(b1, b2)
     noisy = phi + np.random.default_rng(7).normal(0.0, 0.002, len(phi))  # 0.11 deg noise
@@ -98,7 +95,7 @@ def test_bad_rows_name_the_line(tmp_path):
         read_series_csv(path)
 
 
-def test_too_few_cycles_is_refused():
+def test_too_few_cycles_is_refused(decay):
     t, phi = decay(50.0, 400.0, duration=1.5)
     with pytest.raises(ParameterError, match="too few cycles"):
         analyse_decay(t, phi)
@@ -112,7 +109,7 @@ def test_no_decay_is_refused(growth):
         analyse_decay(t, phi)
 
 
-def test_bad_inertia_is_refused():
+def test_bad_inertia_is_refused(decay):
     t, phi = decay(50.0, 400.0)
     with pytest.raises(ParameterError, match="inertia_kg_m2"):
         analyse_decay(t, phi, -1.0, STIFFNESS)

@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
 import gyrostab
 from gyrostab.models.dynamics import model_for, parameter_vector
@@ -32,15 +31,13 @@ def _write_series(path, t, phi_rad, header="time_s,roll_deg"):
     return path
 
 
-def _synthetic(b1, b2, inertia, stiffness, phi0=0.35, duration=40.0, dt=0.01):
-    """I phi'' + B1 phi' + B2 phi' |phi'| + C phi = 0 from rest at phi0 (rad), scipy DOP853."""
-    def rhs(_, y):
-        return [y[1], -(b1 * y[1] + b2 * y[1] * abs(y[1]) + stiffness * y[0]) / inertia]
+@pytest.fixture
+def _synthetic(synthetic_decay):
+    """``_synthetic(b1, b2, inertia, stiffness, phi0, duration, dt)`` (conftest's decay)."""
+    def run(b1, b2, inertia, stiffness, phi0=0.35, duration=40.0, dt=0.01):
+        return synthetic_decay(b1, b2, inertia, stiffness, phi0, duration, dt)
 
-    t = np.arange(0.0, duration, dt)
-    sol = solve_ivp(rhs, (0.0, duration), [phi0, 0.0], t_eval=t, method="DOP853", rtol=1e-10,
-                    atol=1e-12)
-    return t, sol.y[0]
+    return run
 
 
 def test_linear_roll_constants_are_the_thesis_pendulum():
@@ -89,7 +86,7 @@ def test_no_gyro_decay_is_undamped_and_matches_the_api(capsys, tmp_path):
     assert p.stat().st_size > 1000
 
 
-def test_series_fit_recovers_the_coefficients(tmp_path, capsys):
+def test_series_fit_recovers_the_coefficients(tmp_path, capsys, _synthetic):
     """A noisy synthetic decay with the scenario's inertia and stiffness: the fitted linear and
     quadratic damping are the ones it was made with."""
     k = _constants()
@@ -111,7 +108,7 @@ def _bad(tmp_path, capsys, name, t, phi):
     return capsys.readouterr().err
 
 
-def test_bad_series_files_exit_2_naming_the_file(tmp_path, capsys):
+def test_bad_series_files_exit_2_naming_the_file(tmp_path, capsys, _synthetic):
     k = _constants()
     t, phi = _synthetic(10.0, 10.0, k.inertia_kg_m2, k.stiffness_n_m_rad, duration=20.0)
     t_back = t.copy()
