@@ -60,13 +60,18 @@ def jit_enabled() -> bool:
     return os.environ.get("GYROSTAB_JIT", "1") not in ("0", "false", "no")
 
 
-def cache_dir() -> Path:
-    """Where compiled CasADi functions are kept across runs ($GYROSTAB_CACHE, else
-    ~/.cache/gyrostab): a function is compiled once per machine, not once per process."""
-    root = os.environ.get("GYROSTAB_CACHE") or os.path.join(
+def cache_home() -> Path:
+    """The project's cache folder ($GYROSTAB_CACHE, else $XDG_CACHE_HOME/gyrostab, else
+    ~/.cache/gyrostab); each kind of cached item has a sub-folder of it."""
+    return Path(os.environ.get("GYROSTAB_CACHE") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
-        "gyrostab")
-    return Path(root) / f"casadi-{ca.__version__}"
+        "gyrostab"))
+
+
+def cache_dir() -> Path:
+    """Where compiled CasADi functions are kept across runs (``casadi-<version>`` under
+    :func:`cache_home`): a function is compiled once per machine, not once per process."""
+    return cache_home() / f"casadi-{ca.__version__}"
 
 
 # -- the key ------------------------------------------------------------------------------

@@ -12,7 +12,7 @@ from gyrostab.models.errors import DeprecatedKeyWarning, GyrostabError
 #: Sub-command modules, in the order `gyrostab --help` lists them. Each has
 #: ``register(subparsers)`` that adds its parser and sets ``func(args) -> int``.
 COMMAND_MODULES = (
-    "scenario", "simulate", "compare", "gz", "size", "pareto", "sweep",
+    "scenario", "simulate", "compare", "tune", "gz", "size", "pareto", "sweep",
     "study", "replicate", "bench", "cache", "hydro", "decay", "rao",
 )
 

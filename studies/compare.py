@@ -9,6 +9,12 @@ against the locked gyro and the solver's times and failures. A run that lost its
 numbers broke (``stop_reason = "diverged"``, :mod:`models.simulator`) has ``lost_at_s``, its
 figures up to the loss and no roll reduction (nor is it the reference for the others'); the
 tables say ``lost`` there (docs/study.md#fair-metrics).
+
+Settings: each controller runs with the scenario's settings (``default``), the user's when the
+scenario sets one of its knob keys (``user``: gains, poles, weights, horizon, brake keys; see
+:func:`studies.tuning_space.user_set`), or, with ``tuned``, the settings of
+:func:`studies.tuning.tune` (``tuned``: read from the cache, or tuned now). The ``settings``
+column says which (docs/controllers.md#tuning).
 """
 from __future__ import annotations
 
@@ -25,10 +31,13 @@ from gyrostab.models.simulator import SimulationResult, Simulator
 from gyrostab.mpc.factory import CONTROLLERS, build_controller, controller_entry  # noqa: F401
 from gyrostab.mpc.factory import parse_controllers as parse_controller_names
 from gyrostab.studies.common import lost_marked
+from gyrostab.studies.tuning import tune, tuned_scenario
+from gyrostab.studies.tuning_space import tunable, tuning_name, user_set
 
 DEFAULT_CONTROLLERS = ("pole", "lqr", "nmpc", "nmpc-estimated", "nmpc-ipopt", "locked")
 #: Columns of the comparison table, in order.
-TABLE_COLUMNS = ("controller", "stop_reason", "lost_at_s", "first_limit_s", "time_over_limit_s",
+TABLE_COLUMNS = ("controller", "settings", "stop_reason", "lost_at_s", "first_limit_s",
+                 "time_over_limit_s",
                  "max_abs_precession_deg", "time_over_precession_limit_s", "mean_roll_deg",
                  "roll_std_deg", "max_abs_roll_deg", "roll_reduction_pct",
                  "max_abs_motor_torque_Nm", "motor_energy_J", "solve_ms_median",
@@ -109,15 +118,31 @@ def _metrics(run: SimulationResult, limit_rad: float) -> dict:
     return m
 
 
-def compare(scenario: Scenario, controllers=None,
-            duration: float | None = None) -> ComparisonResult:
+def controller_settings(scenario: Scenario, name: str, tuned: bool = False,
+                        progress=None) -> tuple[Scenario, str, str]:
+    """The scenario ``name`` runs on, its settings label (``default``, ``user`` or ``tuned``)
+    and the tuned ``--set`` items (empty unless tuned); tuned settings only for a controller
+    with knobs whose knob keys the user left alone."""
+    if not tunable(name):
+        return scenario, "default", ""
+    if user_set(name, scenario.controller):
+        return scenario, "user", ""
+    if not tuned:
+        return scenario, "default", ""
+    result = tune(scenario, tuning_name(name), progress=progress)
+    return tuned_scenario(scenario, result), "tuned", " ".join(result.overrides())
+
+
+def compare(scenario: Scenario, controllers=None, duration: float | None = None,
+            tuned: bool = False, progress=None) -> ComparisonResult:
     """Run ``controllers`` (names of :data:`CONTROLLERS`; default
     :func:`default_controllers`) on ``scenario`` for ``duration`` s (default the scenario's)
     and collect their metrics, every run over the full duration (the roll limit recorded, not a
     stop). The locked gyro always runs, as the roll-reduction reference:
     ``roll_reduction_pct = 100 (1 - roll_std / roll_std_locked)``, both over the window from
     ``simulation.metrics_start_s`` to the end; None for a run that lost its gyro (or when
-    the locked run did)."""
+    the locked run did). With ``tuned`` the controllers with knobs run their tuned settings
+    (:func:`controller_settings`; ``progress(done, budget)`` while one is tuned)."""
     names = tuple(controllers) if controllers else default_controllers(scenario)
     for n in names:
         controller_entry(n, "controllers")
@@ -131,11 +156,14 @@ def compare(scenario: Scenario, controllers=None,
     sim = Simulator(scenario)
     limit = math.radians(scenario.controller.precession_bound_deg)
     runs, metrics = {}, {}
-    for n in dict.fromkeys(names + ("locked",)):
-        run = sim.run(build_controller(scenario, n), duration, name=n,
-                      stop_at_roll_limit=False)
+    chosen = {n: controller_settings(scenario, n, tuned, progress)
+              for n in dict.fromkeys(names + ("locked",))}
+    for n, (sc, label, items) in chosen.items():
+        run = sim.run(build_controller(sc, n), duration, name=n, stop_at_roll_limit=False)
         runs[n] = run
-        metrics[n] = _metrics(run, limit)
+        metrics[n] = {"settings": label, **_metrics(run, limit)}
+        if items:
+            metrics[n]["tuned_overrides"] = items
     locked = metrics["locked"]
     ref = None if locked["lost_at_s"] is not None else locked["roll_std_deg"]
     for m in metrics.values():

@@ -33,12 +33,14 @@ def simulate(scenario: Scenario, controller: str | None = None, duration: float 
     return Simulator(scenario).run(make_controller(scenario, kind), duration, name=kind)
 
 
-def compare(scenario: Scenario, controllers=None, duration: float | None = None):
+def compare(scenario: Scenario, controllers=None, duration: float | None = None,
+            tuned: bool = False):
     """The controllers (names as ``gyrostab compare``; default the scenario's set) on the same
-    scenario for ``duration`` s: a :class:`studies.compare.ComparisonResult`."""
+    scenario for ``duration`` s, on their tuned settings with ``tuned``: a
+    :class:`studies.compare.ComparisonResult`."""
     from gyrostab.studies.compare import compare as _compare  # lazy: start-up (the controllers)
 
-    return _compare(scenario, controllers, duration)
+    return _compare(scenario, controllers, duration, tuned=tuned)
 
 
 def gz(scenario: Scenario, criteria=tuple(CRITERIA_SETS), gz_added_m: float | None = None,

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from gyrostab.studies.common import (add_csv_arg, add_scenario_args, check_outputs, note_written,
                                      print_json, print_table, scenario_from_args, write_csv)
@@ -27,6 +28,10 @@ def register(subparsers) -> argparse.ArgumentParser:
                              + "): " + controllers_help())
     parser.add_argument("--duration", type=float, default=None, metavar="S",
                         help="simulated time, s (default the scenario's)")
+    parser.add_argument("--tuned", action="store_true",
+                        help="run each controller with knobs on its tuned settings (from the "
+                             "cache of `gyrostab tune`, or tuned now) unless the scenario sets "
+                             "them; the settings column says default, user or tuned")
     parser.add_argument("--json", action="store_true",
                         help='print {"scenario": ..., "controllers": {NAME: metrics}}')
     parser.add_argument("--plot", default=None, metavar="FILE",
@@ -48,6 +53,16 @@ def csv_rows(result) -> tuple[list[dict], list[str]]:
     return rows, list(TABLE_COLUMNS) + extra
 
 
+def _tune_progress(args):
+    """A progress line on standard error per tuning evaluation (none with ``--quiet``)."""
+    if args.quiet or not args.tuned:
+        return None
+
+    def show(done: int, total: int) -> None:
+        print(f"compare: tuning {done}/{total}", file=sys.stderr)
+    return show
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``gyrostab compare``; returns the exit status."""
     from gyrostab.studies.compare import TABLE_COLUMNS, compare, parse_controllers  # lazy
@@ -55,7 +70,8 @@ def run(args: argparse.Namespace) -> int:
     scenario = scenario_from_args(args)
     names = parse_controllers(args.controllers, scenario)
     check_outputs(args)  # before the runs, and without creating the files
-    result = compare(scenario, names, args.duration)
+    result = compare(scenario, names, args.duration, tuned=args.tuned,
+                     progress=_tune_progress(args))
     if args.csv:
         write_csv(args.csv, *csv_rows(result))
     if args.plot:
