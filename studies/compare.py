@@ -31,7 +31,7 @@ from gyrostab.models.simulator import SimulationResult, Simulator
 from gyrostab.mpc.factory import CONTROLLERS, build_controller, controller_entry  # noqa: F401
 from gyrostab.mpc.factory import parse_controllers as parse_controller_names
 from gyrostab.studies.common import lost_marked
-from gyrostab.studies.tuning import tune, tuned_scenario
+from gyrostab.studies.tuning import cached_tuning, tune, tuned_scenario
 from gyrostab.studies.tuning_space import tunable, tuning_name, user_set
 
 DEFAULT_CONTROLLERS = ("pole", "lqr", "nmpc", "nmpc-estimated", "nmpc-ipopt", "locked")
@@ -118,23 +118,34 @@ def _metrics(run: SimulationResult, limit_rad: float) -> dict:
     return m
 
 
-def controller_settings(scenario: Scenario, name: str, tuned: bool = False,
+#: What ``compare(tuned=...)`` takes: the scenario's settings, the cached tuned ones where the
+#: cache has them (never tuning), or the tuned ones (tuned now where the cache has none).
+TUNED_MODES = (False, "cached", True)
+
+
+def controller_settings(scenario: Scenario, name: str, tuned=False,
                         progress=None) -> tuple[Scenario, str, str]:
     """The scenario ``name`` runs on, its settings label (``default``, ``user`` or ``tuned``)
-    and the tuned ``--set`` items (empty unless tuned); tuned settings only for a controller
-    with knobs whose knob keys the user left alone."""
+    and the tuned ``--set`` items (empty unless tuned); tuned settings (``tuned`` one of
+    :data:`TUNED_MODES`) only for a controller with knobs whose knob keys the user left
+    alone."""
     if not tunable(name):
         return scenario, "default", ""
     if user_set(name, scenario.controller):
         return scenario, "user", ""
     if not tuned:
         return scenario, "default", ""
-    result = tune(scenario, tuning_name(name), progress=progress)
+    if tuned == "cached":
+        result = cached_tuning(scenario, tuning_name(name))
+        if result is None:
+            return scenario, "default", ""
+    else:
+        result = tune(scenario, tuning_name(name), progress=progress)
     return tuned_scenario(scenario, result), "tuned", " ".join(result.overrides())
 
 
 def compare(scenario: Scenario, controllers=None, duration: float | None = None,
-            tuned: bool = False, progress=None) -> ComparisonResult:
+            tuned=False, progress=None) -> ComparisonResult:
     """Run ``controllers`` (names of :data:`CONTROLLERS`; default
     :func:`default_controllers`) on ``scenario`` for ``duration`` s (default the scenario's)
     and collect their metrics, every run over the full duration (the roll limit recorded, not a
@@ -143,6 +154,8 @@ def compare(scenario: Scenario, controllers=None, duration: float | None = None,
     ``simulation.metrics_start_s`` to the end; None for a run that lost its gyro (or when
     the locked run did). With ``tuned`` the controllers with knobs run their tuned settings
     (:func:`controller_settings`; ``progress(done, budget)`` while one is tuned)."""
+    if tuned not in TUNED_MODES:
+        raise ParameterError("tuned", tuned, "False, 'cached' or True")
     names = tuple(controllers) if controllers else default_controllers(scenario)
     for n in names:
         controller_entry(n, "controllers")

@@ -42,6 +42,9 @@ class StudyConfig:
     sites: tuple = STOCKHOLM_SITES
     compare_controllers: tuple = ("pole", "lqr", "nmpc", "nmpc-estimated", "locked")
     compare_duration_s: float = 20.0
+    #: "default": the scenario's settings; "cached": the tuned settings `gyrostab tune` left in
+    #: the cache, where it has them (the study never tunes: docs/controllers.md#tuning)
+    compare_settings: str = "default"
     endurance_masses_kg: tuple = (2.0, 5.0, 10.0, 15.0, 20.0, 30.0, 40.0)
     endurance_controllers: tuple = ("pole", "nmpc")
     endurance_duration_s: float | None = None  # None: the design preset's duration
@@ -77,6 +80,9 @@ def config_from_dict(d: dict) -> StudyConfig:
     if unknown:
         raise ParameterError("config", unknown[0], "one of " + ", ".join(sorted(names)),
                              reason="unknown study configuration key")
+    if d.get("compare_settings", "default") not in ("default", "cached"):
+        raise ParameterError("config.compare_settings", d["compare_settings"],
+                             "'default' or 'cached'")
     return StudyConfig(**{k: _tuples(v) for k, v in d.items()})
 
 
@@ -202,7 +208,8 @@ def task_compare(scenario, config: StudyConfig, tag: str) -> PartResult:
     from gyrostab.studies.plots_compare import plot_comparison  # lazy: matplotlib
 
     case, title = compare_case(tag, scenario, config)
-    res = compare(case, config.compare_controllers, config.compare_duration_s)
+    res = compare(case, config.compare_controllers, config.compare_duration_s,
+                  tuned="cached" if config.compare_settings == "cached" else False)
     fig = render_png(plot_comparison, res, f"compare_{tag}.png", f"Controllers compared: {title}")
     return PartResult(f"compare:{tag}", {"tag": tag, "title": title, "scenario": case.name,
                                          **res.to_dict()}, (fig,))

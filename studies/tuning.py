@@ -285,6 +285,14 @@ def tune(scenario: Scenario, controller: str, objective: str = "roll-std",
     return result
 
 
+def cached_tuning(scenario: Scenario, controller: str) -> TuningResult | None:
+    """The cached result of ``controller`` tuned on ``scenario`` with the default options, or
+    None when there is none (nothing is run)."""
+    opts = resolve_options(scenario, controller)
+    return load_cached(tuning_key(scenario, controller, opts.objective, opts.budget, opts.seeds,
+                                  opts.duration_s, opts.sampler_seed))
+
+
 def _plain(rec: dict) -> dict:
     """A record with tuples as lists and numbers as floats (as JSON reads it back)."""
     return json.loads(json.dumps(rec, default=float))
@@ -298,4 +306,4 @@ def tuned_scenario(scenario: Scenario, result: TuningResult) -> Scenario:
 
 
 __all__ = ["OBJECTIVES", "SPACES", "TuningResult", "search", "tune", "tuned_scenario",
-           "load_cached", "tuning_key"]
+           "cached_tuning", "load_cached", "tuning_key"]

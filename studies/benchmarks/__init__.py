@@ -12,6 +12,7 @@ BENCH_GROUPS = {
     "sizing": "static sizing, dynamic co-design, 20-point mass-power front",
     "sweep": "pole-placement sweep throughput on all local cores (400 points per study)",
     "study": "the default study end to end (minutes; opt-in)",
+    "tune": "NMPC tuning on the default study scenario at its default budget (minutes; opt-in)",
     "decay": "30 s free roll decay simulated and analysed, the decay-equation fit",
     "rao": "roll and precession RAOs of four linear controllers at 60 periods",
     "bem": "BEM coefficients of the default study hull over 30 periods, uncached and cached",
@@ -19,4 +20,4 @@ BENCH_GROUPS = {
 BENCH_MODULES = tuple(BENCH_GROUPS)
 
 #: Groups run by a plain `gyrostab bench`; the others only when named in ``--only``.
-DEFAULT_GROUPS = tuple(g for g in BENCH_MODULES if g != "study")
+DEFAULT_GROUPS = tuple(g for g in BENCH_MODULES if g not in ("study", "tune"))

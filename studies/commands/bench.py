@@ -20,7 +20,7 @@ TARGETS = {
     "nmpc_speedup_vs_ipopt": (10.0, "min"), "nmpc_rti_cost_ratio": (1.05, "max"),
     "sizing_static_s": (1.0, "max"), "sizing_dynamic_s": (30.0, "max"),
     "sizing_pareto_20_s": (15.0, "max"), "sweep_pole_points_per_s": (100.0, "min"),
-    "study_s": (180.0, "max"),
+    "study_s": (180.0, "max"), "tune_nmpc_s": (120.0, "max"),
     "bem_hydro_s": (60.0, "max"), "bem_cached_ms": (200.0, "max"),
     "decay_fit_ms": (100.0, "max"),
 }

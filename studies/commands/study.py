@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 
 from gyrostab.studies.common import (add_scenario_args, check_outputs, print_json,
                                      scenario_from_args)
-from gyrostab.studies.study_parts import DEFAULT_SCENARIO, QUICK
+from gyrostab.studies.study_parts import DEFAULT_SCENARIO, QUICK, StudyConfig
 
 
 def register(sub) -> None:
@@ -29,6 +30,9 @@ def register(sub) -> None:
     p.add_argument("--retry-failed", action="store_true",
                    help="on a resume, run the parts that failed before again")
     p.add_argument("--quick", action="store_true", help="a short smoke run (fewer cases, 3 s runs)")
+    p.add_argument("--tuned-cached", action="store_true",
+                   help="compare the controllers on the tuned settings `gyrostab tune` left in "
+                        "the cache, where it has them (the study never tunes)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print study.json on standard output")
     p.set_defaults(func=run)
@@ -40,10 +44,13 @@ def run(args: argparse.Namespace) -> int:
     from gyrostab.studies.study import POINTS_DIR, run_study
 
     scenario = scenario_from_args(args)
+    config = QUICK if args.quick else None
+    if args.tuned_cached:
+        config = dataclasses.replace(config or StudyConfig(), compare_settings="cached")
     check_outputs(args, files=())  # --out: before any task, and without creating it
     try:
         report = run_study(scenario, args.out, args.workers, quiet=args.quiet or args.json,
-                           config=QUICK if args.quick else None, scheduler=args.scheduler,
+                           config=config, scheduler=args.scheduler,
                            retry_failed=args.retry_failed)
     except KeyboardInterrupt:
         print(f"gyrostab study: stopped; the finished parts are in {args.out}/{POINTS_DIR}: run "

@@ -204,7 +204,12 @@ def test_compare_labels_settings_and_uses_cached_tuned_ones(preset, tuning_cache
 
     sc = preset(CASE)
     monkeypatch.setitem(tuning.DEFAULT_BUDGETS, "lqr", 3)
+    empty = compare(sc, ("lqr",), duration=SHORT_S, tuned="cached")  # nothing cached: default
+    assert empty.controllers["lqr"]["settings"] == "default"
+    assert not tuning_cache.exists()
     tuned = tuning.tune(sc, "lqr")
+    cached = compare(sc, ("lqr",), duration=SHORT_S, tuned="cached")
+    assert cached.controllers["lqr"]["settings"] == "tuned"
     res = compare(sc, ("lqr", "locked"), duration=SHORT_S, tuned=True)
     lqr = res.controllers["lqr"]
     assert lqr["settings"] == "tuned" and res.controllers["locked"]["settings"] == "default"

@@ -1,0 +1,26 @@
+"""The tuning benchmark: `gyrostab tune --controller nmpc` on the default study scenario
+(``tune_nmpc_s``), from scratch, once.
+
+The cache is not read (``use_cache=False``: the search runs) but the result is stored, as a
+user's first tuning would be; the compiled functions are used as the cache holds them.
+"""
+from __future__ import annotations
+
+import time
+
+from gyrostab.models.scenario import load_scenario
+from gyrostab.studies.study_parts import DEFAULT_SCENARIO
+from gyrostab.studies.tuning import tune
+
+
+def run(repeat: int = 1) -> dict:
+    """Keys ``tune_nmpc_s`` (wall time of one NMPC tuning at its default budget, s; ``repeat``
+    is not used: the tuning runs once), ``tune_nmpc_evaluations``, ``tune_nmpc_runs`` and
+    ``tune_nmpc_improvement_pct`` (roll std of the tuned setting below the default, %)."""
+    scenario = load_scenario(DEFAULT_SCENARIO)
+    t0 = time.perf_counter()
+    result = tune(scenario, "nmpc", use_cache=False)
+    elapsed = time.perf_counter() - t0
+    return {"tune_nmpc_s": elapsed, "tune_nmpc_evaluations": len(result.evaluations),
+            "tune_nmpc_runs": len(result.evaluations) * len(result.seeds),
+            "tune_nmpc_improvement_pct": result.improvement_pct}
