@@ -24,6 +24,24 @@ def _panels(title: str):
     return fig, axes
 
 
+def _limit_axes(axes, points, bound_deg: float | None) -> None:
+    """Axes spanning the feasible points (an infeasible one far out would squash them; it may
+    then lie off the axes), the precession bound marked, the motor energy on a log scale."""
+    ok = [p for p in points if p.get("feasible") and p.get("roll_std_deg") is not None]
+    if bound_deg:
+        axes[0].axvline(bound_deg, color="grey", ls="--", lw=0.8)
+    if not ok:
+        return
+    roll = [p["roll_std_deg"] for p in ok]
+    axes[0].set_ylim(0.0, 1.15 * max(roll) + 1e-9)
+    prec = [p["max_abs_precession_deg"] for p in ok]
+    axes[0].set_xlim(0.0, 1.15 * max(max(prec), bound_deg or 0.0))
+    energy = [p["motor_energy_J"] for p in ok if p.get("motor_energy_J")]
+    if energy and min(energy) > 0:
+        axes[1].set_xscale("log")
+        axes[1].set_xlim(0.7 * min(energy), 1.4 * max(energy))
+
+
 def _finish(fig, axes, path: str, legend_title: str) -> None:
     legend_outside(axes[-1], title=legend_title, fontsize=8)
     fig.tight_layout()
@@ -47,12 +65,12 @@ def plot_frontier(result, path: str) -> None:
     for i, name in enumerate(names):
         own = [p for p in result.points if p["controller"] == name]
         for ax, (key, _) in zip(axes, AXES, strict=True):
-            pts, x, y = _xy(own, key)
+            pts, x, y = _xy([p for p in own if p["feasible"]], key)
             line, = ax.plot(x, y, label=f"{name} ({own[0]['knob']})" if ax is axes[-1]
-                            else None, **style(i))
-            for p, xi, yi in zip(pts, x, y, strict=True):
-                ax.plot(xi, yi, "o", color=line.get_color(),
-                        mfc=line.get_color() if p["feasible"] else "none")
+                            else None, marker="o", **style(i))
+            _, xs, ys = _xy([p for p in own if not p["feasible"]], key)
+            ax.plot(xs, ys, "o", color=line.get_color(), mfc="none", ls="none")
+    _limit_axes(axes, result.points, result.limits.get("precession_bound_deg"))
     _finish(fig, axes, path, "controller (main knob)\nhollow: a limit crossed")
 
 
@@ -69,4 +87,5 @@ def plot_evaluations(result, path: str) -> None:
             if rec.get(key) is not None and rec.get("roll_std_deg") is not None:
                 ax.plot(rec[key], rec["roll_std_deg"], mark, color="C3" if label == "best"
                         else "k", ms=12, label=label if ax is axes[-1] else None)
+    _limit_axes(axes, result.evaluations, result.limits.get("precession_bound_deg"))
     _finish(fig, axes, path, "evaluation\nhollow: a limit crossed")

@@ -220,3 +220,20 @@ def test_compare_labels_settings_and_uses_cached_tuned_ones(preset, tuning_cache
                    duration=SHORT_S, tuned=True)
     assert user.controllers["lqr"]["settings"] == "user"
     json.dumps(res.to_dict())
+
+
+def test_plots_write_pngs(tmp_path):
+    from gyrostab.studies.plots_tuning import plot_evaluations, plot_frontier
+    from gyrostab.studies.tuning_frontier import PLANES, FrontierResult
+
+    points = [_pt("nmpc", "nmpc", 0.2, 20.0, 5.0), _pt("nmpc", "nmpc", 0.5, 10.0, 2.0),
+              _pt("pole", "pole", 0.6, 15.0, 1.0), _pt("pole", "pole", 2.0, 150.0, 9e4, False)]
+    front = FrontierResult("case", (1,), 3.0, {"precession_bound_deg": 70.0}, points,
+                           {p: dominance(points, p) for p in PLANES})
+    plot_frontier(front, tmp_path / "f.png")
+    ev = [{"feasible": p["feasible"], **p} for p in points]
+    result = tuning.TuningResult("case", "lqr", "lqr", "roll-std", 4, (1,), 3.0, 0,
+                                 {"precession_bound_deg": 70.0}, ev[1], ev[0], ev)
+    plot_evaluations(result, tmp_path / "e.png")
+    for name in ("f.png", "e.png"):
+        assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
