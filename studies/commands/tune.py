@@ -7,8 +7,8 @@ import argparse
 import sys
 
 from gyrostab.models.errors import ParameterError
-from gyrostab.studies.common import (add_scenario_args, check_outputs, note_written, print_json,
-                                     print_table, scenario_from_args)
+from gyrostab.studies.common import (add_csv_arg, add_scenario_args, check_outputs, note_written,
+                                     print_json, print_table, scenario_from_args, write_csv)
 
 DEFAULT_SCENARIO = "newt-stockholm"
 FRONTIER_COLUMNS = ("controller", "knob", "value", "feasible", "roll_std_deg",
@@ -55,6 +55,8 @@ def register(sub) -> None:
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--plot", default=None, metavar="FILE",
                    help="write a PNG: the evaluations (tune) or the frontier (--frontier)")
+    add_csv_arg(p, "a row per evaluation (tune) or per swept point (--frontier), its knobs and "
+                   "figures")
     p.add_argument("--quiet", action="store_true", help="no progress and no 'wrote FILE' lines")
     p.set_defaults(func=run)
 
@@ -102,6 +104,8 @@ def run(args: argparse.Namespace) -> int:
             from gyrostab.studies.plots_tuning import plot_frontier  # lazy: matplotlib
 
             plot_frontier(result, args.plot)
+        if args.csv:
+            write_csv(args.csv, [_flat(p) for p in result.points])
         _print_frontier(args, result)
     else:
         result = tune(scenario, args.controller, args.objective, args.budget, args.seeds,
@@ -111,9 +115,22 @@ def run(args: argparse.Namespace) -> int:
             from gyrostab.studies.plots_tuning import plot_evaluations  # lazy: matplotlib
 
             plot_evaluations(result, args.plot)
+        if args.csv:
+            write_csv(args.csv, [_flat(e) for e in result.evaluations])
         _print_tuning(args, result)
-    note_written(args, args.plot)
+    note_written(args, args.csv, args.plot)
     return 0
+
+
+def _flat(rec: dict) -> dict:
+    """A CSV row of an evaluation or a point: knobs as ``knob.NAME``, settings as
+    ``controller.KEY``, the scalar figures as they are (the per-seed list and unit point left
+    out)."""
+    out = {k: v for k, v in rec.items()
+           if k not in ("knobs", "settings", "unit", "per_seed_roll_std_deg")}
+    out.update({f"knob.{k}": v for k, v in (rec.get("knobs") or {}).items()})
+    out.update({f"controller.{k}": v for k, v in (rec.get("settings") or {}).items()})
+    return out
 
 
 def _print_tuning(args, r) -> None:

@@ -50,7 +50,7 @@ def test_check_writable_and_check_writable_dir(tmp_path):
 
 @pytest.mark.parametrize("argv", [
     ["simulate"], ["compare"], ["pareto"], ["size"], ["sweep", "--vary", "gyro.mass=10,20"],
-    ["scenario", "list"], ["replicate"], ["bench"],
+    ["scenario", "list"], ["replicate"], ["bench"], ["tune", "--controller", "lqr"],
 ])
 def test_every_row_printing_command_takes_csv(argv):
     args = build_parser().parse_args([*argv, "--csv", "x.csv"])
