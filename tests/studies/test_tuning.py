@@ -237,3 +237,16 @@ def test_plots_write_pngs(tmp_path):
     plot_evaluations(result, tmp_path / "e.png")
     for name in ("f.png", "e.png"):
         assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_cli_tunes_then_reads_the_cache(tuning_cache, capsys, tmp_path):
+    argv = ["tune", "--scenario", CASE, "--controller", "lqr", "--budget", "3", "--duration",
+            "1", "--json", "--quiet"]
+    assert main(argv) == 0
+    first = json.loads(capsys.readouterr().out)
+    assert len(first["evaluations"]) == 3 and not first["cached"]
+    assert first["best"]["score"] <= first["default"]["score"]
+    assert main(argv + ["--csv", str(tmp_path / "e.csv")]) == 0
+    again = json.loads(capsys.readouterr().out)
+    assert again["cached"] and again["best"] == first["best"]
+    assert len((tmp_path / "e.csv").read_text().splitlines()) == 4  # header + 3 evaluations
