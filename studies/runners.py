@@ -40,7 +40,9 @@ def compare(scenario: Scenario, controllers=None, duration: float | None = None,
     :class:`studies.compare.ComparisonResult`."""
     from gyrostab.studies.compare import compare as _compare  # lazy: start-up (the controllers)
 
-    return _compare(scenario, controllers, duration, tuned=tuned)
+    if tuned:
+        return _compare(scenario, controllers, duration, tuned=tuned)
+    return _compare(scenario, controllers, duration)
 
 
 def gz(scenario: Scenario, criteria=tuple(CRITERIA_SETS), gz_added_m: float | None = None,
