@@ -1,5 +1,5 @@
 """Flywheel design: static sizing against the GZ criteria, weight and power, its mass-power
-front, and the dynamic co-design. Names are imported on first use.
+front, and the dynamic co-design with its verified outer loop. Names are imported on first use.
 """
 from __future__ import annotations
 
@@ -17,6 +17,8 @@ _EXPORTS = {
     "DynamicSizingResult": "gyrostab.sizing.dynamic",
     "solve_dynamic": "gyrostab.sizing.dynamic",
     "verify_in_simulator": "gyrostab.sizing.dynamic",
+    "VerifiedCodesign": "gyrostab.sizing.verified",
+    "solve_verified": "gyrostab.sizing.verified",
 }
 __all__ = list(_EXPORTS)
 __getattr__, __dir__ = _lazy_exports(__name__, _EXPORTS)

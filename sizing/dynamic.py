@@ -446,7 +446,8 @@ def verify_in_simulator(result: DynamicSizingResult, scenario: Scenario, periods
     ``periods`` wave periods (control period a divisor of the shooting interval).
 
     Returns ``roll_amplitude_deg`` (half the roll range over the run), ``max_abs_roll_deg``,
-    ``max_abs_precession_deg``, ``max_motor_torque_Nm``, the ``stop_reason`` and whether
+    ``max_abs_precession_deg``, ``max_motor_torque_Nm``, the ``stop_reason`` and the time the
+    run stopped (``stopped_at_s``, s) and whether
     roll amplitude and precession stayed within the targets (``within_targets``, 2 % margin
     on the roll amplitude for the sampling between nodes).
     """
@@ -473,6 +474,7 @@ def verify_in_simulator(result: DynamicSizingResult, scenario: Scenario, periods
     return {"roll_amplitude_deg": amp, "max_abs_roll_deg": float(np.max(np.abs(roll))),
             "max_abs_precession_deg": prec, "max_motor_torque_Nm": float(np.max(np.abs(res.u))),
             "stop_reason": res.stop_reason, "duration_s": res.duration,
+            "stopped_at_s": float(res.t[-1]),
             "within_targets": bool(res.stop_reason == "duration"
                                    and amp <= dyn["roll_target_deg"] * 1.02
                                    and prec <= dyn["precession_bound_deg"] * 1.02)}

@@ -69,7 +69,10 @@ def register(sub) -> None:
                    help="dynamic: gimbal motor torque bound, N m (default 300)")
     p.add_argument("--intervals", type=int, help="dynamic: shooting intervals (default 40)")
     p.add_argument("--verify", action="store_true",
-                   help="dynamic: simulate the design in the core simulator and report")
+                   help="dynamic: simulate the design in the core simulator; refine the targets "
+                        "the optimisation uses until it passes, or report it failed (exit 1)")
+    p.add_argument("--refinements", type=int, metavar="N",
+                   help="dynamic --verify: re-solves with tightened targets at most (default 3)")
     p.add_argument("--pareto", choices=("mass-power",), help="compute the Pareto front")
     p.add_argument("--points", type=int, default=20, help="points of the front (default 20)")
     p.add_argument("--csv", metavar="FILE", help="write the printed rows as CSV (the front with "
@@ -191,8 +194,23 @@ def _print_criteria_check(check: dict | None) -> None:
     print_table(check["criteria_without_gyro"], cols)
 
 
+def _print_verified(out: dict) -> None:
+    """The outer loop's iterations and its verdict: verified, or FAILED with the missed
+    targets."""
+    if out.get("simulation"):
+        print("simulated: " + ", ".join(f"{k} {v}" for k, v in out["simulation"].items()))
+    print_table(out["iterations"], ["iteration", "roll_target_deg", "precession_bound_deg",
+                                    "status", "mass_kg", "simulated_roll_amplitude_deg",
+                                    "simulated_max_abs_precession_deg", "stop_reason", "missed"])
+    if out["verified"]:
+        print(f"verified in the simulator after {len(out['iterations'])} solve(s)")
+    else:
+        print(f"co-design FAILED: {out['reason']}")
+
+
 def run(args: argparse.Namespace) -> int:
-    """Run ``gyrostab size``; returns the exit status (1 when no optimal design)."""
+    """Run ``gyrostab size``; returns the exit status (1 when no optimal design, or when the
+    ``--verify`` check failed)."""
     if args.points is not None and not 2 <= args.points <= 500:
         raise ParameterError("--points", args.points, "an integer in [2, 500]")
     if args.scenario is None:
@@ -203,18 +221,31 @@ def run(args: argparse.Namespace) -> int:
         raise ParameterError("--pareto", args.pareto, "only with --mode static")
     check_outputs(args)  # before the solve, and without creating the files
     if args.mode == "dynamic":
-        from gyrostab.sizing.dynamic import solve_dynamic, verify_in_simulator  # lazy: CasADi
+        from gyrostab.sizing.dynamic import solve_dynamic  # lazy: CasADi
+        from gyrostab.sizing.verified import solve_verified  # lazy: CasADi
 
-        res = solve_dynamic(scenario, options, dynamic_options_from_args(args))
-        out = res.to_dict()
-        if args.verify and res.status == "optimal":
-            out["simulation"] = verify_in_simulator(res, scenario)
+        dyn = dynamic_options_from_args(args)
+        verified = None
+        if args.verify:
+            verified = solve_verified(scenario, options, dyn, 3 if args.refinements is None
+                                      else args.refinements)
+            res = verified.result
+        else:
+            if args.refinements is not None:
+                raise ParameterError("--refinements", args.refinements, "only with --verify")
+            res = solve_dynamic(scenario, options, dyn)
+        extra = {}
+        if verified is not None:  # the verdict, missed targets, iterations and the last check
+            extra = {k: v for k, v in verified.to_dict().items()
+                     if k not in ("result", "verification")}
+            extra["simulation"] = verified.verification
+        out = {**res.to_dict(), **extra}
         if args.plot:
             from gyrostab.sizing.plots import plot_orbit  # lazy: matplotlib
 
             plot_orbit(res, args.plot)
         if args.json_out:
-            _write_json(res.to_dict(series=True), args.json_out)
+            _write_json({**res.to_dict(series=True), **extra}, args.json_out)
         if args.csv:
             write_csv(args.csv, dynamic_rows(res, out), ["quantity", "value"])
         if args.json:
@@ -225,8 +256,10 @@ def run(args: argparse.Namespace) -> int:
                 print_table(dynamic_rows(res, out), ["quantity", "value"])
                 _print_criteria_check(res.criteria_check)
                 print("active constraints: " + ", ".join(res.active_constraints))
-            if "simulation" in out:
-                print("simulated: " + ", ".join(f"{k} {v}" for k, v in out["simulation"].items()))
+            if verified is not None:
+                _print_verified(out)
+        if verified is not None and not verified.verified:
+            return 1
         return 0 if res.status == "optimal" else 1
     if args.pareto:
         from gyrostab.sizing.pareto import CSV_COLUMNS, pareto_front  # lazy: CasADi
