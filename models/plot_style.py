@@ -36,6 +36,12 @@ def legend_outside(ax, **kwargs):
     return ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, **kwargs)
 
 
+def head_title(case: str | None, detail: str) -> str:
+    """A figure title: the case it shows (sites, presets) on the first line when given, the
+    figure's own detail below."""
+    return f"{case}\n{detail}" if case else detail
+
+
 def metric_label(name: str) -> str:
     """``max_abs_roll_deg`` -> ``max_abs_roll [deg]`` (unit from the name's suffix); a name
     with no known suffix gets ``[-]``; a feedback gain (``gain.rho``) its own unit."""

@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from gyrostab.models.atomic import savefig_atomic
-from gyrostab.models.plot_style import criteria_angles, legend_outside, mark_angles, style
+from gyrostab.models.plot_style import (criteria_angles, head_title, legend_outside,
+                                         mark_angles, style)
 
 
 def _figure(rows: int = 1, height: float = 4.5):
@@ -24,9 +25,9 @@ def _figure(rows: int = 1, height: float = 4.5):
     return plt, fig, ax[:, 0]
 
 
-def plot_gz(result, path) -> None:
+def plot_gz(result, path, title: str | None = None) -> None:
     """GZ without and with ``result.gz_added_m`` (a :class:`sizing.static.StaticSizingResult`),
-    the heels the criteria refer to marked."""
+    the heels the criteria refer to marked; ``title`` (the case) above the design's line."""
     plt, fig, (ax,) = _figure()
     if result.curve_gz_m is not None and result.gz_added_m is not None:
         a, gz = np.asarray(result.curve_angles_deg), np.asarray(result.curve_gz_m)
@@ -45,11 +46,11 @@ def plot_gz(result, path) -> None:
         ax.bar(["required", "flywheel"], [need, got], color=["grey", "C1"])
         ax.set_ylabel("GZ_added [m]")
     fw = result.flywheel or {}
-    title = f"status {result.status}"
+    case, title = title, f"status {result.status}"
     if fw:
         title += (f": {fw['mass_kg']:.3g} kg, r {fw['radius_m']:.3g} m, "
                   f"{fw['spin_rpm']:.4g} rpm")
-    ax.set_title(title)
+    ax.set_title(head_title(case, title))
     ax.grid(alpha=0.3)
     if ax.get_legend_handles_labels()[0]:
         legend_outside(ax, fontsize=8)
@@ -58,8 +59,9 @@ def plot_gz(result, path) -> None:
     plt.close(fig)
 
 
-def plot_front(front, path) -> None:
-    """Mass (kg) against spin-loss power (W) of a :class:`sizing.pareto.ParetoFront`."""
+def plot_front(front, path, title: str | None = None) -> None:
+    """Mass (kg) against spin-loss power (W) of a :class:`sizing.pareto.ParetoFront`;
+    ``title`` (the case) above the method's line."""
     plt, fig, (ax,) = _figure()
     rows = [r for r in front.rows() if r["status"] == "optimal"]
     ax.plot([r["power_W"] for r in rows], [r["mass_kg"] for r in rows], "o-")
@@ -67,16 +69,16 @@ def plot_front(front, path) -> None:
     ax.set_yscale("log")
     ax.set_xlabel("spin-loss power (windage + bearings) [W]")
     ax.set_ylabel("flywheel mass [kg]")
-    ax.set_title("Pareto front, epsilon-constraint")
+    ax.set_title(head_title(title, "Pareto front, epsilon-constraint"))
     ax.grid(alpha=0.3, which="both")
     fig.tight_layout()
     savefig_atomic(fig, path, dpi=120)
     plt.close(fig)
 
 
-def plot_orbit(result, path) -> None:
+def plot_orbit(result, path, title: str | None = None) -> None:
     """Roll, precession and torque over the co-design's period
-    (a :class:`sizing.dynamic.DynamicSizingResult`)."""
+    (a :class:`sizing.dynamic.DynamicSizingResult`); ``title`` (the case) above the status."""
     plt, fig, ax = _figure(3, 7.0)
     if result.x is not None:
         t = result.t_s
@@ -87,7 +89,7 @@ def plot_orbit(result, path) -> None:
         ax[2].step(t, np.append(result.u_Nm, result.u_Nm[0]), where="post")
         ax[2].set_ylabel("motor torque [N m]")
         ax[2].set_xlabel("time [s]")
-    ax[0].set_title(f"co-design: status {result.status}")
+    ax[0].set_title(head_title(title, f"co-design: status {result.status}"))
     for a in ax:
         a.grid(alpha=0.3)
     fig.tight_layout()

@@ -43,11 +43,11 @@ ROW_METRICS = ("lost_at_s", "max_abs_precession_deg", "rms_roll_deg", "mean_roll
 
 def endurance_metrics(scenario: Scenario, controllers=DEFAULT_CONTROLLERS,
                       duration: float | None = None, sizing_options=None) -> dict:
-    """For the scenario's ``gyro.mass``: the max-momentum flywheel and each controller's
-    endurance (s, capped at ``duration``), stop reason, the time the gyro was lost, peak
-    precession and the roll statistics of :func:`models.motion_stats.motion_stats` (deg, up to
-    the stop). A run that diverged (numbers broke, not the craft) has no endurance (None) and
-    its time."""
+    """For the scenario's ``gyro.mass``: the max-momentum flywheel (with its spin-loss power, W,
+    and spin-up time, s) and each controller's endurance (s, capped at ``duration``), stop
+    reason, the time the gyro was lost, peak precession and the roll statistics of
+    :func:`models.motion_stats.motion_stats` (deg, up to the stop). A run that diverged
+    (numbers broke, not the craft) has no endurance (None) and its time."""
     from gyrostab.models.simulator import Simulator  # lazy: start-up (SciPy)
     from gyrostab.mpc.factory import make_controller  # lazy: start-up (the controllers)
     from gyrostab.sizing.static import max_momentum_design  # lazy: start-up (CasADi)
@@ -63,7 +63,9 @@ def endurance_metrics(scenario: Scenario, controllers=DEFAULT_CONTROLLERS,
     sim = Simulator(sized)
     out = {"mass_kg": fw["mass_kg"], "radius_m": fw["radius_m"],
            "thickness_m": fw["thickness_m"], "spin_rad_s": fw["spin_rad_s"],
-           "angular_momentum_Nms": fw["angular_momentum_Nms"]}
+           "angular_momentum_Nms": fw["angular_momentum_Nms"],
+           "power_W": (design.power_W or {}).get("total"),
+           "spin_up_time_s": design.spin_up_time_s}
     for kind in controllers:
         res = sim.run(make_controller(sized, kind), name=kind)
         m = res.metrics

@@ -12,11 +12,12 @@ from gyrostab.models.plot_style import (clip_initial_transient, legend_outside, 
                                         style)
 
 
-def plot_comparison(result, path: str) -> str:
+def plot_comparison(result, path: str, title: str | None = None) -> str:
     """Overlay every controller's run of a :class:`studies.compare.ComparisonResult` in a
     four-panel PNG at ``path``: roll (deg), precession (deg, with +-limit and +-90 deg),
     motor torque (N m) and the gyro's counter torque ``-H cos(theta) theta_dot`` (N m); each
-    controller its own colour and line style, an initial torque spike clipped and noted."""
+    controller its own colour and line style, an initial torque spike clipped and noted;
+    ``title`` names the case (default the scenario's name)."""
     names = list(result.controllers)
     fig, axes = plt.subplots(4, 1, figsize=(10, 10), sharex=True)
     for i, n in enumerate(names):
@@ -39,8 +40,8 @@ def plot_comparison(result, path: str) -> str:
     axes[3].set_ylabel("gyro counter torque [N m]")
     axes[3].set_xlabel("time [s]")
     legend_outside(axes[0], fontsize=8)
-    axes[0].set_title(f"{result.scenario}: controller comparison "
-                      f"(dashed: precession limit {lim:g} deg)")
+    axes[0].set_title(f"{title or result.scenario}: controller comparison\n"
+                      f"(dashed: precession limit {lim:g} deg)", fontsize=10)
     for ax in axes:
         ax.grid(True, alpha=0.3)
     fig.tight_layout()

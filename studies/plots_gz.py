@@ -5,13 +5,14 @@ as thesis Figures 4.2.2-4.2.4. Inputs are the dicts of
 from __future__ import annotations
 
 from gyrostab.models.atomic import savefig_atomic
-from gyrostab.models.plot_style import criteria_angles, legend_outside, mark_angles, style
+from gyrostab.models.plot_style import (criteria_angles, head_title, legend_outside,
+                                         mark_angles, style)
 
 
-def plot_single(res: dict, path: str) -> None:
+def plot_single(res: dict, path: str, title: str | None = None) -> None:
     """One GZ curve (m against heel, deg), and the curve with the added lever when ``res`` has
     one (thesis Fig. 4.3.2), with the heels its criteria refer to marked, as a PNG at
-    ``path``."""
+    ``path``; ``title`` (the case) above the loading's line."""
     import matplotlib  # lazy: matplotlib, heavy, only when a figure is drawn
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt  # lazy: matplotlib
@@ -25,8 +26,8 @@ def plot_single(res: dict, path: str) -> None:
     mark_angles(ax, criteria_angles(res.get("criteria"), [res.get("downflooding_angle_deg")]))
     ax.set_xlabel("heel [deg]")
     ax.set_ylabel("GZ [m]")
-    ax.set_title(f"{res['hull']}" + ("" if res["tabulated"] else
-                 f": {res['displacement_kg']:.0f} kg, KG {res['kg_m']:g} m"))
+    ax.set_title(head_title(title, f"{res['hull']}" + ("" if res["tabulated"] else
+                 f": {res['displacement_kg']:.0f} kg, KG {res['kg_m']:g} m")))
     ax.grid(True, alpha=0.3)
     legend_outside(ax, fontsize=8)
     fig.tight_layout()

@@ -13,7 +13,7 @@ from gyrostab.models.plot_style import legend_outside, style  # noqa: E402
 THESIS_DESIGN_KG = 20.0  # thesis Table 4.3.2 type 1 / Table 5.1.1 flywheel
 
 
-def plot_endurance_front(front, path: str) -> None:
+def plot_endurance_front(front, path: str, title: str | None = None) -> None:
     """Endurance (s) against flywheel mass (kg) per controller; filled markers on each
     controller's non-dominated front; the thesis's 20 kg design marked. PNG to ``path``."""
     rows = front.table_rows()
@@ -31,7 +31,7 @@ def plot_endurance_front(front, path: str) -> None:
     ax.axhline(front.duration_s, color="grey", ls="--", lw=0.8)
     ax.set_xlabel("flywheel mass [kg] (most angular momentum the limits allow)")
     ax.set_ylabel(f"endurance [s] (capped at {front.duration_s:g} s)")
-    ax.set_title(f"Flywheel mass against endurance: {front.scenario}")
+    ax.set_title(title or f"Flywheel mass against endurance: {front.scenario}")
     ax.grid(True, alpha=0.4)
     legend_outside(ax, title="controller\n(filled: on the front)", fontsize=8)
     fig.tight_layout()

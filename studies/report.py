@@ -2,13 +2,15 @@
 
 A report is a dict ``{"title", "intro", "sections": [section, ...], ...}`` where each section
 is ``{"id", "title", "text", "tables": [{"title", "columns", "headers", "rows"}],
-"figures": [{"file", "caption"}], "data": {...}}``. Every number printed in a table is
-``studies.common.format_value`` of the same value in the JSON, so the two always agree.
+"figures": [{"file", "caption"}], "data": {...}}``, with ``error`` when its part failed and
+``failed`` (a list) for the checks that failed in a part that ran. Every number printed in a
+table is ``studies.common.format_value`` of the same value in the JSON, so the two always agree.
 """
 from __future__ import annotations
 
 import base64
 import html
+import re
 from pathlib import Path
 
 from gyrostab.studies.common import format_value
@@ -40,6 +42,8 @@ def render_markdown(report: dict) -> str:
         lines += [f'<a id="{s["id"]}"></a>', "", f"## {s['title']}", ""]
         if s.get("error"):
             lines += [f"**This part failed:** `{s['error']}`", ""]
+        for f in s.get("failed") or []:
+            lines += [f"**FAILED check:** {f}", ""]
         if s.get("text"):
             lines += [s["text"], ""]
         for t in s.get("tables", []):
@@ -66,8 +70,14 @@ def _html_table(table: dict) -> str:
     return "\n".join(out)
 
 
+def _inline(text: str) -> str:
+    """Escaped text with the Markdown the sections use: ``**bold**`` and back-quoted code."""
+    out = re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", html.escape(text))
+    return re.sub(r"`([^`]+)`", r"<code>\1</code>", out)
+
+
 def _paragraphs(text: str) -> str:
-    return "\n".join(f"<p>{html.escape(p)}</p>" for p in text.split("\n\n") if p.strip())
+    return "\n".join(f"<p>{_inline(p)}</p>" for p in text.split("\n\n") if p.strip())
 
 
 def render_html(report: dict, folder: Path) -> str:
@@ -87,6 +97,8 @@ def render_html(report: dict, folder: Path) -> str:
         parts.append(f"<h2 id='{s['id']}'>{html.escape(s['title'])}</h2>")
         if s.get("error"):
             parts.append(f"<p class='err'>This part failed: {html.escape(s['error'])}</p>")
+        for f in s.get("failed") or []:
+            parts.append(f"<p class='err'><b>FAILED check:</b> {html.escape(f)}</p>")
         if s.get("text"):
             parts.append(_paragraphs(s["text"]))
         for t in s.get("tables", []):

@@ -8,7 +8,9 @@ NMPC stability table and the thesis replication), each part a point of a paramet
 by the executors of :mod:`studies.executors` (local processes or a Dask cluster). The points
 are recorded in ``DIR/points/`` as they finish, so an interrupted study resumes where it
 stopped; a part that fails is recorded with its error and the study goes on. The report
-builders (:mod:`studies.study_report`) are then handed ``(config, results)`` and render.
+builders are then handed ``(config, results)`` and render: the summary that answers the study's
+three questions and flags every failed check (:mod:`studies.study_summary`), the sections
+(:mod:`studies.study_report`), the scenario in full and the model's limits.
 Everything lands in ``DIR``: ``study.json`` (every number), ``report.md``, ``report.html``
 (figures inline) and the PNG figures.
 """
@@ -30,7 +32,8 @@ from gyrostab.studies.points import PART_KEY, STUDY_WHAT
 from gyrostab.studies.report import linked_files, render_html, render_markdown
 from gyrostab.studies.study_parts import (DEFAULT_SCENARIO, QUICK, STOCKHOLM_HS_M,
                                           STOCKHOLM_SITES, StudyConfig, plan_keys)
-from gyrostab.studies.study_report import BUILDERS
+from gyrostab.studies.study_report import BUILDERS, limits, scenario_section
+from gyrostab.studies.study_summary import summary
 from gyrostab.studies.sweep import Axis, StudyDefinition
 
 __all__ = ["DEFAULT_SCENARIO", "QUICK", "STOCKHOLM_HS_M", "STOCKHOLM_SITES", "StudyConfig",
@@ -39,9 +42,6 @@ __all__ = ["DEFAULT_SCENARIO", "QUICK", "STOCKHOLM_HS_M", "STOCKHOLM_SITES", "St
 #: Sub-folder of the output folder holding the study's point records (``points.jsonl``) and
 #: their definition; rerunning the same study on the same folder resumes from it.
 POINTS_DIR = "points"
-FOOTER = ("Limits: roll only, zero forward speed, no hydrodynamic roll damping or added inertia "
-          "(as the thesis); constant flywheel spin; Froude-Krylov wave moments without "
-          "diffraction.")
 
 
 def study_definition(scenario: Scenario, config: StudyConfig) -> StudyDefinition:
@@ -71,13 +71,19 @@ def collect_parts(definition: StudyDefinition, records) -> dict:
     return out
 
 
-def _build_sections(config: StudyConfig, results: dict) -> list[dict]:
+def _build_sections(config: StudyConfig, results: dict, scenario: Scenario) -> list[dict]:
+    """The summary, the sections of :data:`studies.study_report.BUILDERS`, the scenario in full
+    and the model's limits, in that order; a builder that raises becomes a failed section."""
+    sc, conf = scenario.to_dict(), config.to_dict()
+    builders = ([summary] + list(BUILDERS) + [lambda c, r: scenario_section(sc, conf),
+                                              lambda c, r: limits(sc, conf)])
+    ids = ["summary"] + [b.__name__ for b in BUILDERS] + ["scenario", "limits"]
     sections = []
-    for build in BUILDERS:
+    for build, sid in zip(builders, ids, strict=True):
         try:
             sections.append(build(config, results))
         except Exception as exc:  # noqa: BLE001 - a broken section is reported, not fatal
-            sections.append({"id": build.__name__, "title": build.__name__, "text": "",
+            sections.append({"id": sid, "title": sid, "text": "",
                              "tables": [], "figures": [], "data": {},
                              "error": f"{type(exc).__name__}: {exc}"})
     return sections
@@ -140,7 +146,7 @@ def run_study(scenario: Scenario, out, workers: int | None = None, quiet: bool =
         if own:
             executor.close()
     elapsed = time.perf_counter() - start
-    sections = _write_figures(out, _build_sections(config, results))
+    sections = _write_figures(out, _build_sections(config, results, scenario))
     runner = (f"the Dask cluster {scheduler}" if scheduler else
               f"{getattr(executor, 'workers', 1)} processes")
     resumed = f" ({recorded} parts recorded by an earlier run)" if recorded else ""
@@ -159,7 +165,6 @@ def run_study(scenario: Scenario, out, workers: int | None = None, quiet: bool =
                   for k in keys},
         "results": {k: results[k]["value"] if k in results else None for k in keys},
         "elapsed_s": elapsed,
-        "footer": FOOTER,
     }
     text = to_json(report) + "\n"
     clean = json.loads(text)  # the reports render exactly what the JSON holds

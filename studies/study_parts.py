@@ -49,6 +49,9 @@ class StudyConfig:
     replication_sections: tuple = ("chapter4", "sizing", "chapter5")
     stability_presets: tuple | None = None  # None: every preset
     stability_duration_s: float = 10.0
+    codesign_roll_target_deg: float = 3.0    # the co-design's roll amplitude target, deg
+    codesign_precession_bound_deg: float = 70.0
+    codesign_refinements: int = 3            # re-solves with tightened targets at most
 
     def to_dict(self) -> dict:
         """The fields as a JSON-ready dict (tuples stay tuples; :func:`config_from_dict`
@@ -125,11 +128,15 @@ class PartResult:
         return {"key": self.key, "value": self.value, "figures": [dict(f) for f in self.figures]}
 
 
-def render_png(plot, obj, file: str, caption: str) -> dict:
-    """``plot(obj, path)`` into a temporary file; the figure as ``{file, caption, png_base64}``."""
+def render_png(plot, obj, file: str, caption: str, title: str | None = None) -> dict:
+    """``plot(obj, path)`` (with ``title=title``, the case the figure shows, when given) into a
+    temporary file; the figure as ``{file, caption, png_base64}``."""
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / file
-        plot(obj, str(path))
+        if title is None:
+            plot(obj, str(path))
+        else:
+            plot(obj, str(path), title=title)
         data = base64.b64encode(path.read_bytes()).decode("ascii")
     return {"file": file, "caption": caption, "png_base64": data}
 
@@ -141,46 +148,80 @@ def task_stability(scenario, config: StudyConfig) -> PartResult:
     base = analysis.report(CRITERIA_SETS[0])
     keep = ("hull", "displacement_kg", "kg_m", "draught_m", "trim_deg", "gm0_m", "kb_m", "bm_m",
             "waterplane_area_m2", "max_gz_m", "angle_of_max_gz_deg", "vanishing_angle_deg")
-    value = {"summary": {k: base.get(k) for k in keep},
+    value = {"scenario": scenario.name, "gyro_mass_kg": scenario.gyro.mass,
+             "summary": {k: base.get(k) for k in keep},
              "curve": {"angles_deg": base["angles_deg"], "gz_m": base["gz_m"]},
              "criteria": {name: {"criteria": list(v.criteria), "passes": v.passes,
                                  "required_gz_added_m": v.required_gz_added_m,
                                  "binding_criterion": v.binding_criterion, "reason": v.reason}
                           for name, v in analysis.verdicts.items()}}
+    case = (f"{scenario.name}: hull alone at {base['displacement_kg']:.0f} kg (counts the "
+            f"scenario's {scenario.gyro.mass:g} kg flywheel)")
     fig = render_png(plot_single, base, "stability_gz.png",
-                     "GZ curve of the hull at the study's loading")
+                     f"GZ curve of the hull at the study's loading ({case})", title=case)
     return PartResult("stability", value, (fig,))
 
 
+def design_seas(scenario, config: StudyConfig) -> list[tuple[str, float]]:
+    """(name, wave period s) of the seas the flywheel is sized for beside the stroke-free
+    sizing: the scenario's own sea, then each Stockholm site's (its Tz)."""
+    return ([(f"{scenario.name} sea", float(scenario.wave.period))]
+            + [(site, float(tz)) for site, tz in config.sites])
+
+
 def task_sizing(scenario, config: StudyConfig) -> PartResult:
-    """Static sizing (:func:`sizing.static.solve_static`) and its mass-power front."""
+    """Static sizing (:func:`sizing.static.solve_static`), its mass-power front, and the sizing
+    again in each design sea with the stroke constraint (the stroke lasting half the sea's
+    period, ``sizing.design_wave_period_s``): how the lightest flywheel moves with the sea."""
     options = SizingOptions()
     res = solve_static(scenario, options)
     figures = []
     if res.status == "optimal":
+        case = f"{scenario.name}: static sizing, {res.displacement_kg:.0f} kg with the sized unit"
         figures.append(render_png(plot_gz, res, "sizing_gz.png", "GZ of the hull with and "
-                                  "without the sized gyro's added lever, against the criteria"))
+                                  f"without the sized gyro's added lever ({case})", title=case))
     front = pareto_front(scenario, options, points=config.sizing_front_points)
+    case = f"{scenario.name}: flywheel mass against spin-loss power"
     figures.append(render_png(plot_front, front, "sizing_front.png",
-                              "Flywheel mass against spin-loss power (epsilon-constraint)"))
-    return PartResult("sizing", {"static": res.to_dict(), "front": front.to_dict()},
-                      tuple(figures))
+                              f"Flywheel mass against spin-loss power, epsilon-constraint "
+                              f"({scenario.name})", title=case))
+    by_sea, solved = [], {}
+    for name, period in design_seas(scenario, config):
+        if period not in solved:  # the stroke depends on the period alone
+            solved[period] = solve_static(scenario, options.replace(design_wave_period_s=period))
+        r = solved[period]
+        fw = r.flywheel or {}
+        by_sea.append({"sea": name, "wave_period_s": period,
+                       "t_required_s": (r.stroke or {}).get("t_required_s"),
+                       "status": r.status, "mass_kg": fw.get("mass_kg"),
+                       "angular_momentum_Nms": fw.get("angular_momentum_Nms"),
+                       "power_W": (r.power_W or {}).get("total"),
+                       "spin_up_time_s": r.spin_up_time_s,
+                       "binding": ", ".join(r.active_constraints),
+                       "criteria_pass": r.criteria_pass})
+    return PartResult("sizing", {"static": res.to_dict(), "front": front.to_dict(),
+                                 "by_sea": by_sea}, tuple(figures))
 
 
 def task_codesign(scenario, config: StudyConfig) -> PartResult:
-    """Dynamic co-design in the scenario's regular design wave, checked in the simulator."""
-    from gyrostab.sizing.dynamic import solve_dynamic, verify_in_simulator  # lazy: SciPy
+    """Dynamic co-design in the scenario's regular design wave, checked in the simulator and
+    refined until it passes or reported failed (:func:`sizing.verified.solve_verified`)."""
+    from gyrostab.sizing.options import DynamicOptions  # lazy: start-up
+    from gyrostab.sizing.verified import solve_verified  # lazy: SciPy
 
     design = replace(scenario, wave={"kind": "regular"})
-    res = solve_dynamic(design)
-    figures, check = [], None
+    dyn = DynamicOptions(roll_target_deg=config.codesign_roll_target_deg,
+                         precession_bound_deg=config.codesign_precession_bound_deg)
+    out = solve_verified(design, dynamic=dyn, refinements=config.codesign_refinements)
+    res = out.result
+    figures = []
     if res.status == "optimal":
-        check = verify_in_simulator(res, design)
-        figures.append(render_png(plot_orbit, res, "codesign_orbit.png", "Co-designed flywheel: "
-                                  "roll, precession and gimbal torque over one period of the "
-                                  "design wave"))
-    return PartResult("codesign", {"result": res.to_dict(), "verification": check},
-                      tuple(figures))
+        verdict = "verified in the simulator" if out.verified else "FAILED its simulated check"
+        figures.append(render_png(plot_orbit, res, "codesign_orbit.png", (
+            f"Co-designed flywheel ({verdict}), {scenario.name} in a regular wave Hs "
+            f"{design.wave.height:g} m, T {design.wave.period:g} s: roll, precession and gimbal "
+            "torque over one period")))
+    return PartResult("codesign", out.to_dict(), tuple(figures))
 
 
 def compare_case(tag: str, scenario, config: StudyConfig):
@@ -203,9 +244,34 @@ def task_compare(scenario, config: StudyConfig, tag: str) -> PartResult:
 
     case, title = compare_case(tag, scenario, config)
     res = compare(case, config.compare_controllers, config.compare_duration_s)
-    fig = render_png(plot_comparison, res, f"compare_{tag}.png", f"Controllers compared: {title}")
+    case_title = title if tag in config.disturbed_presets else f"{case.name}, {title}"
+    fig = render_png(plot_comparison, res, f"compare_{tag}.png",
+                     f"Controllers compared: {case_title}", title=case_title)
     return PartResult(f"compare:{tag}", {"tag": tag, "title": title, "scenario": case.name,
+                                         "roll_limit_deg": case.simulation.roll_limit_deg,
+                                         "gyro_mass_kg": case.gyro.mass,
+                                         "controller_info": controller_info(
+                                             case, res.controllers),
                                          **res.to_dict()}, (fig,))
+
+
+def controller_info(case, names) -> dict:
+    """Per controller name: its description and the disturbance it knows (``"preview"``: the
+    wave and wind over the horizon, a perfect forecast; ``"estimated"``: an observer's estimate;
+    ``"none"``: feedback on the measured state only; None for a name the registry does not
+    hold), from :data:`mpc.factory.CONTROLLERS` and the case's ``controller.disturbance``."""
+    from gyrostab.mpc.factory import CONTROLLERS  # lazy: start-up (the controllers)
+
+    out = {}
+    for name in names:
+        entry = CONTROLLERS.get(name)
+        if entry is None:
+            out[name] = {"description": None, "disturbance": None}
+            continue
+        known = (dict(entry.changes).get("disturbance", case.controller.disturbance)
+                 if entry.kind == "nmpc" else "none")
+        out[name] = {"description": entry.description, "disturbance": known}
+    return out
 
 
 def task_endurance(scenario, config: StudyConfig, mass: float) -> PartResult:
@@ -217,7 +283,10 @@ def task_endurance(scenario, config: StudyConfig, mass: float) -> PartResult:
                             config.endurance_controllers, duration)
     return PartResult(endurance_key(mass), {
         "row": row, "design": {"preset": DESIGN_PRESET, "description": design.description,
-                               "poles": list(design.controller.poles), "duration_s": duration}})
+                               "poles": list(design.controller.poles), "duration_s": duration,
+                               "wave_height_m": design.wave.height,
+                               "wave_period_s": design.wave.period,
+                               "roll_limit_deg": design.simulation.roll_limit_deg}})
 
 
 def task_nmpc_stability(scenario, config: StudyConfig, preset: str) -> PartResult:

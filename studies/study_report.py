@@ -55,7 +55,8 @@ def stability(config, results: dict) -> dict:
             "thesis (UK MSA small workboats) and two sets that add a GM0 floor. The least "
             "constant added lever is the thesis's way of crediting the gyro (section 4.3); "
             "IS Code A 2.1.3 wants the criteria met with the device failed, so the hull's own "
-            "result stands first.")
+            "result stands first. Loading: the scenario's, counting its "
+            f"{format_value(v.get('gyro_mass_kg'))} kg flywheel.")
     summary = _table("Upright hydrostatics and curve", ["quantity", "value", "unit"], [
         {"quantity": "displacement", "value": s["displacement_kg"], "unit": "kg"},
         {"quantity": "draught", "value": s["draught_m"], "unit": "m"},
@@ -92,7 +93,10 @@ def sizing(config, results: dict) -> dict:
     fw = st["flywheel"] or {}
     text = (f"Status `{st['status']}`" + (f" ({st['reason']})" if st.get("reason") else "")
             + f", objective {st['objective']}. Active constraints: "
-            + (", ".join(st["active_constraints"]) or "none") + ".")
+            + (", ".join(st["active_constraints"]) or "none") + ". Loading: the sized unit ("
+            f"{format_value(st.get('unit_mass_kg'))} kg with housing, gimbal and motor) in the "
+            f"displacement ({format_value(st.get('displacement_kg'))} kg) and the KG, not the "
+            "scenario's flywheel.")
     rows = [{"quantity": k, "value": fw.get(k)} for k in (
         "mass_kg", "radius_m", "thickness_m", "spin_rad_s", "spin_rpm", "angular_momentum_Nms",
         "rim_speed_m_s", "rim_stress_MPa")]
@@ -114,12 +118,18 @@ def sizing(config, results: dict) -> dict:
         cols = [c for c in ("mass_kg", "power_W", "radius_m", "spin_rad_s", "status")
                 if c in front_rows[0]]
         tables.append(_table("Mass-power front (epsilon-constraint)", cols, front_rows))
+    if v.get("by_sea"):
+        tables.append(_table("Sizing with the stroke of each sea (t_required = half the period)",
+                             ["sea", "wave_period_s", "t_required_s", "status", "mass_kg",
+                              "power_W", "spin_up_time_s", "binding", "criteria_pass"],
+                             v["by_sea"]))
     return _section("sizing", title, text, tables, results["sizing"]["figures"])
 
 
 def codesign(config, results: dict) -> dict:
-    """The co-designed flywheel and its periodic orbit in the design wave (deg, N m, s), with
-    the check in the simulator (part ``codesign``)."""
+    """The co-designed flywheel and its periodic orbit in the design wave (deg, N m, s), the
+    check in the simulator and the refinements of the verified loop (part ``codesign``);
+    a design that failed its check is flagged in ``failed``."""
     title = "Dynamic co-design (flywheel and periodic torque in the design wave)"
     err = _failed(results, "codesign")
     if err:
@@ -127,22 +137,44 @@ def codesign(config, results: dict) -> dict:
     v = results["codesign"]["value"]
     r = v["result"]
     fw = r["flywheel"] or {}
+    verdict = ("verified: the simulated check met the targets" if v.get("verified") else
+               f"FAILED: {v.get('reason')}")
+    targets = v.get("targets") or {}
     text = (f"Status `{r['status']}`" + (f" ({r['reason']})" if r.get("reason") else "")
-            + f". One period ({format_value(r['period_s'])} s) of the design regular wave, "
-            "the core model's dynamics as constraints with a periodic boundary condition. "
-            "Active: " + (", ".join(r["active_constraints"]) or "none") + ".")
+            + f"; {verdict}. One period ({format_value(r['period_s'])} s) of the design "
+            "regular wave, the core model's dynamics as constraints with a periodic boundary "
+            "condition; the design is then run in the closed-loop simulator for several periods "
+            "and, when it misses a target by more than "
+            f"{format_value(100 * v.get('tolerance', 0.0))} %, the targets the optimisation "
+            "uses are tightened by the missed ratio and it is solved again (stated targets: roll "
+            f"amplitude {format_value(targets.get('roll_amplitude_deg'))} deg, precession "
+            f"{format_value(targets.get('precession_limit_deg'))} deg). Active: "
+            + (", ".join(r["active_constraints"]) or "none") + ". Loading: the co-design's own "
+            "flywheel in the displacement and KG.")
     rows = [{"quantity": k, "value": fw.get(k)} for k in ("mass_kg", "radius_m", "spin_rad_s",
                                                           "angular_momentum_Nms")]
     rows += [{"quantity": k, "value": r.get(k)} for k in (
         "roll_amplitude_deg", "roll_centre_deg", "max_abs_precession_deg", "max_motor_torque_Nm",
         "max_gyro_torque_Nm", "spin_up_time_s")]
     tables = [_table("Co-designed flywheel and orbit", ["quantity", "value"], rows)]
+    if v.get("iterations"):
+        tables.append(_table("Verified loop: each solve and its simulated check",
+                             ["iteration", "roll_target_deg", "precession_bound_deg", "status",
+                              "mass_kg", "simulated_roll_amplitude_deg",
+                              "simulated_max_abs_precession_deg", "stop_reason", "missed"],
+                             v["iterations"]))
+    if v.get("missed"):
+        tables.append(_table("Missed targets (stated limits)", ["name", "value", "limit", "unit"],
+                             v["missed"]))
     if v.get("verification"):
         ver = v["verification"]
         tables.append(_table("Check in the core simulator (closed loop, several periods)",
                              ["quantity", "value"], [{"quantity": k, "value": val}
                                                      for k, val in ver.items()]))
-    return _section("codesign", title, text, tables, results["codesign"]["figures"])
+    out = _section("codesign", title, text, tables, results["codesign"]["figures"])
+    if not v.get("verified"):
+        out["failed"] = [f"co-design not verified: {v.get('reason')}"]
+    return out
 
 
 # --------------------------------------------------------------------------- comparison
@@ -178,8 +210,8 @@ def comparison(config, results: dict) -> dict:
             "lost: its figures stop there and its roll reduction reads `lost`. Roll reduction "
             "is 1 - roll_std / roll_std_locked, against the locked gyro (the passive "
             "reference; docs/study.md#fair-metrics); `pole` is the scenario's pole "
-            "placement (published gains on the thesis presets). The model has no hydrodynamic roll "
-            "damping (as the thesis), so the locked hull may resonate in an irregular sea.")
+            "placement (published gains on the thesis presets). Loading: the seas at the "
+            "scenario's flywheel and displacement; each thesis preset with its own.")
     return _section("comparison", title, text, tables, figures,
                     error="; ".join(errors) or None)
 
@@ -228,9 +260,13 @@ def endurance(config, results: dict) -> dict:
     front.rows.sort(key=lambda row: row["mass_kg"])
     figures = []
     if front.rows:
+        case = f"{DESIGN_PRESET}: endurance against flywheel mass"
+        if design:
+            case += (f" (regular H {format_value(design.get('wave_height_m'))} m, T "
+                     f"{format_value(design.get('wave_period_s'))} s)")
         figures.append(render_png(plot_endurance_front, front, "endurance_front.png",
-                                  "Endurance against flywheel mass per controller (filled: "
-                                  "non-dominated)"))
+                                  f"Endurance against flywheel mass per controller, {case} "
+                                  "(filled: non-dominated)", title=case))
     if design:
         text = (f"Design scenario `{DESIGN_PRESET}`: {design['description']}. For each mass the "
                 "flywheel with the most angular momentum the sizing limits allow (stress, fit, "
@@ -270,3 +306,53 @@ def replication(config, results: dict) -> dict:
 
 
 BUILDERS = (stability, sizing, codesign, comparison, nmpc_stability, endurance, replication)
+
+
+# --------------------------------------------------------------------------- scenario, limits
+def flatten(d: dict, prefix: str = "") -> list[dict]:
+    """Every key of a nested dict as ``{"key": "a.b", "value"}`` rows, in the dict's order."""
+    rows = []
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict):
+            rows += flatten(v, key + ".")
+        else:
+            rows.append({"key": key, "value": v})
+    return rows
+
+
+def scenario_section(scenario: dict, config: dict) -> dict:
+    """The full scenario the study ran (every key, as ``[section] key`` of its TOML) and the
+    study's configuration."""
+    rows = flatten(scenario)
+    text = (f"The scenario `{scenario.get('name')}` in full ({len(rows)} keys, SI units as the "
+            "scenario file names them; load it again with `--set KEY=VALUE` overrides on its "
+            "preset), then the study's own configuration.")
+    return _section("scenario", "The scenario used (every key)", text, [
+        _table("Scenario", ["key", "value"], rows),
+        _table("Study configuration", ["key", "value"], flatten(config))])
+
+
+def limits(scenario: dict, config: dict) -> dict:
+    """The model's limits in one paragraph, with the scenario's own model choices."""
+    v, d, w = scenario.get("vessel", {}), scenario.get("damping", {}), scenario.get("wave", {})
+    hydro = {"none": "no added mass or radiation damping (dry roll inertia, as the thesis)",
+             "constant": "added mass and radiation damping constant at the roll natural "
+                         "frequency",
+             "bem": "sway-roll added mass and radiation damping from the hull's BEM table"}
+    text = (
+        "Roll (with the gimbal's precession, and sway only through the sway-roll "
+        f"hydrodynamics) at zero forward speed; hydrodynamics: "
+        f"{hydro.get(v.get('hydrodynamics'), v.get('hydrodynamics'))}; viscous roll damping "
+        f"`{d.get('model')}`; wave moments by the `{w.get('model')}` model of a linear sea "
+        "(no steep or breaking waves, no wave-induced change of the GZ curve); the flywheel "
+        "spins at a constant rate (no spin-down under load; the spin-up is a time, not "
+        "simulated); the criteria are the static rules (GZ areas and angles), not a dynamic "
+        "capsize assessment; each sea is one seed of "
+        f"{format_value(config.get('compare_duration_s'))} s, so the roll statistics carry "
+        "sampling error; an NMPC given the disturbance by preview knows the wave perfectly "
+        "(an upper bound); the mass-endurance front is a grid of "
+        f"{len(config.get('endurance_masses_kg') or ())} masses on one regular design sea; "
+        "the co-design is one period of a regular wave, checked in the simulator for a few "
+        "periods.")
+    return _section("limits", "Limits of the model", text)

@@ -56,7 +56,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"wrote {args.out}/report.md, {args.out}/report.html and {args.out}/study.json "
               f"in {report['elapsed_s']:.0f} s")
         for s in report["sections"]:
-            state = "FAILED: " + s["error"] if s.get("error") else "ok"
+            bad = ([s["error"]] if s.get("error") else []) + list(s.get("failed") or [])
+            state = "FAILED: " + "; ".join(bad) if bad else "ok"
             print(f"  {s['title']}: {state}")
     if failed:
         print(f"{len(failed)} part(s) failed: {', '.join(failed)}", file=sys.stderr)
