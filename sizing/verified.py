@@ -121,6 +121,8 @@ def solve_verified(scenario: Scenario, options: SizingOptions | None = None,
             return VerifiedCodesign(False, why, [], iterations, targets, res, None)
         check = verify_in_simulator(res, scenario, periods=periods)
         missed = missed_targets(check, stated, periods, res.period_s)
+        # within the stated targets, not the tightened ones this design was solved for
+        check = {**check, "within_targets": not missed}
         iterations.append({**row, "simulated_roll_amplitude_deg": check["roll_amplitude_deg"],
                            "simulated_max_abs_precession_deg": check["max_abs_precession_deg"],
                            "stop_reason": check["stop_reason"],

@@ -84,6 +84,11 @@ def failed_checks(config, results: dict) -> list[dict]:
         if not v.get("verified"):
             out.append({"check": "co-design", "detail": "FAILED its simulated check: "
                         + str(v.get("reason"))})
+        cc = (v.get("result") or {}).get("criteria_check")
+        if cc and not cc.get("criteria_pass"):
+            bad = ", ".join(r["name"] for r in cc["criteria"] if not r["pass"])
+            out.append({"check": f"co-design flywheel, criteria {cc['criteria_set']}",
+                        "detail": f"fails {bad} with its static lever"})
     for key in compare_keys(config):
         if not n.ok(key):
             continue

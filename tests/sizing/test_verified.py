@@ -70,6 +70,7 @@ def test_without_refinement_the_stockholm_design_fails_its_check(stockholm_wave)
     assert prec["limit"] == 70.0 and prec["value"] > 70.0 * 1.02
     assert prec["value"] == pytest.approx(out.verification["max_abs_precession_deg"])
     assert out.iterations[0]["missed"] == names
+    assert out.verification["within_targets"] is False
 
 
 @pytest.mark.slow
@@ -83,6 +84,7 @@ def test_refined_until_the_check_passes(stockholm_wave):
     assert out.verification["max_abs_precession_deg"] <= 70.0 * 1.02
     assert out.verification["roll_amplitude_deg"] <= 3.0 * 1.02
     assert out.verification["stop_reason"] == "duration"
+    assert out.verification["within_targets"] is True   # against the stated targets
 
 
 def test_bad_refinements_rejected_before_solving(stockholm_wave):
