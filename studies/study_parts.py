@@ -217,10 +217,11 @@ def task_codesign(scenario, config: StudyConfig) -> PartResult:
     figures = []
     if res.status == "optimal":
         verdict = "verified in the simulator" if out.verified else "FAILED its simulated check"
+        case = (f"{scenario.name} in a regular wave H {design.wave.height:g} m, T "
+                f"{design.wave.period:g} s: {res.mass_kg:.3g} kg, {verdict}")
         figures.append(render_png(plot_orbit, res, "codesign_orbit.png", (
-            f"Co-designed flywheel ({verdict}), {scenario.name} in a regular wave Hs "
-            f"{design.wave.height:g} m, T {design.wave.period:g} s: roll, precession and gimbal "
-            "torque over one period")))
+            f"Co-designed flywheel, {case}: roll, precession and gimbal torque over one "
+            "period"), title=case))
     return PartResult("codesign", out.to_dict(), tuple(figures))
 
 
