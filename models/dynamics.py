@@ -54,11 +54,17 @@ PARAM_NAMES = (
     "roll_gyradius",        # k44, m: dry roll radius of gyration about G; 0: from components
     "roll_damping_linear",  # B1, N m s/rad: viscous roll damping B1 p + B2 p |p| (models.damping)
     "roll_damping_quadratic",  # B2, N m s^2/rad^2
+    # The roll-only design model's BEM added inertia A44(w_n), kg m^2, and radiation damping
+    # B44(w_n), N m s/rad (docs/hydro_model.md#design-model): parameters, not constants, so one
+    # compiled controller function serves every flywheel of a study; 0 without hydrodynamics.
+    "design_added_inertia",
+    "design_radiation_damping",
 )
 STATE_NAMES = ("theta", "theta_dot", "rho", "rho_dot")
 #: The thesis model's sizes (``vessel.hydrodynamics = "none"``); a model with sway-roll
 #: hydrodynamics has more states and disturbances (:attr:`GyroRollModel.nx`, ``nd``).
 NX, NU, ND, NP = 4, 1, 2, len(PARAM_NAMES)
+_B1, _A44D = PARAM_NAMES.index("roll_damping_linear"), PARAM_NAMES.index("design_added_inertia")
 
 
 def point_mass_height(scenario: Scenario) -> float:
@@ -85,11 +91,14 @@ def parameter_vector(scenario: Scenario) -> np.ndarray:
         v.body_mass, v.point_mass, 1.0 if v.point_mass_in_inertia else 0.0,
         point_mass_height(scenario), v.width, v.height, v.body_cg_height, v.gm0,
         gy.mass, gy.radius, gy.thickness, gy.spin, gy.cg_height, G, gy.shape_factor,
-        v.roll_gyradius, 0.0, 0.0,
+        v.roll_gyradius, 0.0, 0.0, 0.0, 0.0,
     ], dtype=float)
     if scenario.damping.model != "none" and scenario.mode == "water":
         dmp = _scenario_damping(scenario, p)
-        p[-2:] = dmp.linear, dmp.quadratic
+        p[_B1:_B1 + 2] = dmp.linear, dmp.quadratic
+    if scenario.mode == "water" and v.hydrodynamics != "none":
+        design = hydro_model_for(scenario, "roll-constant", dry_roll_inertia_about_g(p))
+        p[_A44D:_A44D + 2] = design.added_mass[1, 1], design.damping[1, 1]
     return p
 
 
@@ -262,7 +271,7 @@ class GyroRollModel:
         else:
             xdot, kinetic, radiated, external = self._hydro_terms(
                 hydro, x, d, m_all, I_rho, roll_load, theta_dot, theta_ddot, rho_dot,
-                M_wind + M_wave)
+                M_wind + M_wave, (P["design_added_inertia"], P["design_radiation_damping"]))
 
         # Energy and supplied power, docs/physics.md#energy-identity / thesis section 5.4:
         # E = 1/2 IG22 theta_dot^2 + 1/2 I_rho rho_dot^2 + V,  dE/dt = u theta_dot + M_d rho_dot;
@@ -297,10 +306,13 @@ class GyroRollModel:
 
     @staticmethod
     def _hydro_terms(hydro, x, d, m_all, I_rho, roll_load, theta_dot, theta_ddot, rho_dot,
-                     roll_disturbance):
+                     roll_disturbance, design):
         """Sway-roll about G (docs/hydro_model.md): ``(M_RB + A) nu' = F - B nu - Cr x_r``,
         ``x_r' = Ar x_r + Br nu``, ``M_RB = diag(m_all, I44(theta))``; returns ``(xdot,
-        kinetic energy, radiated power, external power)``."""
+        kinetic energy, radiated power, external power)``. The roll-only design model takes
+        its ``A44`` (kg m^2) and ``B44`` (N m s/rad) from ``design``, the parameters
+        ``design_added_inertia`` and ``design_radiation_damping`` (filled by
+        :func:`parameter_vector` from the same hydrodynamics)."""
         A = [[float(a) for a in row] for row in np.asarray(hydro.added_mass, float)]
         Bc = [[float(b) for b in row] for row in np.asarray(hydro.damping, float)]
         n_mem = hydro.n_memory
@@ -322,8 +334,9 @@ class GyroRollModel:
             radiated = nu[0] * r[0] + nu[1] * r[1]
             external = roll_disturbance * rho_dot + d[2] * v
         else:
-            r1 = Bc[1][1] * rho_dot
-            M11 = I_rho + A[1][1]
+            added_inertia, radiation_damping = design
+            r1 = radiation_damping * rho_dot
+            M11 = I_rho + added_inertia
             rho_ddot = (roll_load - r1) / M11
             parts = [theta_dot, theta_ddot, rho_dot, rho_ddot]
             kinetic = 0.5 * M11 * rho_dot ** 2
