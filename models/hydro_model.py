@@ -26,6 +26,8 @@ from gyrostab.models.hull import load_hull
 from gyrostab.models.hydro_coefficients import (GRAVITY, from_record, hydro_coefficients,
                                                  shipped_records)
 from gyrostab.models.params import Scenario
+from gyrostab.models import radiation, radiation_passivity
+from gyrostab.models.fit_store import fit_key, stored_fit
 from gyrostab.models.radiation import fit_radiation
 
 MODES = ("constant", "bem", "roll-constant")
@@ -193,10 +195,14 @@ _FITS: dict = {}
 
 
 def _fit_within_target(omega, A, B):
-    """:func:`_fit_band`, computed once per table in a process (:data:`_FITS`)."""
+    """:func:`_fit_band`, computed once per table in a process (:data:`_FITS`) and kept on
+    disk for the other processes (:func:`models.fit_store.stored_fit`, keyed by the table and
+    the fitting code)."""
     key = tuple(np.ascontiguousarray(a, float).tobytes() for a in (omega, A, B))
     if key not in _FITS:
-        _FITS[key] = _fit_band(omega, A, B)
+        stored = fit_key((omega, A, B), (radiation.__file__, radiation_passivity.__file__,
+                                         __file__))
+        _FITS[key] = stored_fit(stored, lambda: _fit_band(omega, A, B))
     return _FITS[key]
 
 
