@@ -27,6 +27,9 @@ LOCK_OMEGA_DT = 0.8
 #: Newton steps on the plant's own RK4 step per torque (the end angle is affine in ``u`` but
 #: for the gyroscopic coupling's small nonlinearity; one reaches it to about 1e-12 rad).
 LOCK_NEWTON_STEPS = 1
+#: Control periods whose disturbance the lock samples in one call (at the simulator's stage
+#: times ``k dt + i h / 2``): one harmonic sum per block instead of one per period.
+LOCK_BLOCK_PERIODS = 500
 
 
 def nmpc_torque_limit(scenario: Scenario) -> float:
@@ -118,6 +121,7 @@ class LockedGyro(Controller):
         self.p, self.gamma = plant.p, self.omega_dt ** 2 / 4
         self._offsets = np.arange(2 * substeps + 1) * (plant.dt / (2 * substeps))
         self.disturbance, self._nd = plant.disturbance, model.nd
+        self._dt, self._block, self._block_start = float(plant.dt), None, 0
 
     def linear_feedback(self, x=None, d=None) -> tuple[np.ndarray, np.ndarray]:
         """``(K, K_d)`` of the lock's torque law linearised at ``(x, d)`` (default upright and
@@ -145,9 +149,21 @@ class LockedGyro(Controller):
     def __call__(self, t, x):
         x = np.asarray(x, float)
         self.max_abs_theta = max(self.max_abs_theta, abs(float(x[0])))
-        # The disturbance at the RK4 stage times of this period, as the simulator samples it.
-        D = self.disturbance.samples(t + self._offsets, self._nd)
-        return float(self._fn(x, D, self.p, self.gamma))
+        return float(self._fn(x, self._disturbance_at(t), self.p, self.gamma))
+
+    def _disturbance_at(self, t: float) -> np.ndarray:
+        """The disturbance at the RK4 stage times of the period from ``t`` (s), as the
+        simulator samples it, (nd, 2 substeps + 1); on the sample grid ``t = k dt`` from a
+        block of :data:`LOCK_BLOCK_PERIODS` periods sampled at once."""
+        k = int(round(t / self._dt))
+        if k * self._dt != t:  # off the grid: this period alone
+            return self.disturbance.samples(t + self._offsets, self._nd)
+        j = k - self._block_start
+        if self._block is None or not 0 <= j < self._block.shape[1]:
+            ks = np.arange(k, k + LOCK_BLOCK_PERIODS)
+            times = ks[:, None] * self._dt + self._offsets[None, :]
+            self._block, self._block_start, j = self.disturbance.samples(times, self._nd), k, 0
+        return np.ascontiguousarray(self._block[:, j, :])
 
     def stats(self) -> dict:
         """The largest precession angle of the run, deg."""
