@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from gyrostab.models.blas_threads import one_blas_thread
 from gyrostab.models.disturbances import Disturbance
 from gyrostab.models.dynamics import model_for, parameter_vector, roll_natural_frequency
 from gyrostab.models.errors import ParameterError
@@ -171,7 +172,13 @@ def rao(scenario: Scenario, controllers=DEFAULT_CONTROLLERS, periods=None) -> Ra
     """Roll and precession RAOs (deg per metre of wave amplitude) of ``controllers`` (registry
     names) on ``periods`` (START, STOP, COUNT in s, or a ``"START:STOP:COUNT"`` string; default
     :data:`DEFAULT_SPAN` times the natural period) and their standard deviations in the
-    scenario's sea, with the roll reduction against the locked gimbal."""
+    scenario's sea, with the roll reduction against the locked gimbal. All matrices here are
+    small: one BLAS thread (:func:`models.blas_threads.one_blas_thread`)."""
+    with one_blas_thread():
+        return _rao(scenario, controllers, periods)
+
+
+def _rao(scenario: Scenario, controllers, periods) -> RaoResult:
     if isinstance(controllers, str):
         controllers = tuple(n.strip() for n in controllers.split(",") if n.strip())
     names = tuple(controllers) or DEFAULT_CONTROLLERS
