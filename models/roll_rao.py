@@ -25,7 +25,7 @@ from gyrostab.models.dynamics import PARAM_NAMES, model_for, parameter_vector, s
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.params import Scenario
 from gyrostab.models.sampled_response import (held_response, hold_matrices, loop_eigenvalues,
-                                              spectral_sigma)
+                                              modal_held_response, spectral_sigma)
 from gyrostab.models.wave_bem import excitation_transfer, sea_spectrum
 
 THETA, THETA_DOT, RHO, RHO_DOT = range(4)
@@ -134,23 +134,30 @@ def sea(scenario: Scenario, points: int = SPECTRUM_POINTS):
 def _response(plant: WavePlant, law: LinearLaw, omega, D, b1) -> np.ndarray:
     Phi, Gamma, Psi = hold_matrices(plant.A(b1), plant.B, D @ plant.E.T, omega, plant.dt)
     Psi = Psi - Gamma * (D @ law.disturbance_gains)[:, None]
+    if np.ndim(b1) == 0:
+        # One damping, one loop for every frequency: in the loop's modes where they are sound.
+        X = modal_held_response(Phi[0], Gamma[0], Psi, law.gains, omega, plant.dt)
+        if X is not None:
+            return X
     return held_response(Phi, Gamma, Psi, law.gains, omega, plant.dt)
 
 
 def _fixed_point(update, b0):
-    """``b = update(b)``, ``b`` scalar or array (N m s/rad). ``update`` decreases with ``b``, so
-    the root of ``g(b) = update(b) - b`` lies between ``b`` and ``update(b)``: secant steps kept
-    inside that bracket, after one relaxed step."""
+    """``(b, payload)`` at the fixed point ``b = new`` of ``(new, payload) = update(b)``, ``b``
+    scalar or array (N m s/rad), ``payload`` what ``update`` computed at the returned ``b``.
+    ``new`` decreases with ``b``, so the root of ``g(b) = new(b) - b`` lies between ``b`` and
+    ``new(b)``: secant steps kept inside that bracket, after one relaxed step."""
     b = np.asarray(b0, float)
-    new = np.asarray(update(b), float)
-    g = new - b
+    new, _ = update(b)
+    g = np.asarray(new, float) - b
     b_prev, g_prev = b, g
     b = b + RELAXATION * g
     for _ in range(MAX_ITERATIONS):
-        new = np.asarray(update(b), float)
+        new, payload = update(b)
+        new = np.asarray(new, float)
         g = new - b
         if np.all(np.abs(g) <= TOLERANCE * (1.0 + np.abs(b))):
-            return new
+            return b, payload
         den = g - g_prev
         safe = np.abs(den) > 1e-300
         secant = np.where(safe, b - g * (b - b_prev) / np.where(safe, den, 1.0),
@@ -172,8 +179,11 @@ def regular_response(plant: WavePlant, law: LinearLaw, omega, amplitude_m: float
     dmp = plant.damping
     b = np.full(omega.size, dmp.linear)
     if dmp.quadratic > 0 and amplitude_m > 0:
-        b = _fixed_point(lambda bb: dmp.equivalent_linear(
-            np.abs(_response(plant, law, omega, D, bb)[:, RHO_DOT]) * amplitude_m, "regular"), b)
+        def update(bb):
+            X = _response(plant, law, omega, D, bb)
+            return dmp.equivalent_linear(np.abs(X[:, RHO_DOT]) * amplitude_m, "regular"), X
+        b, X = _fixed_point(update, b)
+        return X, b
     return _response(plant, law, omega, D, b), b
 
 
@@ -189,8 +199,11 @@ def spectral_response(plant: WavePlant, law: LinearLaw, omega, spectrum):
         return spectral_sigma(omega, spectrum, _response(plant, law, omega, D, float(bb)))
     b = float(dmp.linear)
     if dmp.quadratic > 0:
-        b = float(_fixed_point(lambda bb: dmp.equivalent_linear(float(sigma(bb)[RHO_DOT]),
-                                                                "stochastic"), b))
+        def update(bb):
+            s = sigma(bb)
+            return dmp.equivalent_linear(float(s[RHO_DOT]), "stochastic"), s
+        b, s = _fixed_point(update, b)
+        return s, float(b)
     return sigma(b), b
 
 

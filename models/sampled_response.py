@@ -20,6 +20,9 @@ SCALED_NORM = 0.5
 #: |j w - lambda| / (1 + w) below which the closed form of ``Psi`` is replaced by the block
 #: exponential (the closed form divides by ``j w I - A``).
 RESONANT_GAP = 1e-6
+#: Largest condition number of the loop's eigenvector matrix for :func:`modal_held_response`
+#: (its error is about this times the round-off); above it the solves are used.
+MODAL_CONDITION = 1e6
 
 
 def expm_batched(M: np.ndarray) -> np.ndarray:
@@ -76,6 +79,19 @@ def hold_matrices(A, B, b, omega, dt: float):
         Mf[:, n, n] = jw[near]
         Psi[near] = expm_batched(Mf * dt)[:, :n, n]
     return Phi, Gamma, Psi
+
+
+def modal_held_response(Phi, Gamma, Psi, K, omega, dt: float):
+    """:func:`held_response` for one ``Phi`` (n, n) and ``Gamma`` (n,) at every frequency, in
+    the modes of the loop ``Phi - Gamma K = W diag(mu) W^-1``: ``X = W diag(1 / (z - mu))
+    W^-1 Psi``, one eigendecomposition instead of a solve per frequency. None when ``W`` is
+    too ill-conditioned (above :data:`MODAL_CONDITION`) for round-off accuracy, as at a
+    defective loop (the free gimbal's and the hull's neutral modes together)."""
+    mu, W = np.linalg.eig(np.asarray(Phi) - np.outer(Gamma, K))
+    if not np.linalg.cond(W) <= MODAL_CONDITION:
+        return None
+    z = np.exp(1j * np.asarray(omega, float) * dt)
+    return (np.linalg.solve(W, np.asarray(Psi, complex).T).T / (z[:, None] - mu)) @ W.T
 
 
 def held_response(Phi, Gamma, Psi, K, omega, dt: float) -> np.ndarray:

@@ -4,7 +4,8 @@ import pytest
 from scipy.linalg import expm
 
 from gyrostab.models.sampled_response import (expm_batched, held_response, hold_matrices,
-                                              loop_eigenvalues, spectral_sigma)
+                                              loop_eigenvalues, modal_held_response,
+                                              spectral_sigma)
 
 A = np.array([[0.0, 1.0], [-4.0, -0.4]])      # a 2 rad/s oscillator, 10 % of critical
 B = np.array([0.0, 1.0])
@@ -42,3 +43,15 @@ def test_loop_eigenvalues_and_sigma():
     assert np.sort(np.abs(z)) == pytest.approx(np.exp(-0.2 * 0.1) * np.ones(2), rel=1e-12)
     w = np.linspace(0, 1, 101)
     assert spectral_sigma(w, np.ones(101), np.ones((101, 1)))[0] == pytest.approx(1.0)
+
+
+def test_modal_response_equals_the_solves_and_declines_a_defective_loop():
+    w, dt = np.array([0.5, 2.0, 5.0]), 0.05
+    b = np.tile(B.astype(complex), (3, 1))
+    K = np.array([1.0, 0.5])
+    Phi, Gamma, Psi = hold_matrices(A, B, b, w, dt)
+    X = modal_held_response(Phi[0], Gamma[0], Psi, K, w, dt)
+    assert np.allclose(X, held_response(Phi, Gamma, Psi, K, w, dt), rtol=1e-12, atol=1e-14)
+    # A double integrator without feedback: one Jordan block at z = 1, no eigenvector basis.
+    Phi2, Gamma2, Psi2 = hold_matrices(np.array([[0.0, 1.0], [0.0, 0.0]]), B, b, w, dt)
+    assert modal_held_response(Phi2[0], Gamma2[0], Psi2, np.zeros(2), w, dt) is None
