@@ -36,14 +36,17 @@ go to CasADi in one call.
 """
 from __future__ import annotations
 
+import functools
 import math
 import os
 import time
 from dataclasses import dataclass, field
 
+import casadi as ca
 import numpy as np
 
 from gyrostab.models.buffered import call, map_rows
+from gyrostab.models.compile_cache import compiled
 from gyrostab.models.disturbances import Disturbance
 from gyrostab.models.dynamics import GyroRollModel, model_for, parameter_vector
 from gyrostab.models.integrators import feedback_batch_simulator, feedback_simulator, plant_step
@@ -280,6 +283,17 @@ def divergence_hint(model: GyroRollModel, p, scenario: Scenario, lam: float, t: 
                    "what the step resolves: lower them or simulation.dt")
 
 
+@functools.lru_cache(maxsize=16)
+def energy_and_counter_torque(model: GyroRollModel) -> ca.Function:
+    """``(x, p) -> [E, tau]`` at one state: the model's energy (J) and the gyro's counter
+    torque (N m), the expressions of ``model.energy`` and ``model.counter_torque`` in one
+    function compiled to C (:func:`models.compile_cache.compiled`, once per model), to be
+    mapped over a run's samples: the same numbers as the two interpreted functions, in a third
+    of the time."""
+    both = ca.vertcat(model.energy_expr, model.counter_torque_expr)
+    return compiled(ca.Function("energy_counter_torque", [model.x, model.p], [both]))
+
+
 def _stage_times(t0: float, dt: float, substeps: int, steps: int) -> np.ndarray:
     """RK4 stage times ``t_k + i h / 2`` (steps x (2 substeps + 1))."""
     offsets = np.arange(2 * substeps + 1) * (dt / (2 * substeps))
@@ -448,8 +462,9 @@ class Simulator:
         impulse = np.concatenate([[0.0], np.cumsum(W[:, 1])])
         good = np.isfinite(X).all(axis=1)
         Xg = np.where(good[:, None], X, 0.0)
-        energy = np.where(good, map_rows(self.model.energy, (Xg,), (self.p,))[:, 0], np.nan)
-        tau = np.where(good, map_rows(self.model.counter_torque, (Xg,), (self.p,))[:, 0], np.nan)
+        samples = map_rows(energy_and_counter_torque(self.model), (Xg,), (self.p,))
+        energy = np.where(good, samples[:, 0], np.nan)
+        tau = np.where(good, samples[:, 1], np.nan)
         dist = dist[:k_end + 1]
         elevation = self._elevation(t.size)
         limits = self._limit_times(t, X)
