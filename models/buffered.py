@@ -15,8 +15,11 @@ import casadi as ca
 import numpy as np
 
 #: States per call of :func:`map_rows`: the bulk in calls of MAP_CHUNK (on the requested CPU
-#: threads), the rest in serial calls of MAP_SMALL_CHUNK, the last one padded with zeros.
+#: threads), the rest in serial calls of MAP_MID_CHUNK while that many are left, then of
+#: MAP_SMALL_CHUNK, the last one padded with zeros (fewer calls, each with its buffer set-up,
+#: for a run of a few thousand samples).
 MAP_CHUNK = 16384
+MAP_MID_CHUNK = 1024
 MAP_SMALL_CHUNK = 128
 
 
@@ -97,9 +100,11 @@ def map_rows(fn: ca.Function, rows: tuple, shared: tuple = (), threads: int = 1)
         for a, b in zip(padded, rows, strict=True):
             a[:rest] = b[bulk:]
         res = np.empty((m, width))
-        small = _mapped(fn, MAP_SMALL_CHUNK, len(shared), 1)
-        for i in range(0, m, MAP_SMALL_CHUNK):
-            j = slice(i, i + MAP_SMALL_CHUNK)
-            _run(small, [a[j] for a in padded] + common, [res[j]])
+        i = 0
+        while i < m:
+            size = MAP_MID_CHUNK if m - i >= MAP_MID_CHUNK else MAP_SMALL_CHUNK
+            j = slice(i, i + size)
+            _run(_mapped(fn, size, len(shared), 1), [a[j] for a in padded] + common, [res[j]])
+            i += size
         out[bulk:] = res[:rest]
     return out
