@@ -22,7 +22,7 @@ TARGETS = {
     "sizing_pareto_20_s": (15.0, "max"), "sweep_pole_points_per_s": (100.0, "min"),
     "study_s": (180.0, "max"),
     "bem_hydro_s": (60.0, "max"), "bem_cached_ms": (200.0, "max"),
-    "decay_fit_ms": (100.0, "max"),
+    "decay_fit_ms": (100.0, "max"), "rao_60_periods_ms": (100.0, "max"),
 }
 
 
