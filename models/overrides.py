@@ -81,6 +81,10 @@ def coerce(key: str, value, hint):
         if not isinstance(value, str):
             raise ParameterError(key, value, "a string")
         return value
+    if origin is dict:   # a parameter table: name -> number, checked by its section
+        if not isinstance(value, (dict, list, tuple)):
+            raise ParameterError(key, value, "a table of name = number, e.g. {gm0 = 0.1}")
+        return value
     if hint is tuple or origin is tuple:
         if not isinstance(value, (list, tuple)):
             raise ParameterError(key, value, "a list of numbers, e.g. [1, 2, 3, 4]")

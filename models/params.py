@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass, field, fields
-from typing import Optional
+from typing import Dict, Optional
 
 from gyrostab.models import limits
 from gyrostab.models.constants import AIR_DENSITY_KG_M3, SEA_WATER_DENSITY_KG_M3
@@ -275,6 +275,43 @@ class Initial:
 CONTROLLER_KINDS = ("pole", "lqr", "lqr-sat", "none", "locked", "nmpc")
 
 
+#: NMPC stage weights on scaled [theta, theta_dot, rho, rho_dot]: roll first, almost nothing on
+#: the precession angle (its soft limit holds it). On thesis-disturbed-periodic they cut the
+#: roll standard deviation from 2.37 to 0.10 deg and the motor energy from 336 to 62 J against
+#: the previous (1, 0.1, 100, 10), within the same limits (issue 13, the tuning).
+NMPC_WEIGHTS = (0.01, 0.01, 1000.0, 100.0)
+#: Parameters the NMPC's model may get wrong (``controller.model_error``): names of
+#: :data:`models.dynamics.PARAM_NAMES` with a physical value, and the relative error allowed.
+MODEL_ERROR_KEYS = ("body_mass", "point_mass", "point_mass_height", "width", "height",
+                    "body_cg_height", "gm0", "gyro_mass", "gyro_radius", "gyro_thickness",
+                    "spin", "gyro_cg_height", "roll_gyradius", "roll_damping_linear",
+                    "roll_damping_quadratic")
+MODEL_ERROR_RANGE = (-0.9, 10.0)
+
+
+def model_error_items(value) -> tuple:
+    """``controller.model_error`` as sorted ``(name, relative error)`` pairs, each name one
+    of :data:`MODEL_ERROR_KEYS` and each error in :data:`MODEL_ERROR_RANGE` (dimensionless)."""
+    items = value.items() if isinstance(value, dict) else value
+    try:
+        pairs = [(k, v) for k, v in items]
+    except (TypeError, ValueError):
+        raise ParameterError("controller.model_error", value,
+                             "a table of parameter name -> relative error") from None
+    lo, hi = MODEL_ERROR_RANGE
+    out = {}
+    for k, v in pairs:
+        key = f"controller.model_error.{k}"
+        if k not in MODEL_ERROR_KEYS:
+            raise ParameterError(key, v, "names " + ", ".join(MODEL_ERROR_KEYS),
+                                 reason="unknown model parameter")
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise ParameterError(key, v, f"a relative error from {lo:g} to {hi:g}")
+        check_number(key, v, lo, hi)
+        out[k] = float(v)
+    return tuple(sorted(out.items()))
+
+
 @dataclass(frozen=True)
 class ControllerSpec:
     """Which controller runs, and its options (u = -K x for the linear laws)."""
@@ -294,19 +331,29 @@ class ControllerSpec:
     prediction_step: float = _f(0.0, "s", "NMPC prediction grid step; 0: automatic (>= dt)")
     integrator: str = _f("rk4", "-", "NMPC integrator: 'rk4', 'rk2', 'euler' or 'collocation'")
     solver: str = _f("osqp-rti", "-", "NMPC solver: 'osqp-rti', 'qrqp-rti' or 'ipopt'")
-    disturbance: str = _f("preview", "-", "NMPC disturbance knowledge: 'preview' or 'estimated'")
+    disturbance: str = _f("estimated", "-", "NMPC disturbance knowledge: 'estimated' (the "
+                                            "observer, from the measured states) or 'preview' "
+                                            "(an upper bound: assumes a perfect wave forecast)")
     precession_bound_deg: float = _f(70.0, "deg", "NMPC bound on |theta| (soft; below "
                                                   "gyro.loss_angle_deg)")
     precession_rate_limit: float = _f(10.0, "rad/s", "NMPC bound on |theta_dot| (soft)")
-    weights: tuple = _f((1.0, 0.1, 100.0, 10.0), "-", "NMPC stage weights on "
+    weights: tuple = _f(NMPC_WEIGHTS, "-", "NMPC stage weights on "
                         "[theta, theta_dot, rho, rho_dot] (scaled units)")
     torque_weight: float = _f(0.01, "-", "NMPC stage weight on the scaled torque")
     soft_l1_weight: float = _f(1000.0, "-", "NMPC exact-penalty weight on constraint slack")
     soft_l2_weight: float = _f(10.0, "-", "NMPC quadratic weight on constraint slack")
     hessian: str = _f("projected", "-", "NMPC RTI Hessian: 'projected' (exact, each stage "
                                         "block projected onto the PSD cone) or 'gauss-newton'")
-    observer_frequency: str = _f("known", "-", "NMPC 'estimated' disturbance: wave frequency "
-                                               "'known' (from the scenario) or 'estimated'")
+    observer_frequency: str = _f("estimated", "-", "NMPC 'estimated' disturbance: wave "
+                                                   "frequency 'estimated' online by the "
+                                                   "observer or 'known' (from the scenario)")
+    measurement_noise: tuple = _f((0.0, 0.0, 0.0, 0.0), "rad, rad/s",
+                                  "NMPC sensor noise: standard deviations of white noise added "
+                                  "to the measured [theta, theta_dot, rho, rho_dot]")
+    noise_seed: int = _f(1, "-", "seed of the NMPC's measurement noise")
+    model_error: Dict[str, float] = _f((), "-", "NMPC model mismatch: [controller.model_error] table of "
+                                     "parameter name -> relative error (gm0 = 0.1: the "
+                                     "controller's model uses GM0 x 1.1)", table=True)
 
     def __post_init__(self):
         s = "controller"
@@ -336,6 +383,15 @@ class ControllerSpec:
                             for v in value)):
                 raise ParameterError(f"{s}.{name}", value, "a list of 4 finite numbers >= 0")
             object.__setattr__(self, name, tuple(float(v) for v in value))
+        value = self.measurement_noise
+        if not (isinstance(value, (list, tuple)) and len(value) == 4
+                and all(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0
+                        for v in value)):
+            raise ParameterError(f"{s}.measurement_noise", value,
+                                 "a list of 4 finite numbers >= 0 (rad, rad/s)")
+        object.__setattr__(self, "measurement_noise", tuple(float(v) for v in value))
+        check_integer(f"{s}.noise_seed", self.noise_seed, 0, 2 ** 32 - 1)
+        object.__setattr__(self, "model_error", model_error_items(self.model_error))
         if self.lqr_input_weight <= 0:
             raise ParameterError(f"{s}.lqr_input_weight", self.lqr_input_weight, "a number > 0")
         for name in ("lqr_weights", "weights", "lqr_input_weight", "torque_weight",
@@ -390,6 +446,13 @@ SECTIONS = {
 }
 
 
+def _plain(f, value):
+    """A field's value as a preset holds it: tuples as lists, a parameter table as a dict."""
+    if f.metadata.get("table"):
+        return dict(value)
+    return list(value) if isinstance(value, tuple) else value
+
+
 @dataclass(frozen=True)
 class Scenario:
     """One study case: the mode, the craft, its environment, the controller and the run."""
@@ -434,6 +497,5 @@ class Scenario:
         out = {"name": self.name, "description": self.description, "mode": self.mode}
         for section in SECTIONS:
             obj = getattr(self, section)
-            out[section] = {f.name: (list(v) if isinstance(v := getattr(obj, f.name), tuple) else v)
-                            for f in fields(obj)}
+            out[section] = {f.name: _plain(f, getattr(obj, f.name)) for f in fields(obj)}
         return out

@@ -133,7 +133,15 @@ def key_type(path: str):
         return str
     if len(parts) == 2 and parts[0] in SECTIONS:
         return field_types(SECTIONS[parts[0]]).get(parts[1])
+    if len(parts) == 3 and _is_table(parts[0], parts[1]):
+        return float
     return None
+
+
+def _is_table(section: str, key: str) -> bool:
+    """Whether ``section.key`` is a parameter table (``controller.model_error``)."""
+    hint = field_types(SECTIONS[section]).get(key) if section in SECTIONS else None
+    return typing.get_origin(hint) is dict
 
 
 def parse_override(text: str) -> tuple[str, str, object]:
@@ -151,6 +159,10 @@ def parse_override(text: str) -> tuple[str, str, object]:
             raise ParameterError(f"--set {path}", raw, f"keys of [{section}]: "
                                  + ", ".join(field_types(SECTIONS[section])),
                                  reason="unknown key")
+    elif len(parts) == 3 and _is_table(parts[0], parts[1]):
+        # one entry of a table (controller.model_error.gm0=0.1), checked by its section
+        section, key = parts[0], parts[1]
+        return section, key, {parts[2]: read_value(raw, float)}
     else:
         raise ParameterError(f"--set {path}", raw, "mode, name, description or SECTION.KEY with "
                              "SECTION one of " + ", ".join(SECTIONS), reason="unknown key")
@@ -166,7 +178,10 @@ def apply_overrides(data: dict, overrides: typing.Iterable[str]) -> dict:
     out = _upgrade(data, "scenario")
     for text in overrides:
         section, key, value = parse_override(text)
-        if section:
+        if section and isinstance(value, dict):   # a table entry: merged into the table
+            table = out.setdefault(section, {}).get(key) or {}
+            out[section][key] = {**dict(table), **value}
+        elif section:
             out.setdefault(section, {})[key] = value
         else:
             out[key] = value
@@ -233,6 +248,8 @@ def _toml_value(value) -> str:
         return repr(value) if math.isfinite(value) else '"nan"'
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    if isinstance(value, dict):   # a parameter table, written inline
+        return "{" + ", ".join(f"{k} = {_toml_value(v)}" for k, v in value.items()) + "}"
     return str(value)
 
 
@@ -251,5 +268,7 @@ def scenario_to_toml(scenario: Scenario) -> str:
             if value is None:  # an unset optional key (e.g. controller.gains): shown, commented
                 lines.append(f"# {f.name} = [0.0, 0.0, 0.0, 0.0]{comment} (unset)")
                 continue
+            if f.metadata.get("table"):
+                value = dict(value)
             lines.append(f"{f.name} = {_toml_value(value)}{comment}")
     return "\n".join(lines) + "\n"
