@@ -58,10 +58,11 @@ class IpoptSolver:
                 lo.append(Zs[k][i] + Ss[k - 1][i])
         g_torque = ca.vertcat(*[Vs[k] - c.g * Zs[k][1] for k in range(N)])
         g_inner = []
-        if inner is not None:   # first stage's inner precession rates (mpc.ocp.scaled_inner_rates)
+        if inner is not None:   # first stage's inner rates and angles (mpc.ocp.scaled_inner_rates)
             r_in = inner(Zs[0], Vs[0], D[:, :3], p)
-            ni = r_in.shape[0]
-            g_inner = [ca.vertcat(r_in - Ss[0][1], r_in + Ss[0][1])]
+            ni = r_in.shape[0] // 2
+            s_in = ca.vertcat(ca.repmat(Ss[0][1], ni, 1), ca.repmat(Ss[0][0], ni, 1))
+            g_inner = [ca.vertcat(r_in - s_in, r_in + s_in)]
         g = ca.vertcat(g_dyn, g_init, *[ca.vertcat(a, b) for a, b in zip(up, lo, strict=True)],
                        g_torque, *g_inner)
         self.ng = g.shape[0]
@@ -76,8 +77,9 @@ class IpoptSolver:
         lbg.append(-c.umax * np.ones(N))
         ubg.append(c.umax * np.ones(N))
         if inner is not None:
-            lbg += [np.full(ni, -inf), np.full(ni, -bnd[1])]
-            ubg += [np.full(ni, bnd[1]), np.full(ni, inf)]
+            b_in = np.concatenate([np.full(ni, bnd[1]), np.full(ni, bnd[0])])
+            lbg += [np.full(2 * ni, -inf), -b_in]
+            ubg += [b_in, np.full(2 * ni, inf)]
         self._lbg = np.concatenate([np.ravel(a) for a in lbg])
         self._ubg = np.concatenate([np.ravel(a) for a in ubg])
         self._lbx = np.full(L.nw, -inf)

@@ -106,34 +106,37 @@ def scaled_step(model: GyroRollModel, integrator: str, dt: float, intervals: int
     Norsett & Wanner, "Solving ODEs I", sec. II.1), and 2-stage Gauss-Legendre collocation
     (order 4, Hairer & Wanner II sec. IV.5) solved by three unrolled Newton iterations.
     """
-    z, v, D, p, zk, _ = _stage_expressions(model, integrator, dt, intervals, substeps,
-                                           x_scale, u_scale, damping)
+    z, v, D, p, zk, _, _ = _stage_expressions(model, integrator, dt, intervals, substeps,
+                                              x_scale, u_scale, damping)
     return ca.Function("pred_step", [z, v, D, p], [zk], ["z", "v", "D", "p"], ["z_next"])
 
 
 def scaled_inner_rates(model: GyroRollModel, integrator: str, dt: float, intervals: int,
                        substeps: int, x_scale, u_scale: float, damping: float):
-    """The scaled precession rates at the ends of control periods ``1 .. intervals - 1``
-    inside one prediction stage: ``(z, v, D, p) -> r`` (``intervals - 1`` values), or None
-    when a stage is one control period.
+    """The scaled precession rates, then the scaled precession angles, at the ends of control
+    periods ``1 .. intervals - 1`` inside one prediction stage: ``(z, v, D, p) -> r``
+    (``2 (intervals - 1)`` values), or None when a stage is one control period.
 
-    The soft rate bound of the stage nodes says nothing about these samples
-    after a large
-    initial roll (or a jump of the estimated disturbance) the first plan's rate overshot the
-    limit there by up to 15 rad/s (thesis-disturbed-constant, measured), and it is the plant's
-    very next sample. The NMPC bounds them for the first stage (:class:`QPStructure`
-    ``inner_rates``), sharing stage 1's rate slack."""
+    The soft bounds of the stage nodes say nothing about these samples, and they are the
+    plant's very next samples: after a large initial roll (or a jump of the estimated
+    disturbance) the first plan's rate overshot the limit there by up to 15 rad/s
+    (thesis-disturbed-constant, measured), and with the limit only at the nodes a 40 degree
+    precession limit was crossed by 1.7 degrees between nodes (issue 13). The NMPC bounds
+    them for the first stage (:class:`QPStructure` ``inner_rates``), sharing stage 1's
+    slacks (the constraint on the integrator's intermediate points; Rawlings, Mayne & Diehl
+    2017, sec. 8.5 on path constraints between shooting nodes)."""
     if intervals < 2:
         return None
-    z, v, D, p, _, rates = _stage_expressions(model, integrator, dt, intervals, substeps,
-                                              x_scale, u_scale, damping)
-    return ca.Function("pred_inner_rates", [z, v, D, p], [ca.vertcat(*rates[:-1])],
+    z, v, D, p, _, rates, angles = _stage_expressions(model, integrator, dt, intervals,
+                                                      substeps, x_scale, u_scale, damping)
+    return ca.Function("pred_inner_rates", [z, v, D, p],
+                       [ca.vertcat(*rates[:-1], *angles[:-1])],
                        ["z", "v", "D", "p"], ["rates"])
 
 
 def _stage_expressions(model, integrator, dt, intervals, substeps, x_scale, u_scale, damping):
-    """Symbols ``(z, v, D, p)``, the stage's end state and the scaled precession rate at the
-    end of every control period of the stage (see :func:`scaled_step`)."""
+    """Symbols ``(z, v, D, p)``, the stage's end state and the scaled precession rate and
+    angle at the end of every control period of the stage (see :func:`scaled_step`)."""
     if integrator not in INTEGRATORS:
         raise ValueError(f"integrator must be one of {INTEGRATORS}, not {integrator!r}")
     xs = ca.DM(np.asarray(x_scale, float))
@@ -156,7 +159,7 @@ def _stage_expressions(model, integrator, dt, intervals, substeps, x_scale, u_sc
         return model.f(xs * zz, u_scale * vv, _interp3(D, tau), p) / xs
 
     zk = z
-    rates = []
+    rates, angles = [], []
     for i in range(intervals):
         vi = v - g * zk[1]
         for j in range(substeps):
@@ -164,7 +167,8 @@ def _stage_expressions(model, integrator, dt, intervals, substeps, x_scale, u_sc
             dtau = 1.0 / n_all
             zk = _integrate(integrator, fz, zk, vi, t0, dtau, hs)
         rates.append(zk[1])
-    return z, v, D, p, zk, rates
+        angles.append(zk[0])
+    return z, v, D, p, zk, rates, angles
 
 
 def _integrate(integrator, fz, zk, v, t0, dtau, hs):
@@ -330,8 +334,9 @@ def _csc_with_sources(rows, cols, src, shape):
 class QPStructure:
     """Fixed sparsity of the RTI quadratic program and the maps from per-stage blocks to it.
 
-    With ``inner_rates`` (``intervals - 1``), rows bounding the first stage's precession rate
-    at its inner control periods are appended last (:func:`scaled_inner_rates`).
+    With ``inner_rates`` (``intervals - 1``), rows bounding the first stage's precession rate,
+    then its precession angle, at its inner control periods are appended last
+    (:func:`scaled_inner_rates`).
     Hessian values come as ``flat = [H_0.ravel(), ..., H_{N-1}.ravel(), P.ravel(), slack
     diagonal]``
     constraint Jacobian values as the (4 x 5N) stacked ``[J_0 .. J_{N-1}]``
@@ -379,7 +384,8 @@ class QPStructure:
         # -- constraint pattern ------------------------------------------------------------
         rows, cols, src = [], [], []
         const = []           # (csc position later) constant coefficient values
-        nJ = 20 * N + NZ * self.n_inner     # stage Jacobians, then the inner-rate Jacobian
+        n_out = 2 * self.n_inner            # inner rates, then inner angles
+        nJ = 20 * N + NZ * n_out            # stage Jacobians, then the inner Jacobian
         r = 0
         self.dyn_rows = np.arange(NX * N)
         for k in range(N):
@@ -438,18 +444,19 @@ class QPStructure:
                 src.append(nJ + len(const))
                 const.append(1.0)
                 r += 1
-        # inner-rate rows of the first stage (mpc.ocp.scaled_inner_rates), stage 1's rate
-        # slack: r_i - s <= b, r_i + s >= -b; Jacobian values column-major after the stages'
+        # inner rows of the first stage (mpc.ocp.scaled_inner_rates): rates with stage 1's rate
+        # slack, then angles with its angle slack: r_i - s <= b, r_i + s >= -b; Jacobian
+        # values column-major after the stages'
         inner_up, inner_lo = [], []
-        s_rate = L.s(1, 1)
-        for i in range(self.n_inner):
+        for i in range(n_out):
+            slack = L.s(1, 1 if i < self.n_inner else 0)
             for sign, lst in ((-1.0, inner_up), (1.0, inner_lo)):
                 for j in range(NZ):
                     rows.append(r)
                     cols.append(blk[0, j])
-                    src.append(20 * N + j * self.n_inner + i)
+                    src.append(20 * N + j * n_out + i)
                 rows.append(r)
-                cols.append(s_rate)
+                cols.append(slack)
                 src.append(nJ + len(const))
                 const.append(sign)
                 lst.append(r)

@@ -245,11 +245,13 @@ class RTISolver:
         lbx[L.s_all.ravel()] = -S.ravel()
         if qs.bound_rows:
             lo[qs.s_rows], up[qs.s_rows] = lbx[L.s_all.ravel()], np.inf
-        if self.n_inner:
-            s1 = S[0, 1]
-            up[qs.inner_up_rows] = c.bound[1] - r_in + s1
+        if self.n_inner:   # inner rates (rate slack), then inner angles (angle slack)
+            ni = self.n_inner
+            b_in = np.concatenate([np.full(ni, c.bound[1]), np.full(ni, c.bound[0])])
+            s_in = np.concatenate([np.full(ni, S[0, 1]), np.full(ni, S[0, 0])])
+            up[qs.inner_up_rows] = b_in - r_in + s_in
             lo[qs.inner_up_rows] = -np.inf
-            lo[qs.inner_lo_rows] = -c.bound[1] - r_in - s1
+            lo[qs.inner_lo_rows] = -b_in - r_in - s_in
             up[qs.inner_lo_rows] = np.inf
         return Pflat, Jflat, q, lo, up, lbx, ubx
 
