@@ -12,9 +12,15 @@ residual of the model's own plant step (:func:`models.integrators.plant_step_fun
 ``x_{k+1}`` measured, ``r = x_{k+1} - F(x_k, u_k, M_hat)`` is ``G dM`` to first order, ``G =
 dF/dM``, and the roll-rate row gives the moment error ``r_3 / G_3`` (N m).
 
-With ``estimate_frequency`` the frequencies adapt: the phasor angle ``psi = atan2(s, c)`` of
-``A cos(Phi - psi)`` drifts at ``omega_hat - omega`` when ``omega_hat`` is wrong, and the
-drift is integrated out (a phase-locked loop; Bodson & Douglas 1997, sec. 3).
+With ``estimate_frequency`` the first harmonic's frequency is measured online instead of
+being told: the reconstructed moment ``M_hat + r_3 / G_3`` less its steady part ``b`` is a
+wave signal whose mean zero up-crossing interval is its mean period (Rice 1944, "Mathematical
+analysis of random noise", sec. 3.3; Kedem 1986, "Spectral analysis and discrimination by
+zero-crossings", Proc. IEEE 74(11)); crossings are counted with a hysteresis of a fraction of
+the estimated amplitude (noise does not add crossings) and timed by linear interpolation, and
+``omega = 2 pi (n - 1) / (t_n - t_1)`` over the last ``ZC_WINDOW`` up-crossings. Until three
+crossings are seen the observer keeps its first guess. The other harmonics (a periodic
+wind's) keep their frequencies.
 """
 from __future__ import annotations
 
@@ -29,7 +35,11 @@ from gyrostab.models.integrators import plant_step_function
 
 #: Default noise levels: moment random walks in N m / sqrt(s), measurement noise in N m.
 BIAS_WALK, HARMONIC_WALK, MOMENT_NOISE = 50.0, 150.0, 5.0
-FREQUENCY_GAIN = 0.01     # per sample, of the phase-drift correction
+#: Up-crossings over which the mean period is measured (about this many wave periods).
+ZC_WINDOW = 9
+#: Hysteresis of the crossing count: this fraction of the estimated wave amplitude (and at
+#: least three times the moment noise, N m) must be passed on both sides between crossings.
+ZC_HYSTERESIS = 0.3
 #: Initial standard deviation of ``b, c_i, s_i``, N m. Larger than any moment the gimbal can
 #: hold (2 H sin(70 deg) / 1 s is about 790 N m), so the first residuals set the estimate
 #: instead of a prior of zero: measured on thesis-disturbed-periodic-wave, the estimated
@@ -78,7 +88,9 @@ class DisturbanceObserver:
         self.omega = self.omega0.copy()
         self.phase = np.zeros(self.nh)
         self._prev = None
-        self._psi = None
+        self._armed = False          # the moment was below -hysteresis since the last crossing
+        self._last = None            # (t, moment - b) of the previous sample
+        self._crossings: list = []   # times of the last up-crossings, s
         self.updates = 0
 
     def _moment(self, phase_offsets: np.ndarray) -> np.ndarray:
@@ -122,21 +134,27 @@ class DisturbanceObserver:
                 Pphi = P @ phi
                 S = phi @ Pphi + self._Rn
                 K = Pphi / S
+                measured = float(np.mean(m)) + innov    # the moment over the step, N m
                 self.theta = self.theta + K * innov
                 self.P = P - np.outer(K, Pphi)
                 self.updates += 1
+                if self.estimate_frequency and self.nh:
+                    self._count_crossing(t, measured - self.theta[0])
             self.phase = self.phase + self.omega * (t - t_prev)
-            if self.estimate_frequency and self.nh:
-                self._adapt_frequency(t - t_prev)
         self._prev = (t, x)
 
-    def _adapt_frequency(self, dt: float):
-        """Phase-locked loop: remove the phasor's drift rate from ``omega``."""
-        psi = np.arctan2(self.theta[2::2], self.theta[1::2])
-        amp = self.amplitudes
-        if self._psi is not None and dt > 0:
-            drift = np.angle(np.exp(1j * (psi - self._psi))) / dt
-            strong = amp > 3 * math.sqrt(self._Rn)
-            self.omega = np.where(strong, self.omega - FREQUENCY_GAIN * drift, self.omega)
-            self.omega = np.clip(self.omega, 0.3 * self.omega0, 3.0 * self.omega0)
-        self._psi = psi
+    def _count_crossing(self, t: float, y: float):
+        """Zero up-crossings of the wave part ``y`` (N m) of the measured moment, and the
+        first harmonic's frequency (rad/s) from their mean interval (module docstring)."""
+        h = max(ZC_HYSTERESIS * float(np.max(self.amplitudes)), 3 * math.sqrt(self._Rn))
+        if y < -h:
+            self._armed = True
+        last, self._last = self._last, (t, y)
+        if not (self._armed and last is not None and last[1] < 0.0 <= y):
+            return
+        self._armed = False
+        t0, y0 = last
+        self._crossings = (self._crossings + [t0 + (t - t0) * (-y0) / (y - y0)])[-ZC_WINDOW:]
+        n = len(self._crossings)
+        if n >= 3:
+            self.omega[0] = 2 * math.pi * (n - 1) / (self._crossings[-1] - self._crossings[0])

@@ -50,3 +50,17 @@ def test_observer_estimates_a_wrong_frequency():
     assert obs.omega[0] == pytest.approx(w, rel=0.02)
     fixed = _observe(sim, r, 0.9 * w, estimate_frequency=False)
     assert fixed.omega[0] == pytest.approx(0.9 * w)
+
+
+def test_observer_measures_the_wave_frequency_from_the_roll_natural_frequency():
+    # issue 13: the estimated NMPC is not told the wave frequency; its observer starts at the
+    # hull's roll natural frequency (2.37 rad/s here, the wave's is 3.93) and measures it
+    from gyrostab.mpc.nmpc import roll_natural_frequency  # lazy: only this test needs it
+
+    sc = load_scenario("thesis-disturbed-periodic-wave")
+    sim, r = _run(sc, 20.0)
+    w = sim.disturbance.wave_freq[0]
+    w0 = roll_natural_frequency(sim.model, sim.p)
+    assert w0 == pytest.approx(2.37, abs=0.01)
+    obs = _observe(sim, r, w0, estimate_frequency=True)
+    assert obs.omega[0] == pytest.approx(w, rel=0.03)
