@@ -87,6 +87,23 @@ def dominant_frequencies(disturbance: Disturbance) -> tuple:
     return tuple(out)
 
 
+def controller_parameters(p, spec) -> np.ndarray:
+    """The parameter vector of the controller's own model: the plant's ``p`` with each
+    ``controller.model_error`` entry applied, ``p_i (1 + e_i)`` (model mismatch)."""
+    p = np.array(p, float)
+    for name, rel in spec.model_error:
+        p[PARAM_NAMES.index(name)] *= 1.0 + rel
+    return p
+
+
+def roll_natural_frequency(model: GyroRollModel, p) -> float:
+    """The hull's roll natural frequency with the gimbal locked, rad/s: ``sqrt(-A_43)`` of the
+    upright linearisation (restoring over roll inertia). The observer's first guess of the
+    wave frequency when it estimates it: the waves that matter most are near it."""
+    A, _ = model.linearise(p)
+    return math.sqrt(max(-float(A[3, 2]), 1e-6))
+
+
 class NMPC(Controller):
     """The nonlinear MPC of issue 3 behind the :class:`models.controller.Controller` interface.
 
@@ -125,7 +142,7 @@ class NMPC(Controller):
         self.model = plant.model
         if plant.model.nx != NX or plant.model.nd != ND:
             self.model = design_model_for(plant.scenario)
-        self.p, self.dt = np.asarray(plant.p, float), float(plant.dt)
+        self.p, self.dt = controller_parameters(plant.p, self.spec), float(plant.dt)
         self.disturbance = plant.disturbance
         H = float(self.model.angular_momentum(self.p))
         o = self.options = NMPCOptions.resolve(self.spec, self.dt, self.disturbance, H)
@@ -178,9 +195,11 @@ class NMPC(Controller):
         self._heel = SteadyHeel(self.model, self.p)
         self.observer = None
         if o.disturbance == "estimated":
-            self.observer = DisturbanceObserver(
-                self.model, self.p, self.dt, dominant_frequencies(self.disturbance),
-                estimate_frequency=(o.observer_frequency == "estimated"))
+            known = o.observer_frequency == "known"
+            start = (dominant_frequencies(self.disturbance) if known
+                     else (roll_natural_frequency(self.model, self.p),))
+            self.observer = DisturbanceObserver(self.model, self.p, self.dt, start,
+                                                estimate_frequency=not known)
             moments = np.linspace(-2000.0, 2000.0, 401)
             self._heel_grid = (moments, self._heel.table(moments))
         steady = np.array([self.disturbance.wave_steady, self.disturbance.wind_steady])
@@ -203,6 +222,8 @@ class NMPC(Controller):
         self.fallback_lqr = 0
         self.max_precession_violation = 0.0
         self.max_rate_violation = 0.0
+        self._noise = np.asarray(self.spec.measurement_noise, float)
+        self._rng = np.random.default_rng(self.spec.noise_seed)
         if getattr(self, "solver", None) is not None:
             self.solver.reset()
         if getattr(self, "observer", None) is not None:
@@ -224,7 +245,10 @@ class NMPC(Controller):
 
     def __call__(self, t: float, x) -> float:
         t_start = time.perf_counter()
-        x = np.asarray(x, float)[:NX]
+        x_true = np.asarray(x, float)[:NX]
+        x = x_true
+        if self._noise.any():   # sensor noise (controller.measurement_noise), seeded per run
+            x = x_true + self._rng.normal(0.0, 1.0, NX) * self._noise
         if self.observer is not None:
             self.observer.update(t, x, self._u_prev)
         z = x / self.xs
@@ -264,9 +288,9 @@ class NMPC(Controller):
         self._u_prev, self._t_prev = u, t
         o = self.options
         self.max_precession_violation = max(self.max_precession_violation,
-                                            abs(x[0]) - o.precession_bound_rad)
+                                            abs(x_true[0]) - o.precession_bound_rad)
         self.max_rate_violation = max(self.max_rate_violation,
-                                      abs(x[1]) - o.precession_rate_limit_rad_s)
+                                      abs(x_true[1]) - o.precession_rate_limit_rad_s)
         self.log["fallback"].append(fallback)
         self.log["slack_max"].append(float(np.max(solver.it.S, initial=0.0)))
         self.log["step_s"].append(time.perf_counter() - t_start)
