@@ -351,9 +351,10 @@ class ControllerSpec:
                                   "NMPC sensor noise: standard deviations of white noise added "
                                   "to the measured [theta, theta_dot, rho, rho_dot]")
     noise_seed: int = _f(1, "-", "seed of the NMPC's measurement noise")
-    model_error: Dict[str, float] = _f((), "-", "NMPC model mismatch: [controller.model_error] table of "
-                                     "parameter name -> relative error (gm0 = 0.1: the "
-                                     "controller's model uses GM0 x 1.1)", table=True)
+    model_error: Dict[str, float] = _f((), "-", "NMPC model mismatch: a table of parameter "
+                                                "name -> relative error (gm0 = 0.1: the "
+                                                "controller's model uses GM0 x 1.1)",
+                                       table=True)
 
     def __post_init__(self):
         s = "controller"

@@ -19,6 +19,9 @@ from gyrostab.mpc import baselines
 from gyrostab.mpc.linear import NoControl, StateFeedback, lqr, pole_placement
 from gyrostab.mpc.nmpc import NMPC
 
+#: What every table says of a preview NMPC (issue 13: not a controller one can build).
+PREVIEW_NOTE = "assumes a perfect wave forecast"
+
 #: The thesis's design: all four closed-loop poles at -20 1/s (imp3.m, P = [-20 -20 -20 -20]).
 THESIS_POLES = (-20.0, -20.0, -20.0, -20.0)
 
@@ -55,10 +58,20 @@ CONTROLLERS = {
     "nmpc-ipopt": ControllerEntry("nmpc", (("solver", "ipopt"),),
                                   "NMPC solved to convergence by IPOPT (the reference)"),
     "nmpc-preview": ControllerEntry("nmpc", (("disturbance", "preview"),),
-                                    "NMPC with the wave and wind known over the horizon"),
+                                    "NMPC with the wave and wind known over the horizon: "
+                                    f"an upper bound that {PREVIEW_NOTE}"),
     "nmpc-estimated": ControllerEntry("nmpc", (("disturbance", "estimated"),),
                                       "NMPC with the disturbance estimated by the observer"),
 }
+
+
+def controller_label(name: str, disturbance: str | None = None) -> str:
+    """The name as a table shows it: a preview NMPC (registry ``nmpc-preview``, or any NMPC
+    run with ``disturbance = "preview"``) is marked as an upper bound."""
+    entry = CONTROLLERS.get(name)
+    preview = disturbance == "preview" or (
+        entry is not None and ("disturbance", "preview") in entry.changes)
+    return f"{name} (upper bound: {PREVIEW_NOTE})" if preview else name
 
 
 def controller_names() -> tuple[str, ...]:

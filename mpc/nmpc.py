@@ -321,7 +321,11 @@ class NMPC(Controller):
 
         return {
             "solver": self.spec.solver, "hessian": self.spec.hessian,
-            "disturbance": self.spec.disturbance,
+            "disturbance": ("preview (upper bound: assumes a perfect wave forecast)"
+                            if o and o.disturbance == "preview" else
+                            (o.disturbance if o else self.spec.disturbance)),
+            "observer_frequency_rad_s": (float(self.observer.omega[0]) if getattr(
+                self, "observer", None) is not None and self.observer.nh else None),
             "stages": o.stages if o else None,
             "prediction_step_s": o.prediction_step_s if o else None,
             "horizon_s": o.horizon_s if o else None,
