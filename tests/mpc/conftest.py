@@ -9,6 +9,12 @@ from gyrostab.models.scenario import load_scenario
 from gyrostab.models.simulator import Simulator
 
 
+#: The NMPC these runs were written for (issue 3): the preview disturbance, the told
+#: observer frequency and the weights before issue 13's tuning; a test's own options win.
+ISSUE3_NMPC = dict(disturbance="preview", observer_frequency="known",
+                   weights=(1.0, 0.1, 100.0, 10.0))
+
+
 class RunCache:
     def __init__(self):
         self._runs: dict = {}
@@ -17,6 +23,7 @@ class RunCache:
         """``(scenario, result, controller)`` of the NMPC with ``opts`` on ``preset``."""
         from gyrostab.mpc.nmpc import NMPC
 
+        opts = {**ISSUE3_NMPC, **opts}
         key = (preset, tuple(overrides), tuple(sorted(opts.items())))
         have = self._runs.get(key)
         if have is not None and have[1].duration >= duration - 1e-9:

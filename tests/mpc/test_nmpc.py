@@ -13,6 +13,10 @@ from gyrostab.mpc.factory import make_controller
 from gyrostab.mpc.nmpc import NMPC, closed_loop_cost
 from gyrostab.mpc.rti import SolveOutcome
 
+#: The NMPC these tests were written for (issue 3; as tests/mpc/conftest.py ISSUE3_NMPC): the
+#: preview disturbance, the told observer frequency, the weights before issue 13's tuning.
+ISSUE3_NMPC = dict(disturbance="preview", observer_frequency="known",
+                   weights=(1.0, 0.1, 100.0, 10.0))
 WIDE = dict(precession_bound_deg=89.0, precession_rate_limit=100.0, torque_limit=1e5)
 
 
@@ -24,7 +28,7 @@ def no_jit(monkeypatch):
 
 def first_move(scenario, x0, **opts):
     sim = Simulator(scenario)
-    c = NMPC.from_scenario(scenario, **opts)
+    c = NMPC.from_scenario(scenario, **{**ISSUE3_NMPC, **opts})
     c.setup(sim.plant)
     c.reset()
     return c(0.0, np.asarray(x0, float)), c
@@ -93,7 +97,7 @@ def test_default_horizon_covers_half_the_longest_period(no_jit):
 def test_every_solve_is_logged_and_failures_fall_back(no_jit):
     sc = load_scenario("thesis-water-a")
     sim = Simulator(sc)
-    c = make_controller(sc, "nmpc")
+    c = NMPC.from_scenario(sc, **ISSUE3_NMPC)
     c.setup(sim.plant)
     sim.run(c, 0.3)
     st = c.stats()
@@ -116,7 +120,7 @@ def test_constant_wind_is_left_to_the_hull_as_a_steady_heel():
     # Cost design of issue 3: 30 s of constant 5 m/s wind (thesis eq. 5.18), no wave.
     sc = load_scenario("thesis-disturbed-periodic-wave", ["wave.height=0",
                                                           "initial.roll_deg=0"])
-    c = make_controller(sc, "nmpc")
+    c = NMPC.from_scenario(sc, **ISSUE3_NMPC)
     r = Simulator(sc).run(c, 30.0)
     assert r.stop_reason == "duration"
     assert r.metrics["max_abs_precession_deg"] < 20.0
@@ -162,7 +166,7 @@ def test_rti_osqp_and_qrqp_match_converged_ipopt_cost():
     sim = Simulator(sc)
     costs = {}
     for solver in ("osqp-rti", "qrqp-rti", "ipopt"):
-        r = sim.run(NMPC.from_scenario(sc, solver=solver), 4.0)
+        r = sim.run(NMPC.from_scenario(sc, solver=solver, **ISSUE3_NMPC), 4.0)
         costs[solver] = closed_loop_cost(sc, r.t, r.x, r.u)
     assert costs["osqp-rti"] == pytest.approx(costs["ipopt"], rel=0.05)
     assert costs["qrqp-rti"] == pytest.approx(costs["ipopt"], rel=0.05)
@@ -172,7 +176,7 @@ def test_rti_osqp_and_qrqp_match_converged_ipopt_cost():
 def test_wave_too_large_is_a_reported_soft_violation_not_an_exception():
     # Hs 1.5 m: about 7.5 times the thesis's wave moment; measured max |theta| 72.5 deg
     sc = load_scenario("thesis-disturbed-periodic-wave", ["wave.height=1.5"])
-    c = make_controller(sc, "nmpc")
+    c = NMPC.from_scenario(sc, **ISSUE3_NMPC)
     r = Simulator(sc).run(c, 10.0)
     st = c.stats()
     assert r.stop_reason == "duration" and np.isfinite(r.x).all()
@@ -243,5 +247,5 @@ def test_first_stage_inner_rates_are_bounded(no_jit):
     # period overshot to 24.6 rad/s against the 10 rad/s limit before the inner rows
     sc = load_scenario("thesis-disturbed-constant")
     sim = Simulator(sc)
-    r = sim.run(NMPC.from_scenario(sc), 0.3)
+    r = sim.run(NMPC.from_scenario(sc, **ISSUE3_NMPC), 0.3)
     assert np.max(np.abs(r.x[:, 1])) <= sc.controller.precession_rate_limit + 0.25
