@@ -127,3 +127,15 @@ def test_preview_is_labelled_an_upper_bound():
     assert "perfect wave forecast" in controller_label("nmpc-preview")
     assert "perfect wave forecast" in controller_label("nmpc", "preview")
     assert controller_label("nmpc-estimated") == "nmpc-estimated"
+
+
+def test_robustness_table_has_a_row_per_case():
+    from gyrostab.studies.robustness import robustness  # lazy: studies import the controllers
+    sc = load_scenario(PRESET, ['controller.kind="nmpc"'])
+    res = robustness(sc, 0.3, noise_deg=(0.5,), model_errors=({"gm0": 0.2},))
+    rows = res.to_dict()["rows"]
+    assert [r["case"] for r in rows] == ["nominal", "noise 0.5 deg", "model gm0 +20%"]
+    assert all(r["held"] and r["disturbance"] == "estimated" for r in rows)
+    assert rows[0]["roll_std_deg"] != rows[1]["roll_std_deg"]
+    with pytest.raises(ParameterError):
+        robustness(sc, 0.3, noise_deg=(-1.0,))
