@@ -198,8 +198,9 @@ class NMPC(Controller):
             known = o.observer_frequency == "known"
             start = (dominant_frequencies(self.disturbance) if known
                      else (roll_natural_frequency(self.model, self.p),))
-            self.observer = DisturbanceObserver(self.model, self.p, self.dt, start,
-                                                estimate_frequency=not known)
+            self.observer = DisturbanceObserver(
+                self.model, self.p, self.dt, start, estimate_frequency=not known,
+                rate_noise=self.spec.measurement_noise[3])
             moments = np.linspace(-2000.0, 2000.0, 401)
             self._heel_grid = (moments, self._heel.table(moments))
         steady = np.array([self.disturbance.wave_steady, self.disturbance.wind_steady])

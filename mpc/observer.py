@@ -50,11 +50,13 @@ OBSERVER_SUBSTEPS = 2
 
 
 class DisturbanceObserver:
-    """Kalman filter on ``[b, c_1, s_1, ...]``; ``frequencies`` in rad/s."""
+    """Kalman filter on ``[b, c_1, s_1, ...]``; ``frequencies`` in rad/s, ``rate_noise``
+    the measured roll rate's noise std (rad/s)."""
 
     def __init__(self, model: GyroRollModel, p, dt: float, frequencies=(),
                  estimate_frequency: bool = False, bias_walk: float = BIAS_WALK,
-                 harmonic_walk: float = HARMONIC_WALK, moment_noise: float = MOMENT_NOISE):
+                 harmonic_walk: float = HARMONIC_WALK, moment_noise: float = MOMENT_NOISE,
+                 rate_noise: float = 0.0):
         self.p, self.dt = np.asarray(p, float), float(dt)
         self.omega0 = np.asarray([w for w in frequencies if w > 0], float)
         self.nh = self.omega0.size
@@ -63,6 +65,9 @@ class DisturbanceObserver:
         q = np.full(n, harmonic_walk ** 2 * dt)
         q[0] = bias_walk ** 2 * dt
         self._Qn, self._Rn = np.diag(q), moment_noise ** 2
+        # a measured roll rate with white noise of std rate_noise (rad/s) puts the noise of
+        # the difference of two samples, sqrt(2) rate_noise / G_3 (N m), on the moment residual
+        self._rate_var = 2.0 * float(rate_noise) ** 2
         ns = 2 * OBSERVER_SUBSTEPS + 1
         step = plant_step_function(model, dt, OBSERVER_SUBSTEPS)
         x = ca.SX.sym("x", NX)
@@ -132,7 +137,7 @@ class DisturbanceObserver:
                 phi = np.concatenate([[1.0], np.column_stack([np.cos(mid), np.sin(mid)]).ravel()])
                 P = self.P + self._Qn
                 Pphi = P @ phi
-                S = phi @ Pphi + self._Rn
+                S = phi @ Pphi + self._Rn + self._rate_var / G[3] ** 2
                 K = Pphi / S
                 measured = float(np.mean(m)) + innov    # the moment over the step, N m
                 self.theta = self.theta + K * innov
