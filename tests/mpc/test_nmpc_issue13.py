@@ -28,17 +28,19 @@ def test_defaults_are_the_tuned_estimating_nmpc():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("limit_deg", [40.0, 70.0])
-def test_closed_loop_precession_within_half_a_degree_of_the_limit(limit_deg):
+@pytest.mark.parametrize("limit_deg,wave_m", [(40.0, 0.2), (70.0, 0.5)])
+def test_closed_loop_precession_within_half_a_degree_of_the_limit(limit_deg, wave_m):
     # issue 13: with the limit at the nodes only, a 40 degree limit was crossed by 1.7 deg.
     # The preview isolates the bound between nodes from the observer's prediction error
     # (measured: 40.13 deg at 40; at 70 the estimated NMPC reached 70.75 with the told
-    # frequency, an error of its moment prediction, not of the grid).
+    # frequency, an error of its moment prediction, not of the grid). A 0.5 m wave makes
+    # the 70 degree limit active (measured 70.05; 53.2 at the preset's 0.2 m).
     sc = load_scenario(PRESET, ['controller.kind="nmpc"', 'controller.disturbance="preview"',
-                                f"controller.precession_bound_deg={limit_deg}"])
+                                f"controller.precession_bound_deg={limit_deg}",
+                                f"wave.height={wave_m}"])
     r = Simulator(sc).run(NMPC(sc), 10.0)
     assert r.metrics["stop_reason"] == "duration"
-    assert r.metrics["max_abs_precession_deg"] <= limit_deg + 0.5
+    assert limit_deg - 1.0 < r.metrics["max_abs_precession_deg"] <= limit_deg + 0.5
 
 
 @dataclasses.dataclass(frozen=True)
