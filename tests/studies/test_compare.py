@@ -54,4 +54,7 @@ def test_unknown_controller_name_is_rejected():
     with pytest.raises(ParameterError) as err:
         parse_controllers("pole,mpc", sc)
     assert err.value.key == "--controllers"
-    assert "nmpc-estimated" in parse_controllers(None, sc)
+    # the default set compares the scenario's NMPC with its other disturbance knowledge
+    assert "nmpc-preview" in parse_controllers(None, sc)       # estimated by default
+    preview = load_scenario("thesis-water-a", ['controller.disturbance="preview"'])
+    assert "nmpc-estimated" in parse_controllers(None, preview)
