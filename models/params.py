@@ -39,6 +39,18 @@ def _choice(section: str, obj, name: str, allowed: tuple[str, ...]) -> None:
     check_choice(f"{section}.{name}", getattr(obj, name), allowed)
 
 
+def _points(key: str, value) -> tuple:
+    """``[[x, y, z], ...]`` (m) as a tuple of float triples; ParameterError otherwise."""
+    allowed = "a non-empty list of [x, y, z] points in m"
+    try:
+        pts = tuple(tuple(float(c) for c in p) for p in value)
+    except (TypeError, ValueError):
+        raise ParameterError(key, value, allowed) from None
+    if not pts or any(len(p) != 3 or not all(math.isfinite(c) for c in p) for p in pts):
+        raise ParameterError(key, value, allowed)
+    return pts
+
+
 def _in_range(section: str, obj, name: str, lo: float, hi: float, lo_open=False) -> None:
     check_number(f"{section}.{name}", getattr(obj, name), lo, hi, lo_open=lo_open)
 
@@ -79,6 +91,13 @@ class Vessel:
     roll_gyradius: float = _f(0.0, "m", "dry roll radius of gyration about G with the gimbal "
                                         "upright (hydrodynamics 'constant'/'bem'); 0: the roll "
                                         "inertia from the components")
+    downflooding_deg: Optional[float] = _f(None, "deg", "heel at which the hull takes water "
+                                           "(IS Code theta_f); unset: watertight, or the angle "
+                                           "from vessel.downflooding_points")
+    downflooding_points: Optional[tuple] = _f(None, "m", "openings as [[x, y, z], ...] (x from "
+                                              "the aft end, y to starboard, z above the keel); "
+                                              "the downflooding angle is the heel at which the "
+                                              "first one immerses (docs/criteria.md#angle-rules)")
 
     def __post_init__(self):
         s = "vessel"
@@ -103,6 +122,11 @@ class Vessel:
                                  "'box', a shipped hull name or a file path")
         if self.lcg > self.length:
             raise ParameterError(f"{s}.lcg", self.lcg, f"at most vessel.length = {self.length} m")
+        if self.downflooding_deg is not None:
+            check_number(f"{s}.downflooding_deg", self.downflooding_deg, 0.0, 180.0, lo_open=True)
+        if self.downflooding_points is not None:
+            object.__setattr__(self, "downflooding_points",
+                               _points(f"{s}.downflooding_points", self.downflooding_points))
 
     @property
     def lcg_m(self) -> float | None:
@@ -272,7 +296,7 @@ class Initial:
                 r(self.roll_deg), r(self.roll_rate_deg_s))
 
 
-CONTROLLER_KINDS = ("pole", "lqr", "lqr-sat", "none", "locked", "nmpc")
+CONTROLLER_KINDS = ("pole", "lqr", "lqr-sat", "none", "locked", "nmpc", "brake")
 
 
 #: NMPC stage weights on scaled [theta, theta_dot, rho, rho_dot]: roll first, almost nothing on
@@ -316,7 +340,7 @@ def model_error_items(value) -> tuple:
 class ControllerSpec:
     """Which controller runs, and its options (u = -K x for the linear laws)."""
 
-    kind: str = _f("pole", "-", "'pole', 'lqr', 'lqr-sat', 'locked', 'nmpc' or 'none'")
+    kind: str = _f("pole", "-", "'pole', 'lqr', 'lqr-sat', 'locked', 'nmpc', 'brake' or 'none'")
     gains: Optional[tuple] = _f(None, "N m per state unit", "explicit K of u = -K x, "
                                 "x = [theta, theta_dot, rho, rho_dot] (rad, rad/s)")
     poles: Optional[tuple] = _f(None, "1/s", "closed-loop poles to place (thesis: all -20)")
@@ -325,6 +349,10 @@ class ControllerSpec:
     lqr_weights: tuple = _f((1.0, 0.1, 100.0, 10.0), "-", "LQR state weights on "
                             "[theta, theta_dot, rho, rho_dot]")
     lqr_input_weight: float = _f(1e-4, "1/(N m)^2", "LQR weight on the motor torque")
+    design: str = _f("sampled", "-", "pole and LQR design: 'sampled' (on the zero-order hold "
+                                     "at simulation.dt: poles z = exp(s dt), the sampled LQR "
+                                     "of the same continuous cost) or 'continuous' (the "
+                                     "thesis's); docs/controllers.md#sampled-data-design")
     # NMPC options (mpc/nmpc.py)
     horizon: float = _f(0.0, "s", "NMPC prediction horizon; 0: half the longest disturbance "
                                   "period, at least 1 s")
@@ -355,6 +383,19 @@ class ControllerSpec:
                                                 "name -> relative error (gm0 = 0.1: the "
                                                 "controller's model uses GM0 x 1.1)",
                                        table=True)
+    # Adaptive precession brake (mpc/brake.py, docs/controllers.md#brake)
+    brake_gain_min: float = _f(0.0, "N m s/rad", "brake: lowest gain; 0: the best-damped gain "
+                                                 "of the sampled linearisation")
+    brake_gain_max: float = _f(0.0, "N m s/rad", "brake: highest gain; 0: the strongest "
+                                                 "that keeps the sampled loop damped")
+    brake_release_s: float = _f(10.0, "s", "brake: time constant of the slow gain decrease")
+    brake_attack_s: float = _f(0.1, "s", "brake: time constant of the fast gain increase")
+    brake_target_fraction: float = _f(0.5, "-", "brake: gain decreases while the precession "
+                                                "is below this fraction of precession_bound_deg")
+    brake_attack_fraction: float = _f(0.8, "-", "brake: gain increases once the precession "
+                                                "passes this fraction of precession_bound_deg")
+    brake_spring: float = _f(0.0, "N m/rad", "brake: centring stiffness, applied only where it "
+                                             "brakes")
 
     def __post_init__(self):
         s = "controller"
@@ -372,11 +413,13 @@ class ControllerSpec:
                       "lqr_input_weight", "torque_weight", "soft_l1_weight", "soft_l2_weight")
         _positive(s, self, "precession_rate_limit")
         _in_range(s, self, "precession_bound_deg", 0.0, 90.0, lo_open=True)
+        _choice(s, self, "design", ("sampled", "continuous"))
         _choice(s, self, "integrator", ("rk4", "rk2", "euler", "collocation"))
         _choice(s, self, "solver", ("osqp-rti", "qrqp-rti", "ipopt"))
         _choice(s, self, "disturbance", ("preview", "estimated"))
         _choice(s, self, "hessian", ("projected", "gauss-newton"))
         _choice(s, self, "observer_frequency", ("known", "estimated"))
+        self._check_brake()
         for name in ("lqr_weights", "weights"):
             value = getattr(self, name)
             if not (isinstance(value, (list, tuple)) and len(value) == 4
@@ -405,6 +448,22 @@ class ControllerSpec:
                                             "NMPC's terminal weight lose their finite "
                                             "solution in floating point at larger weights")
 
+    def _check_brake(self) -> None:
+        """The brake keys: gains and stiffness >= 0, time constants > 0 with the attack the
+        faster, fractions ordered within (0, 1]."""
+        s = "controller"
+        _non_negative(s, self, "brake_gain_min", "brake_gain_max", "brake_spring")
+        _positive(s, self, "brake_release_s")
+        _in_range(s, self, "brake_attack_s", 0.0, self.brake_release_s, lo_open=True)
+        _in_range(s, self, "brake_attack_fraction", 0.0, 1.0, lo_open=True)
+        check_number(f"{s}.brake_target_fraction", self.brake_target_fraction, 0.0,
+                     self.brake_attack_fraction, lo_open=True, hi_open=True)
+        if self.brake_gain_min and self.brake_gain_max \
+                and self.brake_gain_min > self.brake_gain_max:
+            raise ParameterError(f"{s}.brake_gain_min", self.brake_gain_min,
+                                 f"at most controller.brake_gain_max = {self.brake_gain_max:g} "
+                                 "N m s/rad")
+
     @property
     def precession_limit_deg(self) -> float:
         """Deprecated name of :attr:`precession_bound_deg`, deg."""
@@ -420,6 +479,8 @@ class Simulation:
     dt: float = _f(0.01, "s", "control period; the torque is held between samples (thesis 0.01)")
     substeps: int = _f(8, "-", "fixed RK4 steps of the plant inside each control period")
     roll_limit_deg: float = _f(60.0, "deg", "roll beyond which the vehicle counts as lost")
+    metrics_start_s: float = _f(0.0, "s", "start of the window the roll and precession "
+                                          "statistics are taken over (0: the whole run)")
 
     def __post_init__(self):
         s = "simulation"
@@ -433,6 +494,8 @@ class Simulation:
                                  f"at dt = {self.dt})")
         check_integer(f"{s}.substeps", self.substeps, 1, 1000)
         _in_range(s, self, "roll_limit_deg", 0.0, 180.0, lo_open=True)
+        check_number(f"{s}.metrics_start_s", self.metrics_start_s, 0.0, self.duration,
+                     hi_open=True)
         limits.check_run_length(f"{s}.duration", self.duration, self.dt, self.substeps)
 
     @property

@@ -6,12 +6,21 @@ with the supplied work integrated alongside so that the energy identity of
 docs/physics.md#energy-identity can be checked.
 A run ends at its duration, or when ``|theta|`` reaches the
 gyro's loss angle (``gyro.loss_angle_deg``) or ``|rho|`` the roll limit, whichever comes
-first, or when the numbers break (``stop_reason = "diverged"``, below).
+first, or when the numbers break (``stop_reason = "diverged"``, below). A run asked not to stop
+at the roll limit (``stop_at_roll_limit=False``: the comparison's runs) goes on through it;
+``first_limit_s`` and ``time_over_limit_s`` record it either way.
+
+Metrics (:func:`run_metrics`): the roll and precession statistics of
+:func:`models.motion_stats.motion_stats` over the measuring window, from
+``simulation.metrics_start_s`` to the end of the run; a run that lost its gyro (precession at
+the loss angle) or diverged has ``lost_at_s`` and its metrics up to the last instant before
+the loss (docs/study.md#fair-metrics).
 
 Divergence: a control period is *unresolved* when the state at either of its ends is not
 finite, or when the fastest local mode there, the spectral radius ``|lambda|`` of the plant's
-Jacobian ``d xdot / d x`` (the model's own, :attr:`GyroRollModel.jacobians`), times the RK4
-substep ``h = dt / substeps`` exceeds :data:`RK4_STABILITY_LIMIT`. Within a period the torque
+Jacobian ``d xdot / d x`` (the model's own, :attr:`GyroRollModel.jacobians`, by
+:func:`models.local_modes.fastest_local_modes`), times the RK4 substep ``h = dt / substeps``
+exceeds :data:`RK4_STABILITY_LIMIT`. Within a period the torque
 is held, so this Jacobian (independent of ``u``, which enters additively) is exactly what
 governs RK4's error growth; beyond the limit that growth is unbounded (Hairer & Wanner,
 *Solving ODEs II*, sec. IV.2). A run whose first unresolved period starts before its
@@ -27,21 +36,20 @@ go to CasADi in one call.
 """
 from __future__ import annotations
 
-import functools
 import math
 import os
 import time
 from dataclasses import dataclass, field
 
-import casadi as ca
 import numpy as np
-import scipy.linalg
 
+from gyrostab.models.buffered import call, map_rows
 from gyrostab.models.disturbances import Disturbance
-from gyrostab.models.compile_cache import compiled
 from gyrostab.models.dynamics import GyroRollModel, model_for, parameter_vector
 from gyrostab.models.integrators import feedback_batch_simulator, feedback_simulator, plant_step
 from gyrostab.models.limits import check_run_length
+from gyrostab.models.local_modes import fastest_local_modes
+from gyrostab.models.motion_stats import motion_stats
 from gyrostab.models.params import Scenario
 from gyrostab.models.wave_bem import scenario_disturbance
 
@@ -175,28 +183,25 @@ def stop_of(t, theta, rho, theta_limit, rho_limit):
     return reason, endurance, k_end
 
 
-def _spread_deg(values: np.ndarray) -> tuple[float | None, float | None]:
-    """(mean, standard deviation about the mean) of ``values`` (rad) in degrees, equal weight per
-    control instant (population form, ``ddof = 0``); (None, None) for no samples."""
-    if not values.size:
-        return None, None
-    return float(np.degrees(np.mean(values))), float(np.degrees(np.std(values)))
+def metrics_end(reason, k_end) -> np.ndarray:
+    """Per run: the last sample index its metrics use: the stop's ``k_end``, or for a gyro lost
+    at the loss angle (``precession_limit``) the sample before the crossing (at least 0)."""
+    k_end = np.asarray(k_end)
+    return np.where(np.asarray(reason) == "precession_limit", np.maximum(k_end - 1, 0), k_end)
 
 
-def run_metrics(t, x, u, gyro_torque, energy, work, stop_reason, endurance) -> dict:
-    """The metrics of issues 2 and 12 from a run's time series (SI in, degrees out where named).
+def run_metrics(t, x, u, gyro_torque, energy, work, stop_reason, endurance,
+                start_s: float = 0.0) -> dict:
+    """The metrics of issues 2, 12 and 13 from a run's time series (SI in, degrees out where
+    named), over the samples given (the caller cuts a lost run before its loss).
 
-    Over the samples up to the stop: ``mean_roll_deg`` and ``roll_std_deg`` (standard deviation
-    about the mean; ``rms_roll_deg`` is about zero), ``significant_roll_amplitude_deg = 2
-    roll_std_deg`` (the significant height ``H_1/3 = 4 sigma`` of a narrow-band process, halved
-    to an amplitude: Longuet-Higgins, J. Marine Research 11, 1952), and ``mean_precession_deg``
-    and ``precession_std_deg`` the same way (docs/disturbances.md#roll-statistics-of-a-run).
+    The roll and precession statistics are :func:`models.motion_stats.motion_stats` over the
+    window ``t >= start_s`` (s; ``window_s`` the instants used); the torques, the motor energy
+    (J) and the energy balance over every sample given (docs/study.md#fair-metrics).
     """
     roll = x[:, 2]
     finite = np.isfinite(x).all(axis=1) & np.isfinite(energy) & np.isfinite(gyro_torque)
-    rollf = roll[finite]
-    mean_roll, roll_std = _spread_deg(rollf)
-    mean_prec, prec_std = _spread_deg(x[finite, 0])
+    stats = motion_stats(t[finite], x[finite], start_s)
     recovery = None
     if stop_reason == "duration":
         outside = np.abs(np.degrees(roll)) >= RECOVERY_BAND_DEG
@@ -219,14 +224,7 @@ def run_metrics(t, x, u, gyro_torque, energy, work, stop_reason, endurance) -> d
     return {
         "endurance_s": endurance,
         "stop_reason": stop_reason,
-        "max_abs_precession_deg": float(np.degrees(np.max(np.abs(x[finite, 0]), initial=0.0))),
-        "max_abs_roll_deg": float(np.degrees(np.max(np.abs(rollf), initial=0.0))),
-        "rms_roll_deg": float(np.degrees(np.sqrt(np.mean(rollf ** 2)))) if rollf.size else None,
-        "mean_roll_deg": mean_roll,
-        "roll_std_deg": roll_std,
-        "significant_roll_amplitude_deg": None if roll_std is None else 2.0 * roll_std,
-        "mean_precession_deg": mean_prec,
-        "precession_std_deg": prec_std,
+        **stats,
         "max_abs_gyro_torque_Nm": float(np.max(np.abs(gyro_torque[finite]), initial=0.0)),
         "max_abs_motor_torque_Nm": float(np.max(np.abs(u[np.isfinite(u)]), initial=0.0)),
         "recovery_time_s": recovery,
@@ -235,92 +233,6 @@ def run_metrics(t, x, u, gyro_torque, energy, work, stop_reason, endurance) -> d
         if u.size else 0.0,
         "energy_balance_rel_error": rel_error,
     }
-
-
-JACOBIAN_CHUNK = 256  # states per call of the compiled, mapped plant Jacobian
-
-
-@functools.lru_cache(maxsize=16)
-def _jacobian_chunk(model: GyroRollModel):
-    """The model's ``d xdot / d x`` mapped over :data:`JACOBIAN_CHUNK` states, compiled."""
-    x = ca.SX.sym("x", model.nx)
-    d = ca.SX.sym("d", model.nd)
-    p = ca.SX.sym("p", model.p.numel())
-    A = model.jacobians(x, 0.0, d, p)[0]  # u enters additively: A does not depend on it
-    if model.hydro is not None:
-        # With the radiation states: only the structural nonzeros (the memory blocks are
-        # sparse), evaluated by CasADi's virtual machine (compiling the mapped nx^2 Jacobian
-        # takes minutes); rows and columns of the nonzeros returned beside it.
-        rows, cols = A.sparsity().get_triplet()
-        one = ca.Function("plant_jacobian_nz", [x, d, p], [ca.vertcat(*A.nonzeros())])
-        return one.map(JACOBIAN_CHUNK), np.asarray(rows), np.asarray(cols)
-    one = ca.Function("plant_jacobian", [x, d, p], [ca.reshape(A, model.nx ** 2, 1)])
-    return compiled(one.map(JACOBIAN_CHUNK))
-
-
-def _jacobians(model: GyroRollModel, p, X: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """``d xdot / d x`` (n x nx x nx) at the rows of ``X`` (n x nx) and ``d`` (n x nd)."""
-    n, nx = X.shape[0], model.nx
-    if n == 1:  # one state (the controller loop's check): no padded chunk
-        return np.array(model.jacobians(X[0], 0.0, d[0], p)[0])[None, :, :]
-    pad = -n % JACOBIAN_CHUNK
-    Xp = np.vstack([X, np.zeros((pad, nx))]).T
-    dp = np.vstack([d, np.zeros((pad, model.nd))]).T
-    jac = _jacobian_chunk(model)
-    if model.hydro is not None:
-        jac, rows, cols = jac
-        nz = np.hstack([np.array(jac(Xp[:, i:i + JACOBIAN_CHUNK], dp[:, i:i + JACOBIAN_CHUNK],
-                                     p)) for i in range(0, n + pad, JACOBIAN_CHUNK)])[:, :n]
-        out = np.zeros((n, nx, nx))
-        out[:, rows, cols] = nz.T
-        return out
-    out = [np.array(jac(Xp[:, i:i + JACOBIAN_CHUNK], dp[:, i:i + JACOBIAN_CHUNK], p))
-           for i in range(0, n + pad, JACOBIAN_CHUNK)]
-    # column j holds A(x_j) column-major (CasADi reshape)
-    return np.hstack(out)[:, :n].T.reshape(n, nx, nx).transpose(0, 2, 1)
-
-
-@functools.lru_cache(maxsize=64)
-def _balancing(model: GyroRollModel, p: tuple) -> np.ndarray:
-    """Diagonal ``T`` balancing the upright Jacobian (scipy ``matrix_balance``)."""
-    _, (scale, _) = scipy.linalg.matrix_balance(model.linearise(np.array(p))[0], permute=False,
-                                                separate=True)
-    return scale
-
-
-def fastest_local_modes(model: GyroRollModel, p, X: np.ndarray, d: np.ndarray,
-                        below: float | None = None) -> np.ndarray:
-    """Spectral radius ``|lambda|`` (1/s) of the plant Jacobian ``d xdot / d x`` at each state
-    (rows of ``X``, n x 4) with the disturbance ``d`` (n x 2) there; inf where the state or its
-    Jacobian is not finite.
-
-    With ``below`` (1/s), states whose bound ``|lambda| <= ||T^-1 A T||_inf`` (``T`` the
-    diagonal balancing of the upright Jacobian, scipy ``matrix_balance``) is already below it
-    get that bound instead of the eigenvalues: the verdict ``|lambda| <= below`` is the same
-    and the eigenvalues are computed only where they matter."""
-    n = X.shape[0]
-    lam = np.full(n, np.inf)
-    ok = np.isfinite(X).all(axis=1) & np.isfinite(d).all(axis=1)
-    if not ok.any():
-        return lam
-    with np.errstate(all="ignore"):
-        A = _jacobians(model, p, X[ok], d[ok])
-    good = np.isfinite(A).all(axis=(1, 2))
-    rad = np.full(A.shape[0], np.inf)
-    need = good.copy()
-    if below is not None and good.any():
-        scale = _balancing(model, tuple(np.asarray(p, float).ravel()))
-        with np.errstate(all="ignore"):
-            bound = np.abs(A[good] / scale[None, :, None] * scale[None, None, :]).sum(axis=2)
-        bound = bound.max(axis=1)
-        small = bound <= below
-        idx = np.nonzero(good)[0]
-        rad[idx[small]] = bound[small]
-        need[idx[small]] = False
-    if need.any():
-        rad[need] = np.max(np.abs(np.linalg.eigvals(A[need])), axis=1)
-    lam[ok] = rad
-    return lam
 
 
 def first_unresolved(lam: np.ndarray, h: float) -> np.ndarray:
@@ -389,6 +301,7 @@ class Simulator:
         self.theta_limit = math.radians(scenario.gyro.loss_angle_deg)
         self.rho_limit = math.radians(sim.roll_limit_deg)
         self._dist_cache: dict = {}
+        self._elevation_cache: dict = {}
 
     def _steps(self, duration: float | None) -> int:
         """Control periods of a run of ``duration`` s (default the scenario's), checked
@@ -410,11 +323,23 @@ class Simulator:
             self._dist_cache = {steps: self.disturbance.samples(times, self.model.nd)}
         return self._dist_cache[steps]
 
+    def _elevation(self, n: int) -> np.ndarray:
+        """Wave elevation at G (m) at the first ``n`` control instants ``k dt`` (cached for
+        the longest ``n`` asked)."""
+        cached = self._elevation_cache.get("z")
+        if cached is None or cached.size < n:
+            cached = self.disturbance.elevation(self.dt * np.arange(n))
+            self._elevation_cache = {"z": cached}
+        return cached[:n]
+
     # ------------------------------------------------------------------------------------
     def run(self, controller, duration: float | None = None, x0=None,
-            name: str | None = None) -> SimulationResult:
-        """Simulate ``controller`` from ``x0`` (the scenario's initial state by default)."""
+            name: str | None = None, stop_at_roll_limit: bool = True) -> SimulationResult:
+        """Simulate ``controller`` from ``x0`` (the scenario's initial state by default); with
+        ``stop_at_roll_limit`` False the run goes on through the roll limit (it still ends
+        where the gyro is lost or the numbers break)."""
         steps = self._steps(duration)
+        rho_stop = self.rho_limit if stop_at_roll_limit else math.inf
         x0 = self._full_state(self.scenario.initial.state if x0 is None else x0)
         D = self.disturbance_samples(steps)
         if hasattr(controller, "setup"):
@@ -425,10 +350,10 @@ class Simulator:
         if feedback is not None:
             X, U, W = self._run_feedback(feedback, x0, D, steps)
         else:
-            X, U, W = self._run_loop(controller, x0, D, steps)
+            X, U, W = self._run_loop(controller, x0, D, steps, rho_stop)
         wall = time.perf_counter() - wall
         t = self.dt * np.arange(X.shape[0])
-        return self._result(controller, name, t, X, U, W, D, steps, wall)
+        return self._result(controller, name, t, X, U, W, D, steps, wall, rho_stop)
 
     def _full_state(self, x0) -> np.ndarray:
         """``x0`` with the hydrodynamic states (sway velocity, memory) appended at rest when
@@ -451,11 +376,12 @@ class Simulator:
         sim = feedback_simulator(self.model, self.dt, self.substeps, steps)
         # Column k is D[:, k, :] flattened column-major, as CasADi's reshape reads it.
         Dflat = D.transpose(2, 0, 1).reshape(-1, steps)
-        X, U, W = sim(x0, Dflat, self.p, self._gains(K), umax or 0.0)
-        X = np.vstack([x0, np.array(X).T])
-        return X, np.array(U).ravel(), np.array(W).T
+        X, U, W = call(sim, x0, Dflat, self.p, self._gains(K), umax or 0.0)
+        X = np.vstack([x0, X.T])
+        return X, U.ravel(), W.T
 
-    def _run_loop(self, controller, x0, D, steps):
+    def _run_loop(self, controller, x0, D, steps, rho_stop: float | None = None):
+        rho_stop = self.rho_limit if rho_stop is None else rho_stop
         step = plant_step(self.model, self.dt, self.substeps)
         X = np.empty((steps + 1, self.model.nx))
         U = np.empty(steps)
@@ -472,7 +398,7 @@ class Simulator:
             x = np.array(xn).ravel()
             X[k + 1], U[k], W[k] = x, u, np.array(w).ravel()
             if unresolved or not (np.isfinite(x).all() and abs(x[0]) < self.theta_limit
-                                  and abs(x[2]) < self.rho_limit):
+                                  and abs(x[2]) < rho_stop):
                 return X[:k + 2], U[:k + 1], W[:k + 1]
         return X, U, W
 
@@ -482,13 +408,27 @@ class Simulator:
                                   np.asarray(d, float)[None, :], RK4_STABILITY_LIMIT / h)
         return bool(lam[0] * h <= RK4_STABILITY_LIMIT)
 
+    def _limit_times(self, t, X) -> dict:
+        """``first_limit_s``: the first time (s, interpolated as the stop) ``|theta|`` reaches
+        the loss angle or ``|rho|`` the roll limit, None if never; ``time_over_limit_s``: the
+        samples at or past either limit times ``dt`` (s)."""
+        over = (np.abs(X[:, 0]) >= self.theta_limit) | (np.abs(X[:, 2]) >= self.rho_limit)
+        if t.size == 1:  # one sample: nothing to interpolate between
+            first = [t[0] if over[0] else np.nan]
+        else:
+            first = [first_crossings(t, X[:, i], lim)[1][0]
+                     for i, lim in ((0, self.theta_limit), (2, self.rho_limit))]
+        return {"first_limit_s": None if np.isnan(first).all() else float(np.nanmin(first)),
+                "time_over_limit_s": float(np.count_nonzero(over) * self.dt)}
+
     def _sample_disturbance(self, D, n: int) -> np.ndarray:
         """The disturbance (n x nd, N m) at the first ``n`` control instants."""
         return np.vstack([D[:, :, 0].T, D[:, -1:, -1].T])[:n]
 
-    def _result(self, controller, name, t, X, U, W, D, steps, wall) -> SimulationResult:
+    def _result(self, controller, name, t, X, U, W, D, steps, wall,
+                rho_stop: float) -> SimulationResult:
         sc = self.scenario
-        reason, end, k = stop_of(t, X[:, 0], X[:, 2], self.theta_limit, self.rho_limit)
+        reason, end, k = stop_of(t, X[:, 0], X[:, 2], self.theta_limit, rho_stop)
         stop, k_end = str(reason[0]), int(k[0])
         endurance = None if np.isnan(end[0]) else float(end[0])
         dist = self._sample_disturbance(D, X.shape[0])
@@ -507,12 +447,21 @@ class Simulator:
         work = np.concatenate([[0.0], np.cumsum(W[:, 0])])
         impulse = np.concatenate([[0.0], np.cumsum(W[:, 1])])
         good = np.isfinite(X).all(axis=1)
-        Xg = np.where(good[:, None], X, 0.0).T
-        energy = np.where(good, np.array(self.model.energy(Xg, self.p)).ravel(), np.nan)
-        tau = np.where(good, np.array(self.model.counter_torque(Xg, self.p)).ravel(), np.nan)
+        Xg = np.where(good[:, None], X, 0.0)
+        energy = np.where(good, map_rows(self.model.energy, (Xg,), (self.p,))[:, 0], np.nan)
+        tau = np.where(good, map_rows(self.model.counter_torque, (Xg,), (self.p,))[:, 0], np.nan)
         dist = dist[:k_end + 1]
-        elevation = self.disturbance.elevation(t)
-        metrics = run_metrics(t, X, U, tau, energy, work, stop, endurance)
+        elevation = self._elevation(t.size)
+        limits = self._limit_times(t, X)
+        lost_at = diverged_at if stop == "diverged" else None
+        n = int(metrics_end(stop, k_end)) + 1
+        if stop == "precession_limit":  # the gyro is lost: metrics up to the instant before
+            lost_at = endurance
+        if math.isinf(rho_stop) and stop != "diverged":
+            endurance = limits["first_limit_s"]  # time until the first limit, passed or not
+        metrics = run_metrics(t[:n], X[:n], U[:n - 1], tau[:n], energy[:n], work[:n], stop,
+                              endurance, sc.simulation.metrics_start_s)
+        metrics.update(limits, lost_at_s=lost_at)
         metrics["diverged_at_s"], metrics["divergence_hint"] = diverged_at, hint
         metrics["wall_time_s"] = wall
         stats = controller.stats() if hasattr(controller, "stats") else {}
@@ -547,28 +496,27 @@ class Simulator:
         padded = np.vstack([x0s, np.repeat(x0s[-1:], threads * m - n, axis=0)])
         batch = feedback_batch_simulator(self.model, self.dt, self.substeps, steps,
                                          threads * m, threads)
-        X = batch(padded.T, Dflat, self.p, self._gains(K), torque_limit or 0.0)
-        # chunk-major, period-major -> (nx, run, period)
-        X = np.array(X).reshape(nx, threads, steps, m).transpose(0, 1, 3, 2)
-        X = X.reshape(nx, threads * m, steps)[:, :n]
-        X = np.concatenate([x0s.T[:, :, None], X], axis=2)
+        X = call(batch, padded.T, Dflat, self.p, self._gains(K), torque_limit or 0.0)[0].T
+        # rows chunk-major, period-major -> (run, sample, state)
+        X = X.reshape(threads, steps, m, nx).transpose(0, 2, 1, 3)
+        X = np.concatenate([x0s[:, None, :], X.reshape(threads * m, steps, nx)[:n]], axis=1)
         t = self.dt * np.arange(steps + 1)
-        theta, rho = X[0], X[2]
+        theta, rho = X[:, :, 0], X[:, :, 2]
         reason, endurance, k_end = stop_of(t, theta, rho, self.theta_limit, self.rho_limit)
         dist = np.tile(self._sample_disturbance(D, steps + 1), (n, 1))
         h = self.dt / self.substeps
-        lam = fastest_local_modes(self.model, self.p, X.reshape(nx, -1).T, dist,
+        lam = fastest_local_modes(self.model, self.p, X.reshape(-1, nx), dist,
                                   RK4_STABILITY_LIMIT / h)
         k_div = first_unresolved(lam.reshape(n, steps + 1), h)
         diverged = (k_div >= 0) & (k_div < k_end)
         reason = np.where(diverged, "diverged", reason)
         endurance = np.where(diverged, np.nan, endurance)
         k_end = np.where(diverged, k_div, k_end)
-        mask = np.arange(steps + 1)[None, :] <= k_end[:, None]
+        mask = np.arange(steps + 1)[None, :] <= metrics_end(reason, k_end)[:, None]
         with np.errstate(invalid="ignore"):
             max_roll = np.degrees(np.nanmax(np.where(mask, np.abs(rho), 0.0), axis=1))
             max_prec = np.degrees(np.nanmax(np.where(mask, np.abs(theta), 0.0), axis=1))
-        final = np.where(diverged[:, None], np.nan, X[:, :, -1].T)
+        final = np.where(diverged[:, None], np.nan, X[:, -1, :])
         return {"endurance_s": endurance, "stop_reason": reason, "max_abs_roll_deg": max_roll,
                 "max_abs_precession_deg": max_prec, "final_state": final,
                 "diverged_at_s": np.where(diverged, t[np.maximum(k_div, 0)], np.nan)}

@@ -1,5 +1,6 @@
-"""The controllers: pole placement and LQR state feedback, the locked gyro, the NMPC (RTI with
-OSQP) and the disturbance observer. Names are imported on first use.
+"""The controllers: pole placement and LQR state feedback (continuous or sampled-data), the
+locked gyro, the adaptive precession brake, the NMPC (RTI with OSQP) and the disturbance
+observer. Names are imported on first use.
 """
 from __future__ import annotations
 
@@ -14,8 +15,12 @@ _EXPORTS = {
     "lqr": "gyrostab.mpc.linear",
     "place_gains": "gyrostab.mpc.linear",
     "lqr_gains": "gyrostab.mpc.linear",
+    "sampled_place_gains": "gyrostab.mpc.linear",
+    "sampled_lqr_gains": "gyrostab.mpc.linear",
+    "SampledLoop": "gyrostab.mpc.sampled",
     "LockedGyro": "gyrostab.mpc.baselines",
     "saturated_lqr": "gyrostab.mpc.baselines",
+    "PrecessionBrake": "gyrostab.mpc.brake",
     "NMPC": "gyrostab.mpc.nmpc",
     "DisturbanceObserver": "gyrostab.mpc.observer",
 }

@@ -7,10 +7,10 @@ simulator; its ``endurance_s`` (time until the precession or roll limit) is capp
 run's duration. The front per controller is the set of masses not dominated by a lighter or
 equal flywheel that holds as long or longer.
 
-The default design scenario (preset ``design-wave-hold``) is a regular beam sea of 0.4 m at
-Tz 1.9 s, twice the Stockholm Hs at Nacka Strand's period, with a 10 degree roll limit: the
-hull alone rolls far past 10 degrees in it, so a light flywheel loses the craft and the time
-held grows with mass until it lasts the whole run.
+The default design scenario (preset ``design-wave-hold``) is a regular beam sea of 0.6 m at
+Tz 1.9 s, three times the Stockholm Hs at Nacka Strand's period, with a 10 degree roll limit:
+the hull alone (with its viscous damping) rolls to about 11 degrees in it, so a light flywheel
+loses the craft and the time held grows with mass until it lasts the whole run.
 """
 from __future__ import annotations
 
@@ -36,11 +36,18 @@ def flywheel_overrides(design: dict) -> dict:
             "thickness": design["thickness_m"], "spin": design["spin_rad_s"]}
 
 
+#: The run metrics each controller's row carries (:func:`models.simulator.run_metrics`).
+ROW_METRICS = ("lost_at_s", "max_abs_precession_deg", "rms_roll_deg", "mean_roll_deg",
+               "roll_std_deg", "max_abs_roll_deg")
+
+
 def endurance_metrics(scenario: Scenario, controllers=DEFAULT_CONTROLLERS,
                       duration: float | None = None, sizing_options=None) -> dict:
     """For the scenario's ``gyro.mass``: the max-momentum flywheel and each controller's
-    endurance (s, capped at ``duration``), stop reason, peak precession and roll RMS. A run
-    that diverged (numbers broke, not the craft) has no endurance (None) and its time."""
+    endurance (s, capped at ``duration``), stop reason, the time the gyro was lost, peak
+    precession and the roll statistics of :func:`models.motion_stats.motion_stats` (deg, up to
+    the stop). A run that diverged (numbers broke, not the craft) has no endurance (None) and
+    its time."""
     from gyrostab.models.simulator import Simulator  # lazy: start-up (SciPy)
     from gyrostab.mpc.factory import make_controller  # lazy: start-up (the controllers)
     from gyrostab.sizing.static import max_momentum_design  # lazy: start-up (CasADi)
@@ -67,8 +74,8 @@ def endurance_metrics(scenario: Scenario, controllers=DEFAULT_CONTROLLERS,
         out[f"{kind}.held"] = held
         out[f"{kind}.stop_reason"] = m["stop_reason"]
         out[f"{kind}.diverged_at_s"] = m.get("diverged_at_s")
-        out[f"{kind}.max_abs_precession_deg"] = m["max_abs_precession_deg"]
-        out[f"{kind}.rms_roll_deg"] = m["rms_roll_deg"]
+        for key in ROW_METRICS:
+            out[f"{kind}.{key}"] = m[key]
     return out
 
 
@@ -95,6 +102,8 @@ class EnduranceFront:
     duration_s: float
     controllers: tuple
     rows: list = field(default_factory=list)
+    #: Warning lines about the study (e.g. the flywheel varied under pinned gains).
+    warnings: list = field(default_factory=list)
 
     def fronts(self) -> dict:
         """Controller -> list of booleans (row on that controller's non-dominated front)."""
@@ -107,11 +116,11 @@ class EnduranceFront:
         return out
 
     def to_dict(self) -> dict:
-        """JSON-ready: scenario name, run length (s), controllers, the per-mass rows and
-        :meth:`fronts`."""
+        """JSON-ready: scenario name, run length (s), controllers, the per-mass rows,
+        :meth:`fronts` and the warning lines."""
         return {"scenario": self.scenario, "duration_s": self.duration_s,
                 "controllers": list(self.controllers), "rows": self.rows,
-                "front": self.fronts()}
+                "front": self.fronts(), "warnings": list(self.warnings)}
 
     def table_rows(self) -> list[dict]:
         """One flat row per mass with a ``CONTROLLER.on_front`` column per controller."""
