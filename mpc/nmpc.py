@@ -87,6 +87,13 @@ def dominant_frequencies(disturbance: Disturbance) -> tuple:
     return tuple(out)
 
 
+def wind_frequencies(disturbance: Disturbance) -> tuple:
+    """A periodic wind's frequency (rad/s; ``2 pi / wind.period``), or nothing."""
+    if disturbance.wind_amp and disturbance.wind_freq > 0:
+        return (float(disturbance.wind_freq),)
+    return ()
+
+
 def controller_parameters(p, spec) -> np.ndarray:
     """The parameter vector of the controller's own model: the plant's ``p`` with each
     ``controller.model_error`` entry applied, ``p_i (1 + e_i)`` (model mismatch)."""
@@ -196,8 +203,11 @@ class NMPC(Controller):
         self.observer = None
         if o.disturbance == "estimated":
             known = o.observer_frequency == "known"
+            # estimated: the wave's frequency starts at the roll natural frequency; a
+            # periodic wind's is the scenario's wind period (wind.period)
             start = (dominant_frequencies(self.disturbance) if known
-                     else (roll_natural_frequency(self.model, self.p),))
+                     else (roll_natural_frequency(self.model, self.p),)
+                     + wind_frequencies(self.disturbance))
             self.observer = DisturbanceObserver(
                 self.model, self.p, self.dt, start, estimate_frequency=not known,
                 rate_noise=self.spec.measurement_noise[3])

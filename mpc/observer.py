@@ -13,18 +13,18 @@ residual of the model's own plant step (:func:`models.integrators.plant_step_fun
 dF/dM``, and the roll-rate row gives the moment error ``r_3 / G_3`` (N m).
 
 With ``estimate_frequency`` the first harmonic's frequency is measured online instead of
-being told: the reconstructed moment ``M_hat + r_3 / G_3`` less its steady part ``b`` is a
-wave signal whose mean zero up-crossing interval is its mean period (Rice 1944, "Mathematical
-analysis of random noise", sec. 3.3; Kedem 1986, "Spectral analysis and discrimination by
-zero-crossings", Proc. IEEE 74(11)); crossings are counted with a hysteresis of a fraction of
-the estimated amplitude (noise does not add crossings) and timed by linear interpolation, and
-``omega = 2 pi (n - 1) / (t_n - t_1)`` over the last ``ZC_WINDOW`` up-crossings. Until three
-crossings are seen the observer keeps its first guess. The other harmonics (a periodic
-wind's) keep their frequencies.
+being told. The reconstructed moment ``M_hat + r_3 / G_3`` less the other harmonics (a periodic
+wind's, at the period of the scenario's wind) is differenced sample to sample (which removes
+its steady part exactly and keeps a sinusoid's frequency) and band-passed
+(:class:`mpc.bandpass.BandPass`, from ``BAND[0]`` to ``BAND[1]`` times the first guess, the
+roll natural frequency), so neither the mean nor a slow wind sets the measurement; its
+frequency comes from the lagged autocorrelation (:class:`mpc.frequency.LagFrequencyEstimator`:
+exact for a regular wave, the mean zero-crossing frequency ``sqrt(m2 / m0)`` of a sea), with a
+forgetting time of ``FORGET_S``. The estimate is frozen at the first guess for the first
+``SETTLE_S`` and whenever the measurement leaves the band. Only past samples are used.
 """
 from __future__ import annotations
 
-import math
 
 import casadi as ca
 import numpy as np
@@ -32,20 +32,30 @@ import numpy as np
 from gyrostab.models.compile_cache import compiled
 from gyrostab.models.dynamics import ND, NP, NX, GyroRollModel
 from gyrostab.models.integrators import plant_step_function
+from gyrostab.mpc.bandpass import BandPass
+from gyrostab.mpc.frequency import LagFrequencyEstimator
 
 #: Default noise levels: moment random walks in N m / sqrt(s), measurement noise in N m.
 BIAS_WALK, HARMONIC_WALK, MOMENT_NOISE = 50.0, 150.0, 5.0
-#: Up-crossings over which the mean period is measured (about this many wave periods).
-ZC_WINDOW = 9
-#: Hysteresis of the crossing count: this fraction of the estimated wave amplitude (and at
-#: least three times the moment noise, N m) must be passed on both sides between crossings.
-ZC_HYSTERESIS = 0.3
-#: Initial standard deviation of ``b, c_i, s_i``, N m. Larger than any moment the gimbal can
+#: Pass band of the frequency measurement, multiples of the first guess (rad/s / rad/s).
+BAND = (0.5, 3.0)
+#: Forgetting time constant of the frequency measurement, s (about two wave periods).
+FORGET_S = 3.0
+#: Data seen before the measured frequency replaces the first guess, s.
+SETTLE_S = 0.5
+#: Initial standard deviation of ``c_i, s_i``, N m. Larger than any moment the gimbal can
 #: hold (2 H sin(70 deg) / 1 s is about 790 N m), so the first residuals set the estimate
 #: instead of a prior of zero: measured on thesis-disturbed-periodic-wave, the estimated
 #: NMPC's closed-loop cost over 2-20 s was 0.41 with 300 N m and is 0.35 with 1000 N m
 #: (preview: 0.335); 100 N m gave 0.60 (tests/mpc/test_observer.py).
 INITIAL_STD = 1000.0
+#: Initial standard deviation of the steady moment ``b``, N m: a 15 m/s wind on the thesis's
+#: 3.25 m^2 at 0.8 m is 350 N m, the 5 m/s of the presets 40 N m. A wide prior on ``b`` let the
+#: first residuals split between ``b`` and a slow harmonic that look alike over a second
+#: (b = 180 N m against a true 0 on thesis-disturbed-periodic); measured over 20 s, the
+#: estimated NMPC's roll std there was 3.2 deg with 100 N m and 3.0 with 30; with 1000 N m it
+#: lost its gyro at 1.7 s, and on design-wave-hold at 0.4 s.
+INITIAL_BIAS_STD = 100.0
 OBSERVER_SUBSTEPS = 2
 
 
@@ -81,6 +91,12 @@ class DisturbanceObserver:
         self._F = compiled(ca.Function("observer_step", [x, u, m, pp],
                                        [ca.substitute(ca.vertcat(xn, G), delta, 0)]))
         self._tau = np.arange(ns) * dt / (ns - 1)
+        self._band = None
+        if self.estimate_frequency and self.nh:
+            self.band = (BAND[0] * self.omega0[0], BAND[1] * self.omega0[0])
+            self._band = BandPass(*self.band, dt)
+            self._freq = LagFrequencyEstimator(self.omega0[0], dt, self.band, FORGET_S,
+                                               SETTLE_S)
         self.reset()
 
     # ------------------------------------------------------------------------------------
@@ -90,12 +106,14 @@ class DisturbanceObserver:
         n = 1 + 2 * self.nh
         self.theta = np.zeros(n)
         self.P = np.diag(np.full(n, INITIAL_STD ** 2))
+        self.P[0, 0] = INITIAL_BIAS_STD ** 2
         self.omega = self.omega0.copy()
         self.phase = np.zeros(self.nh)
         self._prev = None
-        self._armed = False          # the moment was below -hysteresis since the last crossing
-        self._last = None            # (t, moment - b) of the previous sample
-        self._crossings: list = []   # times of the last up-crossings, s
+        self._last = None            # the last wave part of the measured moment, N m
+        if self._band is not None:
+            self._band.reset()
+            self._freq.reset()
         self.updates = 0
 
     def _moment(self, phase_offsets: np.ndarray) -> np.ndarray:
@@ -143,23 +161,12 @@ class DisturbanceObserver:
                 self.theta = self.theta + K * innov
                 self.P = P - np.outer(K, Pphi)
                 self.updates += 1
-                if self.estimate_frequency and self.nh:
-                    self._count_crossing(t, measured - self.theta[0])
+                if self._band is not None:   # less the other harmonics; b: the band-pass
+                    rest = float(self.theta[3::2] @ np.cos(mid[1:])
+                                 + self.theta[4::2] @ np.sin(mid[1:]))
+                    wave = measured - rest
+                    if self._last is not None:
+                        self.omega[0] = self._freq(self._band(wave - self._last))
+                    self._last = wave
             self.phase = self.phase + self.omega * (t - t_prev)
         self._prev = (t, x)
-
-    def _count_crossing(self, t: float, y: float):
-        """Zero up-crossings of the wave part ``y`` (N m) of the measured moment, and the
-        first harmonic's frequency (rad/s) from their mean interval (module docstring)."""
-        h = max(ZC_HYSTERESIS * float(np.max(self.amplitudes)), 3 * math.sqrt(self._Rn))
-        if y < -h:
-            self._armed = True
-        last, self._last = self._last, (t, y)
-        if not (self._armed and last is not None and last[1] < 0.0 <= y):
-            return
-        self._armed = False
-        t0, y0 = last
-        self._crossings = (self._crossings + [t0 + (t - t0) * (-y0) / (y - y0)])[-ZC_WINDOW:]
-        n = len(self._crossings)
-        if n >= 3:
-            self.omega[0] = 2 * math.pi * (n - 1) / (self._crossings[-1] - self._crossings[0])
