@@ -110,7 +110,7 @@ class DisturbanceObserver:
         self.omega = self.omega0.copy()
         self.phase = np.zeros(self.nh)
         self._prev = None
-        self._last = None            # the last wave part of the measured moment, N m
+        self._last = None            # (moment N m, phases rad) of the previous step
         if self._band is not None:
             self._band.reset()
             self._freq.reset()
@@ -161,12 +161,20 @@ class DisturbanceObserver:
                 self.theta = self.theta + K * innov
                 self.P = P - np.outer(K, Pphi)
                 self.updates += 1
-                if self._band is not None:   # less the other harmonics; b: the band-pass
-                    rest = float(self.theta[3::2] @ np.cos(mid[1:])
-                                 + self.theta[4::2] @ np.sin(mid[1:]))
-                    wave = measured - rest
-                    if self._last is not None:
-                        self.omega[0] = self._freq(self._band(wave - self._last))
-                    self._last = wave
+                if self._band is not None:
+                    self._measure_frequency(measured, mid)
             self.phase = self.phase + self.omega * (t - t_prev)
         self._prev = (t, x)
+
+    def _measure_frequency(self, measured: float, mid: np.ndarray) -> None:
+        """The first harmonic's frequency (rad/s) from the step's measured moment (N m) at the
+        phases ``mid`` (rad): its change since the last step less that of the other
+        harmonics, both with the current estimate (its own updates are no signal), band-passed
+        and measured (module docstring)."""
+        if self._last is not None:
+            m0, mid0 = self._last
+            c, s = self.theta[3::2], self.theta[4::2]
+            others = float(c @ (np.cos(mid[1:]) - np.cos(mid0[1:]))
+                           + s @ (np.sin(mid[1:]) - np.sin(mid0[1:])))
+            self.omega[0] = self._freq(self._band(measured - m0 - others))
+        self._last = (measured, mid.copy())

@@ -64,3 +64,25 @@ def test_observer_measures_the_wave_frequency_from_the_roll_natural_frequency():
     assert w0 == pytest.approx(2.37, abs=0.01)
     obs = _observe(sim, r, w0, estimate_frequency=True)
     assert obs.omega[0] == pytest.approx(w, rel=0.03)
+
+
+def test_observer_measures_the_wave_frequency_beside_a_periodic_wind():
+    # issue 13: zero crossings of the moment counted the 5 s wind (358 N m against the wave's
+    # 238 N m) and the estimated NMPC reached 21 deg of roll std; the wind harmonic at the
+    # scenario's wind period is taken out and the rest differenced and band-passed
+    from gyrostab.mpc.nmpc import roll_natural_frequency  # lazy: only this test needs it
+
+    sc = load_scenario("thesis-disturbed-periodic")
+    sim, r = _run(sc, 10.0)
+    d = sim.disturbance
+    w0 = roll_natural_frequency(sim.model, sim.p)
+    obs = DisturbanceObserver(sim.model, sim.p, sim.dt, (w0, d.wind_freq), True)
+    u_prev = None
+    seen = []
+    for k in range(len(r.t)):
+        obs.update(r.t[k], r.x[k], u_prev)
+        u_prev = r.u[k] if k < len(r.u) else None
+        seen.append(obs.omega[0])
+    assert obs.omega[1] == d.wind_freq                       # the wind's is not estimated
+    assert obs.omega[0] == pytest.approx(d.wave_freq[0], rel=0.02)
+    assert seen[int(round(3.0 / sim.dt))] == pytest.approx(d.wave_freq[0], rel=0.05)
