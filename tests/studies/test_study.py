@@ -122,8 +122,11 @@ def test_summary_answers_the_three_questions_with_their_figures(quick_study):
     assert "(a) Does this hull need a gyro?** Yes" in text
     failed = _section(report, "summary")["failed"]
     assert any(f.startswith("criteria msa-small-workboat without the gyro") for f in failed)
-    # the study's nmpc knows the wave by preview: said to be an upper bound
-    assert "perfect forecast" in text and "upper bound" in text
+    # the study's nmpc estimates the disturbance (the default since issue 13): the answer says
+    # it needs no wave forecast (the preview's upper-bound caveat: tests/studies/
+    # test_study_summary.py, on constructed results)
+    block = next(b for b in text.split("\n\n") if "(c) Which controller?" in b)
+    assert "needs no wave forecast (disturbance knowledge: estimated)" in block
     assert text.index("**(a)") < text.index("**(b)") < text.index("**(c)")
     md = (out / "report.md").read_text()
     assert md.index('<a id="summary"></a>') < md.index('<a id="stability"></a>')
