@@ -8,11 +8,11 @@ frequency-domain studies run their controller designs and response operators und
 :func:`one_blas_thread` (threadpoolctl, which sets every loaded BLAS's thread count and
 restores it on exit).
 
-The command line goes further (:func:`one_blas_thread_per_process`): every command but
-``gyrostab hydro`` (whose boundary-element solves are large dense matrices) runs with one BLAS
-thread per process, set before NumPy loads, so that a study's two worker processes on two cores
-do not each start a second BLAS thread per call. A thread count the user has set in the
-environment is kept.
+The command line, started as a process, goes further
+(:func:`one_blas_thread_per_process`): every command but ``gyrostab hydro`` (whose
+boundary-element solves are large dense matrices) runs with one BLAS thread per process, set
+before NumPy loads, so that a study's two worker processes on two cores do not each start a
+second BLAS thread per call. A thread count the user has set in the environment is kept.
 """
 from __future__ import annotations
 

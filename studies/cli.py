@@ -46,14 +46,15 @@ def _show_note(message, category, filename, lineno, file=None, line=None):
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line ``argv`` (default ``sys.argv[1:]``); the exit status: the command's, 2
-    for a reported error, 130 when interrupted. Every command but ``hydro`` runs on one BLAS
-    thread per process (:func:`models.blas_threads.one_blas_thread_per_process`: small matrices
-    gain nothing from a second thread and a loaded machine makes each call wait for it)."""
-    args_in = sys.argv[1:] if argv is None else list(argv)
-    if not args_in or args_in[0] != "hydro":
+    for a reported error, 130 when interrupted. Started as the process's command line
+    (``argv`` None: the ``gyrostab`` script, ``python -m gyrostab``), every command but ``hydro``
+    runs on one BLAS thread per process (:func:`models.blas_threads.one_blas_thread_per_process`:
+    small matrices gain nothing from a second thread and a loaded machine makes each call wait
+    for it); called with ``argv`` from other code, the caller's process is left as it is."""
+    if argv is None and sys.argv[1:2] != ["hydro"]:
         one_blas_thread_per_process()
     parser = build_parser()
-    args = parser.parse_args(args_in)
+    args = parser.parse_args(argv)
     warnings.simplefilter("default", DeprecatedKeyWarning)  # renamed keys: tell the user
     warnings.showwarning = _show_note
     try:
