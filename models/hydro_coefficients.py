@@ -14,7 +14,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
 from dataclasses import dataclass, replace
 from importlib import resources
 from pathlib import Path
@@ -23,6 +22,7 @@ import numpy as np
 
 from gyrostab.models import bem
 from gyrostab.models.atomic import write_text_atomic
+from gyrostab.models.compile_cache import cache_home
 from gyrostab.models.constants import GRAVITY_M_S2, SEA_WATER_DENSITY_KG_M3
 from gyrostab.models.errors import ParameterError
 from gyrostab.models.wetted_mesh import wetted_mesh
@@ -180,11 +180,9 @@ def cache_key(mesh, periods, g, capytaine_version: str | None) -> str:
 
 
 def cache_root() -> Path:
-    """The BEM cache folder: ``bem`` under $GYROSTAB_CACHE, else ~/.cache/gyrostab."""
-    root = os.environ.get("GYROSTAB_CACHE") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
-        "gyrostab")
-    return Path(root) / "bem"
+    """The BEM cache folder: ``bem`` under the project's cache folder
+    (:func:`models.compile_cache.cache_home`)."""
+    return cache_home() / "bem"
 
 
 def _complex(z) -> dict:
