@@ -16,7 +16,9 @@ longitudinal direction. The heeling lever is ``GZ = (y_B - y_G) cos(phi) + (z_B 
 """
 from __future__ import annotations
 
+import collections
 import functools
+import hashlib
 import math
 from dataclasses import dataclass
 
@@ -484,7 +486,42 @@ def cross_curves(hull: Hull, displacements_kg, angles_rad, lcg_m: float | None =
 
     KN is the GZ of G on the keel line (z = hull.z_min, y = 0); with free trim the trim is solved
     for that G (its small dependence on KG is neglected). docs/hydrostatics.md#gz-curve.
+    Kept per hull geometry and arguments (:data:`_CROSS_CURVES`): a sizing builds its hull model
+    several times (per criteria set, per front) over the same displacements.
     """
+    key = _cross_curve_key(hull, displacements_kg, angles_rad, lcg_m, water_density, free_trim)
+    if key is not None and key in _CROSS_CURVES:
+        _CROSS_CURVES.move_to_end(key)
+        return _CROSS_CURVES[key].copy()
+    out = _cross_curves(hull, displacements_kg, angles_rad, lcg_m, water_density, free_trim)
+    if key is not None:
+        _CROSS_CURVES[key] = out.copy()
+        while len(_CROSS_CURVES) > _CROSS_CURVES_KEPT:
+            _CROSS_CURVES.popitem(last=False)
+    return out
+
+
+#: Cross curves computed in this process, by :func:`_cross_curve_key` (least recently used out).
+_CROSS_CURVES: collections.OrderedDict = collections.OrderedDict()
+_CROSS_CURVES_KEPT = 16
+
+
+def _cross_curve_key(hull, displacements_kg, angles_rad, lcg_m, water_density, free_trim):
+    """SHA-256 of a section hull's stations and half-sections and of the arguments (None for a
+    mesh hull: its cross curves are not kept)."""
+    if _is_mesh(hull) or not hasattr(hull, "halves"):
+        return None
+    h = hashlib.sha256(repr((lcg_m, float(water_density), bool(free_trim))).encode())
+    for a in (hull.x, *hull.halves, np.atleast_1d(np.asarray(displacements_kg, float)),
+              np.atleast_1d(np.asarray(angles_rad, float))):
+        a = np.ascontiguousarray(a, float)
+        h.update(repr(a.shape).encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
+def _cross_curves(hull, displacements_kg, angles_rad, lcg_m, water_density, free_trim):
+    """:func:`cross_curves`, computed."""
     if _is_mesh(hull):
         return mesh_cross_curves(hull, displacements_kg, angles_rad, lcg_m, water_density,
                                  free_trim)
