@@ -53,8 +53,32 @@ class SteadyHeel:
         return rho
 
     def table(self, moments: np.ndarray) -> np.ndarray:
-        """``rho_ref`` for a grid of steady roll moments entering as ``d = [M, 0]``."""
-        return np.array([self(np.array([m, 0.0])) for m in np.asarray(moments, float)])
+        """``rho_ref`` for a grid of steady roll moments entering as ``d = [M, 0]`` (N m):
+        the Newton iteration of :meth:`__call__` from 0 run on all moments at once (one mapped
+        residual call per iteration), each moment stopping where the scalar one does."""
+        m = np.asarray(moments, float).ravel()
+        n = m.size
+        d = np.vstack([m, np.zeros((ND - 1, n))])
+        fn = self._fn.map(n) if n else None
+        rho = np.zeros(n)
+        active = m != 0.0            # a zero moment is upright (the scalar call's shortcut)
+        failed = np.zeros(n, bool)
+        for _ in range(30):
+            if not active.any():
+                break
+            r, dr = (np.asarray(v).ravel() for v in fn(rho, d))
+            bad = active & ((dr == 0) | ~np.isfinite(r))
+            failed |= bad
+            active &= ~bad
+            with np.errstate(all="ignore"):
+                step = np.where(active, -r / np.where(dr == 0, 1.0, dr), 0.0)
+            rho = rho + np.clip(step, -0.2, 0.2)
+            active &= ~(np.abs(step) < 1e-12)
+        if n:
+            r_end = np.asarray(fn(rho, d)[0]).ravel()
+            failed |= ~(np.isfinite(rho) & (np.abs(rho) < MAX_HEEL)) | (np.abs(r_end) > 1e-6)
+        failed &= m != 0.0
+        return np.where(failed | (m == 0.0), 0.0, rho)
 
 
 def reference_state(rho_ref: float) -> np.ndarray:
