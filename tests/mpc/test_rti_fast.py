@@ -18,5 +18,5 @@ def test_heel_table_equals_the_scalar_newton_on_every_moment():
     table = heel.table(moments)
     np.testing.assert_allclose(table, scalar, rtol=0, atol=1e-12)
     assert np.count_nonzero(table) >= 8          # the small moments have a heel
-    assert table[moments == 0.0] == 0.0 and table[-3] == 0.0   # upright; capsizing -> 0
+    assert np.all(table[moments == 0.0] == 0.0) and table[-3] == 0.0   # upright; capsizing
     assert heel.table(np.array([])).shape == (0,)
