@@ -32,7 +32,8 @@ from gyrostab.mpc.heel import SteadyHeel
 from gyrostab.mpc.nlp import IpoptSolver
 from gyrostab.mpc.nmpc_options import NOMINAL_RATE, NMPCOptions, with_options
 from gyrostab.mpc.observer import DisturbanceObserver
-from gyrostab.mpc.rti import CostData, RTISolver
+from gyrostab.mpc.qp_build import compiled_stage_functions
+from gyrostab.mpc.rti import EIG_FLOOR, CostData, RTISolver
 
 SOLVER_KINDS = {"osqp-rti": ("rti", "osqp"), "qrqp-rti": ("rti", "qrqp"), "ipopt": ("nlp", None)}
 #: RTI iterations on the first sample of a run (cold start), so the first move is converged.
@@ -58,6 +59,17 @@ def _inner_rates(*key):
 @functools.lru_cache(maxsize=64)
 def _qp_data_cached(key: tuple, N: int, jit: bool):
     return ocp.qp_data_function(_prediction(*key), N, _inner_rates(*key))
+
+
+@functools.lru_cache(maxsize=64)
+def _stage_functions_cached(key: tuple, jit: bool):
+    return compiled_stage_functions(_prediction(*key), _inner_rates(*key), EIG_FLOOR)
+
+
+def _stage_functions(key: tuple):
+    """The compiled per-stage QP functions of the RTI build (:mod:`mpc.qp_build`), cached
+    per prediction and JIT setting (as :func:`_qp_data`)."""
+    return _stage_functions_cached(key, jit_enabled())
 
 
 def _qp_data(key: tuple, N: int):
@@ -191,9 +203,9 @@ class NMPC(Controller):
         self.lqr_gain = self.lqr_gain_scaled * self.us / self.xs
         kind, engine = SOLVER_KINDS[o.solver]
         if kind == "rti":
-            qp = _qp_data(key, N)
-            self.solver = RTISolver(N, qp, self.cost, engine=engine, hessian=o.hessian,
-                                    inner_rates=self.intervals - 1)
+            self.solver = RTISolver(N, None, self.cost, engine=engine, hessian=o.hessian,
+                                    inner_rates=self.intervals - 1,
+                                    stage_functions=_stage_functions(key))
         else:
             self.solver = IpoptSolver(N, step, self.cost, inner=_inner_rates(*key))
         self._offsets = stage_offsets(hk)

@@ -26,13 +26,17 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
+import scipy.sparse as sp
 
 from gyrostab.mpc.ocp import NS, NX, NZ, Layout, QPStructure
+from gyrostab.mpc.qp_build import BufferedCall, qp_build_function
 
 EIG_FLOOR = 1e-6          # smallest eigenvalue kept in a projected stage block (scaled units)
 HESSIANS = ("projected", "gauss-newton")
 ENGINES = ("osqp", "qrqp")
 OSQP_OK = ("solved", "solved inaccurate")
+#: OSQP's infinity (``OSQP_INFTY``): bounds beyond it are no bounds.
+OSQP_INFINITY = 1e30
 #: OSQP settings: tolerances tight enough for the LQR-equivalence test and the closed-loop
 #: cost, warm start on, a bounded iteration count so one step stays inside the period.
 OSQP_SETTINGS = dict(verbose=False, eps_abs=1e-5, eps_rel=1e-5, max_iter=4000,
@@ -81,6 +85,29 @@ class Shift:
         return (1 - a) * arr[self.i0] + a * arr[self.i1]
 
 
+class FlatShift:
+    """Several :class:`Shift` s applied to one flat vector in one fancy-index: ``groups`` are
+    ``(index, shift)`` pairs, ``index`` (n, ...) the vector's positions of the values that
+    ``shift`` moves along its first axis; positions in no group keep their value. Same
+    numbers as applying each group's shift in turn."""
+
+    def __init__(self, size: int, groups):
+        self.i0 = np.arange(size)
+        self.i1 = np.arange(size)
+        self.a = np.zeros(size)
+        for index, sh in groups:
+            index = np.asarray(index)
+            a = np.broadcast_to(sh.a.reshape((-1,) + (1,) * (index.ndim - 1)), index.shape)
+            self.i0[index] = index[sh.i0]
+            self.i1[index] = index[sh.i1]
+            self.a[index] = a
+        self._b = 1.0 - self.a
+
+    def __call__(self, vec: np.ndarray) -> np.ndarray:
+        """The shifted copy of the flat ``vec``."""
+        return self._b * vec[self.i0] + self.a * vec[self.i1]
+
+
 class Iterate:
     """The primal iterate ``w`` and dynamics multipliers ``lam`` (N x 4) with shifting on
     the grid of stage lengths ``hk``."""
@@ -91,6 +118,7 @@ class Iterate:
         self.lam = np.zeros((layout.N, NX))
         self.node_times = np.concatenate([[0.0], np.cumsum(hk)])
         self._shifts: dict = {}
+        self._flat: dict = {}
 
     def reset(self, z0: np.ndarray | None = None):
         """Zero the iterate and multipliers; with ``z0`` every node starts at that scaled state."""
@@ -107,14 +135,23 @@ class Iterate:
             self._shifts[key] = (Shift(T, s), Shift(T[:-1], s), Shift(T[1:], s))
         return self._shifts[key]
 
+    def flat_shifts(self, s: float) -> tuple:
+        """:class:`FlatShift` s of the whole ``w`` and of the flat multipliers ``lam``."""
+        key = round(s, 12)
+        if key not in self._flat:
+            L = self.L
+            nodes, stages, slacks = self.shifts(s)
+            self._flat[key] = (
+                FlatShift(L.nw, ((L.z_all, nodes), (L.v_all, stages), (L.s_all, slacks))),
+                FlatShift(L.N * NX, ((np.arange(L.N * NX).reshape(L.N, NX), stages),)))
+        return self._flat[key]
+
     def shift(self, s: float):
-        """Advance the iterate by ``s`` seconds."""
-        L = self.L
-        nodes, stages, slacks = self.shifts(s)
-        za, va, sa = L.z_all, L.v_all, L.s_all
-        w = self.w
-        w[za], w[va], w[sa] = nodes(w[za]), stages(w[va]), slacks(w[sa])
-        self.lam = stages(self.lam)
+        """Advance the iterate by ``s`` seconds (nodes, inputs and slacks each interpolated
+        on their own grid, one fancy-index for all)."""
+        fw, flam = self.flat_shifts(s)
+        self.w[:] = fw(self.w)
+        self.lam = flam(self.lam.ravel()).reshape(self.L.N, NX)
 
     @property
     def Z(self) -> np.ndarray:
@@ -145,16 +182,23 @@ def project_psd(blocks: np.ndarray, floor: float = EIG_FLOOR) -> np.ndarray:
 class RTISolver:
     """RTI on the QP of :mod:`mpc.ocp`: ``solve(z0, D, p, zref)`` updates the iterate.
 
-    ``qp_data`` is the one CasADi Function giving all stage Jacobians, defects and
-    Hessians; the QP pattern never changes, so OSQP is set up once and only updated.
+    With ``stage_functions`` (``(stage, inner)`` of
+    :func:`mpc.qp_build.compiled_stage_functions`) the whole QP comes from one CasADi call
+    in place (:mod:`mpc.qp_build`); otherwise ``qp_data`` (:func:`mpc.ocp.qp_data_function`)
+    gives the stage Jacobians, defects and Hessians and numpy assembles the QP
+    (:meth:`build`, the reference). The QP pattern never changes, so OSQP is set up once and
+    only updated.
     """
 
-    def __init__(self, N: int, qp_data: ca.Function, cost: CostData, engine: str = "osqp",
-                 hessian: str = "projected", inner_rates: int = 0):
+    def __init__(self, N: int, qp_data: ca.Function | None, cost: CostData,
+                 engine: str = "osqp", hessian: str = "projected", inner_rates: int = 0,
+                 stage_functions: tuple | None = None):
         if engine not in ENGINES:
             raise ValueError(f"engine must be one of {ENGINES}")
         if hessian not in HESSIANS:
             raise ValueError(f"hessian must be one of {HESSIANS}")
+        if qp_data is None and stage_functions is None:
+            raise ValueError("RTISolver needs qp_data or stage_functions")
         self.N, self.engine, self.hessian = N, engine, hessian
         self.qp_data, self.cost = qp_data, cost
         self.L = Layout(N)
@@ -168,8 +212,13 @@ class RTISolver:
         self._slack = np.full(NS * N, max(2 * c.l2, EIG_FLOOR))
         self._lam_zero = np.zeros((NX, N))
         self._Hc_gn = project_psd(self._Hc)
+        self._infinity = OSQP_INFINITY if engine == "osqp" else np.inf
+        self._fast = None
+        if stage_functions is not None:
+            self._fast = self._buffered_build(*stage_functions)
         self._setup_done = False
         self._y = None
+        self._y_shifts: dict = {}
         self.last_qp_iterations = 0
 
     # -- iterate management ----------------------------------------------------------------
@@ -182,15 +231,17 @@ class RTISolver:
         """Advance the iterate (and OSQP's dual warm start) by ``s`` seconds."""
         self.it.shift(s)
         if self._y is not None and self.engine == "osqp":
-            qs = self.qs
-            y = self._y
-            _, stages, slacks = self.it.shifts(s)
-            for rows, sh in ((qs.dyn_rows.reshape(self.N, NX), stages),
-                             (qs.soft_up_rows.reshape(self.N, NS), slacks),
-                             (qs.soft_lo_rows.reshape(self.N, NS), slacks),
-                             (qs.torque_rows.reshape(self.N, 1), stages),
-                             (qs.s_rows.reshape(self.N, NS), slacks)):
-                y[rows] = sh(y[rows])
+            key = round(s, 12)
+            if key not in self._y_shifts:
+                qs = self.qs
+                _, stages, slacks = self.it.shifts(s)
+                self._y_shifts[key] = FlatShift(qs.m, (
+                    (qs.dyn_rows.reshape(self.N, NX), stages),
+                    (qs.soft_up_rows.reshape(self.N, NS), slacks),
+                    (qs.soft_lo_rows.reshape(self.N, NS), slacks),
+                    (qs.torque_rows.reshape(self.N, 1), stages),
+                    (qs.s_rows.reshape(self.N, NS), slacks)))
+            self._y = self._y_shifts[key](self._y)
 
     @property
     def first_input(self) -> float:
@@ -198,6 +249,44 @@ class RTISolver:
         return float(self.it.w[self.L.v(0)])
 
     # -- the QP --------------------------------------------------------------------------
+    def _buffered_build(self, stage: ca.Function, inner: ca.Function | None) -> BufferedCall:
+        """The compiled build (:func:`mpc.qp_build.qp_build_function`) with its constant
+        inputs (cost and structure) filled in."""
+        c, qs = self.cost, self.qs
+        fast = BufferedCall(qp_build_function(stage, inner if self.n_inner else None, qs,
+                                              self._infinity))
+        _, _, _, _, _, _, hc, term, cvec, aconst = fast.inputs
+        hc[:] = self._Hc.ravel()
+        term[:] = self._term
+        cvec[:] = [c.l1, c.l2, c.bound[0], c.bound[1], c.g, c.umax,
+                   max(2 * c.l2, EIG_FLOOR)]
+        aconst[:] = qs._A_const
+        self._fast_d = fast.inputs[3].reshape(3 * self.N, 2).T   # D (2 x 3N), column-major
+        return fast
+
+    def qp_values(self, z0, D, p, zref) -> tuple:
+        """The QP at the current iterate as the engine takes it: ``(Px, Ax, q, l, u, lbx)``
+        (CSC values on the fixed pattern of :attr:`qs`, bounds beyond the engine's infinity
+        clipped to it). From the compiled build when there is one (arrays reused between
+        calls), else from :meth:`build`."""
+        fast = self._fast
+        if fast is None:
+            Pflat, Jflat, q, lo, up, lbx, _ = self.build(z0, D, p, zref)
+            inf = self._infinity
+            return (self.qs.P_values(Pflat), self.qs.A_values(Jflat), q,
+                    np.maximum(lo, -inf), np.minimum(up, inf), np.maximum(lbx, -inf))
+        w, lam, z0b, _, pb, zrefb = fast.inputs[:6]
+        w[:] = self.it.w
+        if self.hessian == "gauss-newton":
+            lam[:] = 0.0
+        else:
+            lam[:] = self.it.lam.ravel()
+        z0b[:] = z0
+        self._fast_d[:] = D
+        pb[:] = p
+        zrefb[:] = zref
+        return tuple(fast())
+
     def build(self, z0, D, p, zref):
         """The QP in the step ``dw`` at the current iterate: (Pflat, Jflat, q, l, u, lbx, ubx)."""
         L, N, c, it = self.L, self.N, self.cost, self.it
@@ -262,12 +351,15 @@ class RTISolver:
         controller takes its fallback."""
         try:
             with np.errstate(all="ignore"):
-                Pflat, Jflat, q, lo, up, lbx, ubx = self.build(z0, D, p, zref)
+                Px, Ax, q, lo, up, lbx = self.qp_values(z0, D, p, zref)
         except np.linalg.LinAlgError:
             return SolveOutcome(False, "non-finite QP data", 0.0, 0)
+        if not (np.isfinite(Px).all() and np.isfinite(Ax).all() and np.isfinite(q).all()
+                and not np.isnan(lo).any() and not np.isnan(up).any()):
+            return SolveOutcome(False, "non-finite QP data", 0.0, 0)
         if self.engine == "osqp":
-            return self._solve_osqp(Pflat, Jflat, q, lo, up)
-        return self._solve_qrqp(Pflat, Jflat, q, lo, up, lbx, ubx)
+            return self._solve_osqp(Px, Ax, q, lo, up)
+        return self._solve_qrqp(Px, Ax, q, lo, up, lbx)
 
     def _accept(self, dw, y_dyn) -> bool:
         if not (np.isfinite(dw).all() and np.isfinite(y_dyn).all()):
@@ -276,31 +368,39 @@ class RTISolver:
         self.it.lam = y_dyn.reshape(self.N, NX)
         return True
 
-    def _solve_osqp(self, Pflat, Jflat, q, lo, up) -> SolveOutcome:
+    def _solve_osqp(self, Px, Ax, q, lo, up) -> SolveOutcome:
         import osqp  # lazy: a heavy import that only the 'osqp-rti' solver needs
 
         qs = self.qs
-        Px, Ax = qs.P_values(Pflat), qs.A_values(Jflat)
         t0 = time.perf_counter()
         if not self._setup_done:
             self._osqp = osqp.OSQP()
-            self._osqp.setup(qs.P_matrix(Pflat), q, qs.A_matrix(Jflat), lo, up, **OSQP_SETTINGS)
+            P = sp.csc_matrix((Px, qs.P_indices, qs.P_indptr), shape=(qs.nw, qs.nw))
+            A = sp.csc_matrix((Ax, qs.A_indices, qs.A_indptr), shape=(qs.m, qs.nw))
+            self._osqp.setup(P, q, A, lo, up, **OSQP_SETTINGS)
+            self._solver = self._osqp._solver
+            self._x0 = np.zeros(qs.nw)
             self._setup_done = True
         else:
-            self._osqp.update(Px=Px, Ax=Ax, q=q, l=lo, u=up)
+            # osqp-python's own update() clips the bounds (done in the build) and keeps
+            # copies for derivatives (not used): its extension's calls directly
+            self._solver.update_data_vec(q=q, l=lo, u=up)
+            self._solver.update_data_mat(P_x=Px, P_i=None, A_x=Ax, A_i=None)
         y0 = self._y if self._y is not None else np.zeros(qs.m)
-        self._osqp.warm_start(x=np.zeros(qs.nw), y=y0)
-        res = self._osqp.solve(raise_error=False)
+        self._solver.warm_start(self._x0, y0)
+        self._solver.solve()
         elapsed = time.perf_counter() - t0
-        status = str(res.info.status)
-        ok = status in OSQP_OK and res.x is not None
+        info, sol = self._solver.info, self._solver.solution
+        status = str(info.status)
+        ok = status in OSQP_OK and sol.x is not None
         if ok:
-            ok = self._accept(np.asarray(res.x), np.asarray(res.y)[qs.dyn_rows])
+            y = np.array(sol.y)
+            ok = self._accept(np.array(sol.x), y[qs.dyn_rows])
             if ok:
-                self._y = np.array(res.y)
-        return SolveOutcome(ok, status, elapsed, int(res.info.iter))
+                self._y = y
+        return SolveOutcome(ok, status, elapsed, int(info.iter))
 
-    def _solve_qrqp(self, Pflat, Jflat, q, lo, up, lbx, ubx) -> SolveOutcome:
+    def _solve_qrqp(self, Px, Ax, q, lo, up, lbx) -> SolveOutcome:
         qs = self.qs
         if not self._setup_done:
             self._hsp, self._asp = qs.casadi_sparsity("P"), qs.casadi_sparsity("A")
@@ -309,11 +409,12 @@ class RTISolver:
             self._qrqp = ca.conic("rti_qp", "qrqp", {"h": self._hsp, "a": self._asp}, opts)
             self._lam_a = np.zeros(qs.m)
             self._lam_x = np.zeros(qs.nw)
+            self._ubx = np.full(qs.nw, np.inf)
             self._setup_done = True
-        H = ca.DM(self._hsp, qs.P_values(Pflat))
-        A = ca.DM(self._asp, qs.A_values(Jflat))
+        H = ca.DM(self._hsp, Px)
+        A = ca.DM(self._asp, Ax)
         t0 = time.perf_counter()
-        sol = self._qrqp(h=H, g=q, a=A, lba=lo, uba=up, lbx=lbx, ubx=ubx,
+        sol = self._qrqp(h=H, g=q, a=A, lba=lo, uba=up, lbx=lbx, ubx=self._ubx,
                          x0=np.zeros(qs.nw), lam_a0=self._lam_a, lam_x0=self._lam_x)
         elapsed = time.perf_counter() - t0
         st = self._qrqp.stats()
