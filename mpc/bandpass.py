@@ -12,8 +12,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from gyrostab.models.errors import ParameterError
 
 
@@ -41,8 +39,8 @@ class BandPass:
         if not 0.0 < lo < hi:
             raise ParameterError("band", (lo, hi), "0 < lo < hi (rad/s)")
         hi = min(hi, 0.45 * math.pi / dt)   # below the Nyquist frequency pi / dt
-        self._sections = np.array([butterworth_section(lo, dt, True),
-                                   butterworth_section(max(hi, 1.01 * lo), dt, False)])
+        self._sections = (butterworth_section(lo, dt, True),
+                          butterworth_section(max(hi, 1.01 * lo), dt, False))
         self.reset()
 
     def reset(self) -> None:
@@ -52,15 +50,16 @@ class BandPass:
 
     def _start(self, x: float) -> None:
         """Memory (x1, x2, y1, y2) per section of a filter at rest under the constant ``x``."""
-        self._mem = np.zeros((len(self._sections), 4))
-        self._mem[0, :2] = x
+        x = float(x)
+        self._mem = [[x, x, 0.0, 0.0]] + [[0.0] * 4 for _ in self._sections[1:]]
 
     def __call__(self, x: float) -> float:
-        """The filtered sample (units of ``x``)."""
+        """The filtered sample (units of ``x``); plain floats, one sample costs microseconds."""
         if self._mem is None:
             self._start(x)
+        x = float(x)
         for (b0, b1, b2, a1, a2), m in zip(self._sections, self._mem, strict=True):
             y = b0 * x + b1 * m[0] + b2 * m[1] - a1 * m[2] - a2 * m[3]
             m[:] = (x, m[0], y, m[2])
             x = y
-        return float(x)
+        return x

@@ -15,8 +15,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from gyrostab.models.errors import ParameterError
 
 
@@ -46,20 +44,23 @@ class LagFrequencyEstimator:
 
     def reset(self) -> None:
         """Forget every sample; the estimate is the guess again."""
-        self._buf = np.zeros(2 * self.lag + 1)
+        self._buf = [0.0] * (2 * self.lag + 1)     # ring buffer, newest at self._head
+        self._head = 0
         self._n = 0
         self._num = self._den = 0.0
         self.omega = self.guess
 
     def __call__(self, y: float) -> float:
         """Take the sample ``y`` (any unit) and return the frequency estimate, rad/s."""
-        self._buf = np.roll(self._buf, 1)
-        self._buf[0] = y
+        size = len(self._buf)
+        self._head = (self._head - 1) % size
+        self._buf[self._head] = float(y)
         self._n += 1
         if self._n <= 2 * self.lag:
             return self.omega
-        mid = self._buf[self.lag]
-        self._num = self._decay * self._num + mid * (self._buf[0] + self._buf[-1])
+        buf, h = self._buf, self._head
+        mid = buf[(h + self.lag) % size]          # y_{k-L}; newest y_k, oldest y_{k-2L}
+        self._num = self._decay * self._num + mid * (buf[h] + buf[(h + size - 1) % size])
         self._den = self._decay * self._den + 2.0 * mid * mid
         if self._n >= self._settle and self._den > 0.0:
             c = min(1.0, max(-1.0, self._num / self._den))

@@ -34,6 +34,7 @@ from gyrostab.models.dynamics import ND, NP, NX, GyroRollModel
 from gyrostab.models.integrators import plant_step_function
 from gyrostab.mpc.bandpass import BandPass
 from gyrostab.mpc.frequency import LagFrequencyEstimator
+from gyrostab.mpc.qp_build import BufferedCall
 
 #: Default noise levels: moment random walks in N m / sqrt(s), measurement noise in N m.
 BIAS_WALK, HARMONIC_WALK, MOMENT_NOISE = 50.0, 150.0, 5.0
@@ -90,6 +91,9 @@ class DisturbanceObserver:
         G = ca.jacobian(xn, delta)
         self._F = compiled(ca.Function("observer_step", [x, u, m, pp],
                                        [ca.substitute(ca.vertcat(xn, G), delta, 0)]))
+        # evaluated in place (no argument conversion per step): inputs x, u, m, p
+        self._Fcall = BufferedCall(self._F)
+        self._Fcall.inputs[3][:] = self.p
         self._tau = np.arange(ns) * dt / (ns - 1)
         self._band = None
         if self.estimate_frequency and self.nh:
@@ -147,8 +151,12 @@ class DisturbanceObserver:
         if self._prev is not None and u_prev is not None:
             t_prev, x_prev = self._prev
             m = self._moment(self.omega[:, None] * self._tau[None, :])
-            out = np.array(self._F(x_prev, u_prev, m, self.p)).ravel()
-            xn, G = out[:NX], out[NX:]
+            fc = self._Fcall
+            fc.inputs[0][:] = x_prev
+            fc.inputs[1][0] = u_prev
+            fc.inputs[2][:] = m
+            out = fc()[0]
+            xn, G = out[:NX], out[NX:].copy()
             if abs(G[3]) > 0:
                 innov = (x[3] - xn[3]) / G[3]
                 mid = self.phase + self.omega * self.dt / 2
