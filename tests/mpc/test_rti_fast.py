@@ -103,6 +103,29 @@ def test_compiled_build_gives_the_numpy_build_qp_on_random_iterates(monkeypatch,
             np.testing.assert_allclose(g, r, rtol=0, atol=1e-9 * scale, err_msg=name)
 
 
+def test_jacobi_projection_equals_eigh_on_the_stage_blocks_of_a_run(monkeypatch):
+    from gyrostab.mpc.ocp import NZ
+    from gyrostab.mpc.rti import project_psd
+
+    c, ref, sim = _solver_pair(monkeypatch, "osqp")
+    f = _psd_function()
+    checked = 0
+    for duration in (0.05, 0.3):
+        sim.run(c, duration)
+        it = c.solver.it
+        N = ref.N
+        W = it.w[:NZ * N].reshape(N, NZ).T
+        D = c.predicted_disturbance(duration)
+        H = ref.qp_data(W, it.Z[1:].T, it.lam.T, D, c.p)[2].full()
+        blocks = ref._Hc + H.reshape(NZ, N, NZ).transpose(1, 0, 2)
+        assert np.min(np.linalg.eigvalsh(blocks)) < 0        # the projection has work to do
+        for B in blocks:
+            want = project_psd(B[None])[0]
+            assert np.max(np.abs(np.array(f(B)) - want)) <= 1e-10 * np.max(np.abs(want))
+            checked += 1
+    assert checked == 2 * ref.N
+
+
 # -- shifts ------------------------------------------------------------------------------
 def test_flat_shift_equals_the_shift_of_each_group():
     from gyrostab.mpc.ocp import Layout
