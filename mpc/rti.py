@@ -18,6 +18,10 @@ Hessian (option ``hessian``):
 QP engines: OSQP through osqp-python (set up once, then ``update(Px, Ax, q, l, u)`` on the
 fixed pattern, warm-started primal and dual; Stellato et al. 2020), and CasADi's active-set
 ``qrqp`` on the same matrices.
+
+Hot path: the QP's values come from one in-place CasADi call (:mod:`mpc.qp_build`, the PSD
+projection by cyclic Jacobi in :mod:`mpc.psd`); :meth:`RTISolver.build` is the numpy
+assembly it is tested against.
 """
 from __future__ import annotations
 
