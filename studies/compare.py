@@ -13,8 +13,9 @@ tables say ``lost`` there (docs/study.md#fair-metrics).
 Settings: each controller runs with the scenario's settings (``default``), the user's when the
 scenario sets one of its knob keys (``user``: gains, poles, weights, horizon, brake keys; see
 :func:`studies.tuning_space.user_set`), or, with ``tuned``, the settings of
-:func:`studies.tuning.tune` (``tuned``: read from the cache, or tuned now). The ``settings``
-column says which (docs/controllers.md#tuning).
+:func:`studies.tuning.tune` (``tuned``: read from the user's cache or the shipped data, or
+tuned now). The ``settings`` column says which (docs/controllers.md#tuning); the command
+(:mod:`studies.commands.compare`) and the study run tuned settings by default.
 """
 from __future__ import annotations
 
@@ -31,10 +32,11 @@ from gyrostab.models.simulator import SimulationResult, Simulator
 from gyrostab.mpc.factory import CONTROLLERS, build_controller, controller_entry  # noqa: F401
 from gyrostab.mpc.factory import parse_controllers as parse_controller_names
 from gyrostab.studies.common import lost_marked
-from gyrostab.studies.tuning import cached_tuning, tune, tuned_scenario
+from gyrostab.studies.tuning import cached_tuning, resolve_options, tune, tuned_scenario
 from gyrostab.studies.tuning_space import tunable, tuning_name, user_set
 
-DEFAULT_CONTROLLERS = ("pole", "lqr", "nmpc", "nmpc-estimated", "nmpc-ipopt", "locked")
+DEFAULT_CONTROLLERS = ("pole", "lqr", "brake", "nmpc", "nmpc-estimated", "nmpc-ipopt",
+                       "locked")
 #: Columns of the comparison table, in order.
 TABLE_COLUMNS = ("controller", "settings", "stop_reason", "lost_at_s", "first_limit_s",
                  "time_over_limit_s",
@@ -123,29 +125,52 @@ def _metrics(run: SimulationResult, limit_rad: float) -> dict:
 TUNED_MODES = (False, "cached", True)
 
 
+def controller_tuning(scenario: Scenario, name: str, tuned=False, progress=None,
+                      notice=None):
+    """The tuning result ``name`` runs with on ``scenario``, or None (no knobs, knob keys the
+    user set, ``tuned`` False, or ``"cached"`` and neither the user's cache nor the shipped
+    data hold it). With ``tuned`` True a missing result is tuned now: ``notice(name,
+    tuning_name, budget)`` is called once before, ``progress(done, budget)`` after each
+    evaluation."""
+    if not tunable(name) or user_set(name, scenario.controller) or not tuned:
+        return None
+    target = tuning_name(name, scenario)
+    result = cached_tuning(scenario, target)
+    if result is not None or tuned == "cached":
+        return result
+    if notice is not None:
+        notice(name, target, resolve_options(scenario, target).budget)
+    return tune(scenario, target, progress=progress)
+
+
 def controller_settings(scenario: Scenario, name: str, tuned=False,
-                        progress=None) -> tuple[Scenario, str, str]:
+                        progress=None, notice=None) -> tuple[Scenario, str, str]:
     """The scenario ``name`` runs on, its settings label (``default``, ``user`` or ``tuned``)
     and the tuned ``--set`` items (empty unless tuned); tuned settings (``tuned`` one of
     :data:`TUNED_MODES`) only for a controller with knobs whose knob keys the user left
-    alone."""
-    if not tunable(name):
-        return scenario, "default", ""
-    if user_set(name, scenario.controller):
+    alone (:func:`controller_tuning`)."""
+    if tunable(name) and user_set(name, scenario.controller):
         return scenario, "user", ""
-    if not tuned:
+    result = controller_tuning(scenario, name, tuned, progress, notice)
+    if result is None:
         return scenario, "default", ""
-    if tuned == "cached":
-        result = cached_tuning(scenario, tuning_name(name))
-        if result is None:
-            return scenario, "default", ""
-    else:
-        result = tune(scenario, tuning_name(name), progress=progress)
     return tuned_scenario(scenario, result), "tuned", " ".join(result.overrides())
 
 
+def tuning_needed(scenario: Scenario, names) -> list[str]:
+    """The tuning names among ``names`` that would be tuned now by ``compare(tuned=True)``:
+    knobs the user left alone and no result in the user's cache or the shipped data."""
+    out = []
+    for n in names:
+        if tunable(n) and not user_set(n, scenario.controller):
+            target = tuning_name(n, scenario)
+            if target not in out and cached_tuning(scenario, target) is None:
+                out.append(target)
+    return out
+
+
 def compare(scenario: Scenario, controllers=None, duration: float | None = None,
-            tuned=False, progress=None) -> ComparisonResult:
+            tuned=False, progress=None, notice=None) -> ComparisonResult:
     """Run ``controllers`` (names of :data:`CONTROLLERS`; default
     :func:`default_controllers`) on ``scenario`` for ``duration`` s (default the scenario's)
     and collect their metrics, every run over the full duration (the roll limit recorded, not a
@@ -153,7 +178,8 @@ def compare(scenario: Scenario, controllers=None, duration: float | None = None,
     ``roll_reduction_pct = 100 (1 - roll_std / roll_std_locked)``, both over the window from
     ``simulation.metrics_start_s`` to the end; None for a run that lost its gyro (or when
     the locked run did). With ``tuned`` the controllers with knobs run their tuned settings
-    (:func:`controller_settings`; ``progress(done, budget)`` while one is tuned)."""
+    (:func:`controller_settings`; ``notice`` before and ``progress(done, budget)`` while one is
+    tuned)."""
     if tuned not in TUNED_MODES:
         raise ParameterError("tuned", tuned, "False, 'cached' or True")
     names = tuple(controllers) if controllers else default_controllers(scenario)
@@ -169,7 +195,7 @@ def compare(scenario: Scenario, controllers=None, duration: float | None = None,
     sim = Simulator(scenario)
     limit = math.radians(scenario.controller.precession_bound_deg)
     runs, metrics = {}, {}
-    chosen = {n: controller_settings(scenario, n, tuned, progress)
+    chosen = {n: controller_settings(scenario, n, tuned, progress, notice)
               for n in dict.fromkeys(names + ("locked",))}
     for n, (sc, label, items) in chosen.items():
         run = sim.run(build_controller(sc, n), duration, name=n, stop_at_roll_limit=False)

@@ -231,6 +231,12 @@ def task_codesign(scenario, config: StudyConfig) -> PartResult:
     return PartResult("codesign", out.to_dict(), tuple(figures))
 
 
+def sea_changes(tz: float) -> dict:
+    """The scenario section changes of a Stockholm site's sea: irregular, Hs
+    :data:`STOCKHOLM_HS_M` m, mean period ``tz`` s."""
+    return {"wave": {"kind": "irregular", "height": STOCKHOLM_HS_M, "period": tz}}
+
+
 def compare_case(tag: str, scenario, config: StudyConfig):
     """(scenario, title) of comparison ``tag``: a disturbed thesis preset, or the study's
     scenario in the irregular sea of a Stockholm site (Hs :data:`STOCKHOLM_HS_M` m, its Tz s)."""
@@ -238,8 +244,7 @@ def compare_case(tag: str, scenario, config: StudyConfig):
         return load_scenario(tag), f"preset {tag}"
     for site, tz in config.sites:
         if sea_tag(site) == tag:
-            sea = replace(scenario, wave={"kind": "irregular", "height": STOCKHOLM_HS_M,
-                                          "period": tz})
+            sea = replace(scenario, **sea_changes(tz))
             return sea, f"{site}: irregular sea Hs {STOCKHOLM_HS_M} m, Tz {tz} s"
     raise ParameterError("part", f"compare:{tag}", "a comparison of the study's configuration")
 

@@ -10,7 +10,9 @@ in all. Each evaluation runs the controller over a few sea realisations
 (:mod:`studies.tuning_eval`). The same scenario, controller, objective, budget, realisations,
 duration and sampler seed give the same result; it is kept in the cache
 (``tuning/<key>.json`` under :func:`models.compile_cache.cache_home`), keyed by a SHA-256 of
-all of them, so a second call reads it back without simulating.
+all of them, so a second call reads it back without simulating. The package ships the tuned
+settings of the study's and the README's cases (:mod:`studies.tuning_shipped`): a tuning looks
+in the user's cache first, then in the shipped data (the same key only), and only then runs.
 """
 from __future__ import annotations
 
@@ -29,6 +31,7 @@ from gyrostab.models.params import Scenario
 from gyrostab.models.scenario import replace
 from gyrostab.mpc.factory import controller_entry
 from gyrostab.studies.tuning_eval import Evaluator, realisation_seeds
+from gyrostab.studies.tuning_shipped import shipped_entry
 from gyrostab.studies.tuning_space import SPACES, space_for
 
 OBJECTIVES = ("roll-std",)
@@ -49,7 +52,8 @@ TUNING_FORMAT = 1
 class TuningResult:
     """The outcome of a tuning: the settings chosen (``[controller]`` key changes, ``{}`` when
     the default stayed best), the evaluation of the default and of the best, and every
-    evaluation in order."""
+    evaluation in order. ``origin``: ``"tuned"`` (just run), ``"cache"`` (the user's cache) or
+    ``"shipped"`` (the package's data, :mod:`studies.tuning_shipped`)."""
 
     scenario: str
     controller: str
@@ -65,6 +69,7 @@ class TuningResult:
     evaluations: list = field(repr=False)
     key: str = ""
     cached: bool = False
+    origin: str = "tuned"
 
     @property
     def settings(self) -> dict:
@@ -91,17 +96,20 @@ class TuningResult:
                 "sampler_seed": self.sampler_seed, "limits": self.limits,
                 "default": self.default, "best": self.best,
                 "improvement_pct": self.improvement_pct, "overrides": self.overrides(),
-                "evaluations": self.evaluations, "key": self.key, "cached": self.cached}
+                "evaluations": self.evaluations, "key": self.key, "cached": self.cached,
+                "origin": self.origin}
 
 
-def result_from_dict(d: dict, cached: bool = False) -> TuningResult:
-    """A :class:`TuningResult` from its :meth:`TuningResult.to_dict`."""
+def result_from_dict(d: dict, cached: bool = False, origin: str | None = None) -> TuningResult:
+    """A :class:`TuningResult` from its :meth:`TuningResult.to_dict` (``origin`` default: the
+    dict's, else ``"cache"`` when ``cached``)."""
     return TuningResult(
         scenario=d["scenario"], controller=d["controller"], family=d["family"],
         objective=d["objective"], budget=int(d["budget"]), seeds=tuple(d["seeds"]),
         duration_s=float(d["duration_s"]), sampler_seed=int(d["sampler_seed"]),
         limits=d["limits"], default=d["default"], best=d["best"],
-        evaluations=list(d["evaluations"]), key=d.get("key", ""), cached=cached)
+        evaluations=list(d["evaluations"]), key=d.get("key", ""), cached=cached,
+        origin=origin or ("cache" if cached else d.get("origin", "tuned")))
 
 
 def _toml(v) -> str:
@@ -187,16 +195,32 @@ def load_cached(key: str) -> TuningResult | None:
         d = json.loads(path.read_text())
         if d.get("key") != key:
             return None
-        return result_from_dict(d, cached=True)
+        return result_from_dict(d, cached=True, origin="cache")
     except (OSError, ValueError, KeyError, TypeError):
         return None  # a damaged file is tuned again and overwritten
+
+
+def load_shipped(key: str) -> TuningResult | None:
+    """The package's shipped result of ``key`` (:mod:`studies.tuning_shipped`), or None."""
+    d = shipped_entry(key)
+    if d is None or d.get("key") != key:
+        return None
+    return result_from_dict(d, cached=True, origin="shipped")
+
+
+def lookup(key: str) -> TuningResult | None:
+    """The result of ``key`` without running: the user's cache, else the shipped data, else
+    None."""
+    hit = load_cached(key)
+    return hit if hit is not None else load_shipped(key)
 
 
 def store(result: TuningResult) -> None:
     """Write ``result`` to its cache file (atomically)."""
     path = cache_path(result.key)
     path.parent.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(path, json.dumps({**result.to_dict(), "cached": False}))
+    write_text_atomic(path, json.dumps({**result.to_dict(), "cached": False,
+                                        "origin": "tuned"}))
 
 
 # --------------------------------------------------------------------------- the entry
@@ -248,14 +272,14 @@ def tune(scenario: Scenario, controller: str, objective: str = "roll-std",
          duration: float | None = None, seed: int = 0, use_cache: bool = True,
          progress=None) -> TuningResult:
     """Tune registry controller ``controller`` on ``scenario`` (options as
-    :func:`resolve_options`); the cached result when there is one (``use_cache``), else the
-    :func:`search` result, stored. ``progress(done, budget)`` is called after each
-    evaluation."""
+    :func:`resolve_options`); with ``use_cache`` the result of the user's cache or of the
+    shipped data when either has this key (:func:`lookup`), else the :func:`search` result,
+    stored in the cache. ``progress(done, budget)`` is called after each evaluation."""
     opts = resolve_options(scenario, controller, objective, budget, realisations, duration,
                            seed)
     key = tuning_key(scenario, controller, opts.objective, opts.budget, opts.seeds,
                      opts.duration_s, opts.sampler_seed)
-    if use_cache and (hit := load_cached(key)) is not None:
+    if use_cache and (hit := lookup(key)) is not None:
         return hit
     space = space_for(controller)
     kind = controller_entry(controller).kind
@@ -285,12 +309,18 @@ def tune(scenario: Scenario, controller: str, objective: str = "roll-std",
     return result
 
 
-def cached_tuning(scenario: Scenario, controller: str) -> TuningResult | None:
-    """The cached result of ``controller`` tuned on ``scenario`` with the default options, or
-    None when there is none (nothing is run)."""
+def default_key(scenario: Scenario, controller: str) -> str:
+    """The key of ``controller`` tuned on ``scenario`` with the default options."""
     opts = resolve_options(scenario, controller)
-    return load_cached(tuning_key(scenario, controller, opts.objective, opts.budget, opts.seeds,
-                                  opts.duration_s, opts.sampler_seed))
+    return tuning_key(scenario, controller, opts.objective, opts.budget, opts.seeds,
+                      opts.duration_s, opts.sampler_seed)
+
+
+def cached_tuning(scenario: Scenario, controller: str) -> TuningResult | None:
+    """The result of ``controller`` tuned on ``scenario`` with the default options, from the
+    user's cache or the shipped data (:func:`lookup`), or None when neither has it (nothing is
+    run)."""
+    return lookup(default_key(scenario, controller))
 
 
 def _plain(rec: dict) -> dict:
@@ -306,4 +336,4 @@ def tuned_scenario(scenario: Scenario, result: TuningResult) -> Scenario:
 
 
 __all__ = ["OBJECTIVES", "SPACES", "TuningResult", "search", "tune", "tuned_scenario",
-           "cached_tuning", "load_cached", "tuning_key"]
+           "cached_tuning", "default_key", "load_cached", "load_shipped", "lookup", "tuning_key"]

@@ -161,12 +161,17 @@ FAMILY_OF_KIND = {"pole": "pole", "lqr": "lqr", "lqr-sat": "lqr", "nmpc": "nmpc"
                   "brake": "brake"}
 
 
-def tuning_name(name: str) -> str:
+def tuning_name(name: str, scenario=None) -> str:
     """The registry name whose tuning ``name`` uses: an NMPC variant that only changes the
     solver shares the tuning of ``nmpc`` (the same optimal control problem, solved another
-    way); every other name is tuned as itself."""
+    way), and so does one whose other changes ``scenario`` already has (``nmpc-estimated`` on
+    a scenario whose ``controller.disturbance`` is ``"estimated"``: the same controller);
+    every other name is tuned as itself."""
     entry = controller_entry(name, "--controller")
-    if entry.kind == "nmpc" and entry.changes and all(k == "solver" for k, _ in entry.changes):
+    spec = scenario.controller if scenario is not None else None
+    if entry.kind == "nmpc" and entry.changes and all(
+            k == "solver" or (spec is not None and getattr(spec, k, None) == v)
+            for k, v in entry.changes):
         return "nmpc"
     return name
 

@@ -28,10 +28,15 @@ def register(subparsers) -> argparse.ArgumentParser:
                              + "): " + controllers_help())
     parser.add_argument("--duration", type=float, default=None, metavar="S",
                         help="simulated time, s (default the scenario's)")
-    parser.add_argument("--tuned", action="store_true",
-                        help="run each controller with knobs on its tuned settings (from the "
-                             "cache of `gyrostab tune`, or tuned now) unless the scenario sets "
-                             "them; the settings column says default, user or tuned")
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--untuned", action="store_true",
+                      help="run each controller on the scenario's own settings instead of its "
+                           "tuned ones")
+    mode.add_argument("--tuned", action="store_true",
+                      help="the default: each controller with knobs on its tuned settings "
+                           "(from the cache of `gyrostab tune`, the shipped ones, or tuned now "
+                           "and cached) unless the scenario sets them; the settings column "
+                           "says default, user or tuned")
     parser.add_argument("--json", action="store_true",
                         help='print {"scenario": ..., "controllers": {NAME: metrics}}')
     parser.add_argument("--plot", default=None, metavar="FILE",
@@ -53,14 +58,36 @@ def csv_rows(result) -> tuple[list[dict], list[str]]:
     return rows, list(TABLE_COLUMNS) + extra
 
 
-def _tune_progress(args):
-    """A progress line on standard error per tuning evaluation (none with ``--quiet``)."""
-    if args.quiet or not args.tuned:
-        return None
+class _TuneProgress:
+    """One line on standard error before a controller is tuned (none cached or shipped for
+    this scenario), then a progress bar over its budget (:class:`studies.progress.Progress`);
+    nothing with ``--quiet``."""
 
-    def show(done: int, total: int) -> None:
-        print(f"compare: tuning {done}/{total}", file=sys.stderr)
-    return show
+    def __init__(self, quiet: bool):
+        self.quiet, self.bar = quiet, None
+
+    def notice(self, name: str, target: str, budget: int) -> None:
+        from gyrostab.studies.progress import Progress  # lazy: only when a tuning runs
+
+        self.close()
+        if self.quiet:
+            return
+        what = name if name == target else f"{name} (as {target})"
+        print(f"compare: no cached or shipped tuning of {what} for this scenario: tuning it now "
+              f"({budget} evaluations, cached for the next run; --untuned skips it)",
+              file=sys.stderr)
+        self.bar = Progress(budget, label=f"tune {target}", stream=sys.stderr)
+
+    def progress(self, done: int, total: int) -> None:
+        if self.bar is not None:
+            self.bar.update()
+            if done >= total:
+                self.close()
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -70,8 +97,12 @@ def run(args: argparse.Namespace) -> int:
     scenario = scenario_from_args(args)
     names = parse_controllers(args.controllers, scenario)
     check_outputs(args)  # before the runs, and without creating the files
-    result = compare(scenario, names, args.duration, tuned=args.tuned,
-                     progress=_tune_progress(args))
+    bar = _TuneProgress(args.quiet or args.json)
+    try:
+        result = compare(scenario, names, args.duration, tuned=not args.untuned,
+                         progress=bar.progress, notice=bar.notice)
+    finally:
+        bar.close()
     if args.csv:
         write_csv(args.csv, *csv_rows(result))
     if args.plot:
