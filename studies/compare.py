@@ -11,10 +11,10 @@ figures up to the loss and no roll reduction (nor is it the reference for the ot
 tables say ``lost`` there (docs/study.md#fair-metrics).
 
 Settings: each controller runs with the scenario's settings (``default``), the user's when the
-scenario sets one of its knob keys (``user``: gains, poles, weights, horizon, brake keys; see
-:func:`studies.tuning_space.user_set`), or, with ``tuned``, the settings of
-:func:`studies.tuning.tune` (``tuned``: read from the user's cache or the shipped data, or
-tuned now). The ``settings`` column says which (docs/controllers.md#tuning); the command
+scenario sets one of its knob keys away from its preset's own (``user``: gains, poles, weights,
+horizon, brake keys; see :func:`studies.tuning_space.user_set_in`), or, with ``tuned``, the
+settings of :func:`studies.tuning.tune` (``tuned``: read from the user's cache or the shipped
+data, or tuned now). The ``settings`` column says which (docs/controllers.md#tuning); the command
 (:mod:`studies.commands.compare`) and the study run tuned settings by default.
 """
 from __future__ import annotations
@@ -33,7 +33,7 @@ from gyrostab.mpc.factory import CONTROLLERS, build_controller, controller_entry
 from gyrostab.mpc.factory import parse_controllers as parse_controller_names
 from gyrostab.studies.common import lost_marked
 from gyrostab.studies.tuning import cached_tuning, resolve_options, tune, tuned_scenario
-from gyrostab.studies.tuning_space import tunable, tuning_name, user_set
+from gyrostab.studies.tuning_space import tunable, tuning_name, user_set_in
 
 DEFAULT_CONTROLLERS = ("pole", "lqr", "brake", "nmpc", "nmpc-estimated", "nmpc-ipopt",
                        "locked")
@@ -132,7 +132,7 @@ def controller_tuning(scenario: Scenario, name: str, tuned=False, progress=None,
     data hold it). With ``tuned`` True a missing result is tuned now: ``notice(name,
     tuning_name, budget)`` is called once before, ``progress(done, budget)`` after each
     evaluation."""
-    if not tunable(name) or user_set(name, scenario.controller) or not tuned:
+    if not tunable(name) or user_set_in(name, scenario) or not tuned:
         return None
     target = tuning_name(name, scenario)
     result = cached_tuning(scenario, target)
@@ -149,7 +149,7 @@ def controller_settings(scenario: Scenario, name: str, tuned=False,
     and the tuned ``--set`` items (empty unless tuned); tuned settings (``tuned`` one of
     :data:`TUNED_MODES`) only for a controller with knobs whose knob keys the user left
     alone (:func:`controller_tuning`)."""
-    if tunable(name) and user_set(name, scenario.controller):
+    if tunable(name) and user_set_in(name, scenario):
         return scenario, "user", ""
     result = controller_tuning(scenario, name, tuned, progress, notice)
     if result is None:
@@ -162,7 +162,7 @@ def tuning_needed(scenario: Scenario, names) -> list[str]:
     knobs the user left alone and no result in the user's cache or the shipped data."""
     out = []
     for n in names:
-        if tunable(n) and not user_set(n, scenario.controller):
+        if tunable(n) and not user_set_in(n, scenario):
             target = tuning_name(n, scenario)
             if target not in out and cached_tuning(scenario, target) is None:
                 out.append(target)

@@ -41,13 +41,30 @@ ROW_METRICS = ("lost_at_s", "max_abs_precession_deg", "rms_roll_deg", "mean_roll
                "roll_std_deg", "max_abs_roll_deg")
 
 
+def scaled_settings(changes: dict, scenario: Scenario) -> dict:
+    """``[controller]`` key changes tuned on another flywheel, for ``scenario``'s: the knobs as
+    they are (pole scale and spread, LQR and NMPC weights, the brake's time constants and
+    fraction are scale-free), the common motor torque limit a tuning adds to the linear laws
+    (``torque_limit``, ``2 H precession_rate_limit`` of the tuned flywheel) recomputed for this
+    flywheel unless the scenario sets its own (:func:`mpc.baselines.nmpc_torque_limit`)."""
+    from gyrostab.mpc.baselines import nmpc_torque_limit  # lazy: start-up (the controllers)
+
+    out = dict(changes)
+    if "torque_limit" in out and scenario.controller.torque_limit <= 0:
+        out["torque_limit"] = float(nmpc_torque_limit(scenario))
+    return {k: list(v) if isinstance(v, tuple) else v for k, v in out.items()}
+
+
 def endurance_metrics(scenario: Scenario, controllers=DEFAULT_CONTROLLERS,
-                      duration: float | None = None, sizing_options=None) -> dict:
+                      duration: float | None = None, sizing_options=None,
+                      settings: dict | None = None) -> dict:
     """For the scenario's ``gyro.mass``: the max-momentum flywheel (with its spin-loss power, W,
     and spin-up time, s) and each controller's endurance (s, capped at ``duration``), stop
     reason, the time the gyro was lost, peak precession and the roll statistics of
     :func:`models.motion_stats.motion_stats` (deg, up to the stop). A run that diverged
-    (numbers broke, not the craft) has no endurance (None) and its time."""
+    (numbers broke, not the craft) has no endurance (None) and its time. ``settings``:
+    controller name -> ``[controller]`` changes it runs with (tuned on another flywheel,
+    :func:`scaled_settings`), e.g. the tuned knobs; the others run the scenario's."""
     from gyrostab.models.simulator import Simulator  # lazy: start-up (SciPy)
     from gyrostab.mpc.factory import make_controller  # lazy: start-up (the controllers)
     from gyrostab.sizing.static import max_momentum_design  # lazy: start-up (CasADi)
@@ -67,7 +84,9 @@ def endurance_metrics(scenario: Scenario, controllers=DEFAULT_CONTROLLERS,
            "power_W": (design.power_W or {}).get("total"),
            "spin_up_time_s": design.spin_up_time_s}
     for kind in controllers:
-        res = sim.run(make_controller(sized, kind), name=kind)
+        changes = (settings or {}).get(kind)
+        own = replace(sized, controller=scaled_settings(changes, sized)) if changes else sized
+        res = sim.run(make_controller(own, kind), name=kind)
         m = res.metrics
         diverged = m["stop_reason"] == "diverged"  # numbers broke: no endurance, off the front
         held = m["stop_reason"] == "duration"

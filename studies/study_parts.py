@@ -40,13 +40,15 @@ class StudyConfig:
     disturbed_presets: tuple = ("thesis-disturbed-constant", "thesis-disturbed-periodic-wave",
                                 "thesis-disturbed-periodic")
     sites: tuple = STOCKHOLM_SITES
-    compare_controllers: tuple = ("pole", "lqr", "nmpc", "nmpc-estimated", "locked")
+    compare_controllers: tuple = ("pole", "lqr", "brake", "nmpc", "nmpc-estimated", "locked")
     compare_duration_s: float = 20.0
-    #: "default": the scenario's settings; "cached": the tuned settings `gyrostab tune` left in
-    #: the cache, where it has them (the study never tunes: docs/controllers.md#tuning)
-    compare_settings: str = "default"
+    #: The settings of the comparisons and the mass-endurance front (docs/controllers.md#tuning):
+    #: "tuned" the tuned ones (the user's cache, else the shipped data, else tuned in the part);
+    #: "cached" the tuned ones where the cache or the shipped data have them (never tuning);
+    #: "default" the scenario's own. Knobs the scenario sets itself are always kept.
+    compare_settings: str = "tuned"
     endurance_masses_kg: tuple = (2.0, 5.0, 10.0, 15.0, 20.0, 30.0, 40.0)
-    endurance_controllers: tuple = ("pole", "nmpc")
+    endurance_controllers: tuple = ("pole", "lqr", "brake", "nmpc")
     endurance_duration_s: float | None = None  # None: the design preset's duration
     sizing_front_points: int = 12
     replication_sections: tuple = ("chapter4", "sizing", "chapter5")
@@ -70,6 +72,10 @@ QUICK = StudyConfig(disturbed_presets=("thesis-disturbed-periodic-wave",),
                     stability_presets=("thesis-water-a",), stability_duration_s=2.0)
 
 
+#: StudyConfig.compare_settings -> the ``tuned`` mode of :func:`studies.compare.compare`.
+SETTINGS_MODES = {"tuned": True, "cached": "cached", "default": False}
+
+
 def _tuples(value):
     return tuple(_tuples(v) for v in value) if isinstance(value, (list, tuple)) else value
 
@@ -83,9 +89,9 @@ def config_from_dict(d: dict) -> StudyConfig:
     if unknown:
         raise ParameterError("config", unknown[0], "one of " + ", ".join(sorted(names)),
                              reason="unknown study configuration key")
-    if d.get("compare_settings", "default") not in ("default", "cached"):
+    if d.get("compare_settings", "tuned") not in SETTINGS_MODES:
         raise ParameterError("config.compare_settings", d["compare_settings"],
-                             "'default' or 'cached'")
+                             "one of " + ", ".join(repr(m) for m in SETTINGS_MODES))
     return StudyConfig(**{k: _tuples(v) for k, v in d.items()})
 
 
@@ -256,7 +262,7 @@ def task_compare(scenario, config: StudyConfig, tag: str) -> PartResult:
 
     case, title = compare_case(tag, scenario, config)
     res = compare(case, config.compare_controllers, config.compare_duration_s,
-                  tuned="cached" if config.compare_settings == "cached" else False)
+                  tuned=SETTINGS_MODES[config.compare_settings])
     case_title = title if tag in config.disturbed_presets else f"{case.name}, {title}"
     fig = render_png(plot_comparison, res, f"compare_{tag}.png",
                      f"Controllers compared: {case_title}", title=case_title)
@@ -265,7 +271,27 @@ def task_compare(scenario, config: StudyConfig, tag: str) -> PartResult:
                                          "gyro_mass_kg": case.gyro.mass,
                                          "controller_info": controller_info(
                                              case, res.controllers),
+                                         "tuning": tuning_info(case, res.controllers, config),
                                          **res.to_dict()}, (fig,))
+
+
+def tuning_info(case, names, config: StudyConfig) -> dict:
+    """Per tuned controller name of a part: where its tuning came from (``origin``: cache,
+    shipped or tuned), the objective, budget, seeds, run length (s), the improvement on the
+    untuned default (%) and the key (:func:`studies.compare.controller_tuning`; the lookup
+    only, nothing is tuned here that the part did not tune already)."""
+    from gyrostab.studies.compare import controller_tuning  # lazy: start-up (the controllers)
+
+    mode = SETTINGS_MODES[config.compare_settings]
+    out = {}
+    for name in names:
+        r = controller_tuning(case, name, "cached" if mode else False)
+        if r is not None:
+            out[name] = {"tuned_as": r.controller, "origin": r.origin,
+                         "objective": r.objective, "budget": r.budget, "seeds": list(r.seeds),
+                         "duration_s": r.duration_s, "improvement_pct": r.improvement_pct,
+                         "key": r.key}
+    return out
 
 
 def controller_info(case, names) -> dict:
@@ -289,17 +315,33 @@ def controller_info(case, names) -> dict:
 
 def task_endurance(scenario, config: StudyConfig, mass: float) -> PartResult:
     """One mass of the mass-endurance front on the design preset
-    (:func:`studies.endurance.endurance_metrics`), with the design's description and poles."""
+    (:func:`studies.endurance.endurance_metrics`), with the design's description and poles.
+    With tuned settings (``config.compare_settings``) each controller runs the knobs tuned on
+    the design preset at its own flywheel, applied to this mass (the knobs are scale-free; the
+    linear designs are redone on this flywheel's linearisation)."""
+    from gyrostab.studies.compare import controller_tuning  # lazy: start-up (the controllers)
+
     design = load_scenario(DESIGN_PRESET)
     duration = config.endurance_duration_s or design.simulation.duration
+    settings, tuning = {}, {}
+    for c in config.endurance_controllers:
+        r = controller_tuning(design, c, SETTINGS_MODES[config.compare_settings])
+        if r is not None:
+            settings[c] = r.settings
+            tuning[c] = {"tuned_as": r.controller, "origin": r.origin,
+                         "objective": r.objective, "budget": r.budget,
+                         "seeds": list(r.seeds), "tuned_at_mass_kg": design.gyro.mass,
+                         "settings": r.settings}
     row = endurance_metrics(replace(design, gyro={"mass": float(mass)}),
-                            config.endurance_controllers, duration)
+                            config.endurance_controllers, duration, settings=settings)
     return PartResult(endurance_key(mass), {
-        "row": row, "design": {"preset": DESIGN_PRESET, "description": design.description,
-                               "poles": list(design.controller.poles), "duration_s": duration,
-                               "wave_height_m": design.wave.height,
-                               "wave_period_s": design.wave.period,
-                               "roll_limit_deg": design.simulation.roll_limit_deg}})
+        "row": row, "tuning": tuning,
+        "design": {"preset": DESIGN_PRESET, "description": design.description,
+                   "poles": list(design.controller.poles), "duration_s": duration,
+                   "wave_height_m": design.wave.height,
+                   "wave_period_s": design.wave.period,
+                   "roll_limit_deg": design.simulation.roll_limit_deg,
+                   "gyro_mass_kg": design.gyro.mass}})
 
 
 def task_nmpc_stability(scenario, config: StudyConfig, preset: str) -> PartResult:

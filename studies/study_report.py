@@ -178,7 +178,7 @@ def codesign(config, results: dict) -> dict:
 
 
 # --------------------------------------------------------------------------- comparison
-COMPARE_COLUMNS = ("controller", "stop_reason", "lost_at_s", "first_limit_s",
+COMPARE_COLUMNS = ("controller", "settings", "stop_reason", "lost_at_s", "first_limit_s",
                    "max_abs_precession_deg", "time_over_precession_limit_s", "roll_std_deg",
                    "roll_reduction_pct", "max_abs_motor_torque_Nm", "motor_energy_J",
                    "solve_ms_median", "solver_failures")
@@ -209,11 +209,22 @@ def comparison(config, results: dict) -> dict:
             "placement lets it run to 90 deg under sustained disturbance, where the gyro is "
             "lost: its figures stop there and its roll reduction reads `lost`. Roll reduction "
             "is 1 - roll_std / roll_std_locked, against the locked gyro (the passive "
-            "reference; docs/study.md#fair-metrics); `pole` is the scenario's pole "
-            "placement (published gains on the thesis presets). Loading: the seas at the "
-            "scenario's flywheel and displacement; each thesis preset with its own.")
+            "reference; docs/study.md#fair-metrics). " + _settings_text(config) + " Loading: "
+            "the seas at the scenario's flywheel and displacement; each thesis preset with its "
+            "own.")
     return _section("comparison", title, text, tables, figures,
                     error="; ".join(errors) or None)
+
+
+def _settings_text(config) -> str:
+    """What the ``settings`` column of the comparison tables means under the study's mode."""
+    if config.compare_settings == "default":
+        return ("Every controller ran the case's own settings (untuned; `pole` on the thesis "
+                "presets is their published gains).")
+    return ("The `settings` column says how each controller was set: `tuned` (its knobs tuned "
+            "on that case for the least roll standard deviation within the shared limits, "
+            "docs/controllers.md#tuning), `default` (the case's own: no knobs, or no tuning "
+            "available) or `user` (the scenario sets the knobs itself).")
 
 
 def nmpc_stability(config, results: dict) -> dict:
@@ -273,8 +284,7 @@ def endurance(config, results: dict) -> dict:
                 "thickness, spin); endurance is the time until the precession or roll limit, "
                 f"capped at {duration:g} s. The hull alone rolls far past the "
                 "10 deg limit in this sea, so a light flywheel loses the craft and the time held "
-                "grows with mass; `pole` is pole placement on each flywheel's own linearisation "
-                f"at {design['poles']} 1/s.")
+                "grows with mass. " + _endurance_settings(config, results, design))
     else:
         text = f"Design scenario `{DESIGN_PRESET}`: no mass of the front was computed."
     cols = ["mass_kg", "angular_momentum_Nms", "radius_m", "spin_rad_s"]
@@ -283,6 +293,24 @@ def endurance(config, results: dict) -> dict:
     table = _table("Mass-endurance rows", cols, front.table_rows())
     return _section("endurance", title, text, [table], figures,
                     error="; ".join(errors) or None, data=front.to_dict())
+
+
+def _endurance_settings(config, results: dict, design: dict) -> str:
+    """How the front's controllers were set: the knobs tuned at the design preset's flywheel
+    and applied at every mass, or the preset's own poles."""
+    tuning = next((r["value"].get("tuning") for m in config.endurance_masses_kg
+                   if (r := results.get(endurance_key(m))) and r["ok"]), None) or {}
+    own = (f"`pole` is pole placement on each flywheel's own linearisation at "
+           f"{design['poles']} 1/s")
+    if not tuning:
+        return own + "; the other controllers run the preset's own settings."
+    names = ", ".join(f"`{c}`" for c in tuning)
+    return (f"{names} ran knobs tuned on `{DESIGN_PRESET}` at its own "
+            f"{format_value(design.get('gyro_mass_kg'))} kg flywheel (objective "
+            f"{next(iter(tuning.values()))['objective']}) and applied unchanged to every other "
+            "mass: the knobs are scale-free (pole scale and spread, LQR and NMPC weights, the "
+            "brake's time constants and target), the linear designs are redone on each "
+            "flywheel's linearisation and the motor torque limit is each flywheel's own.")
 
 
 # --------------------------------------------------------------------------- replication

@@ -13,6 +13,11 @@ Built from the part results alone (no physics), like the sections of :mod:`studi
   motor energy), with the disturbance each controller knew, read from the results (names,
   descriptions), so that any controller a comparison holds is ranked the same way.
 
+(b) and (c) say how the controllers were set: tuned (the objective, each family's budget, the
+sea realisations and where the tuning came from, read from the parts' ``tuning`` records),
+the scenario's own or the user's settings; and that a preview NMPC, where one is shown, is an
+upper bound that assumes a perfect wave forecast.
+
 Every number the text prints is recorded with its path into ``study.json``'s ``results``
 (``data["numbers"]``: ``{"path": [part, key, ...], "value"}``), so a test can check the text
 against the JSON. A missing or failed part makes its answer say ``not run`` or ``failed: reason``.
@@ -140,6 +145,42 @@ def failed_checks(config, results: dict) -> list[dict]:
                             "detail": f"{len(bad)} of {len(results[key]['value']['rows'])} "
                                       "quantities disagree with the thesis"})
     return out
+
+
+# --------------------------------------------------------------------------- tuning
+def tuning_note(config, results: dict, n: _Numbers, keys, where: str) -> str:
+    """How the controllers of parts ``keys`` were set, in one sentence: tuned (objective, each
+    family's budget and realisations, the origin) from the parts' ``tuning`` records, or the
+    scenario's own settings (``config.compare_settings = "default"``). ``where``: the phrase
+    naming where they were tuned."""
+    if config.compare_settings == "default":
+        return ("The controllers ran the scenario's own settings, untuned (`--untuned`: "
+                "compare_settings = \"default\").")
+    seen, objectives, origins, seeds = {}, set(), set(), set()
+    for key in keys:
+        if not n.ok(key):
+            continue
+        for name, t in (results[key]["value"].get("tuning") or {}).items():
+            if name not in seen:
+                seen[name] = key
+                objectives.add(t["objective"])
+                origins.add(t["origin"])
+                seeds.update(t["seeds"])
+    if not seen:
+        return ("No controller ran tuned settings (none had a tuning"
+                + (" in the cache or the shipped data" if config.compare_settings == "cached"
+                   else "") + ", or the scenario set their knobs itself).")
+    budgets = ", ".join(f"`{name}` {n.fmt(key, 'tuning', name, 'budget')}"
+                        for name, key in seen.items())
+    where_from = {"shipped": "the tuned settings shipped with gyrostab", "cache": "the cache",
+                  "tuned": "tuned during the study"}
+    return (f"The controllers ran tuned settings, {where} (objective "
+            f"{', '.join(sorted(objectives))}: the least roll standard deviation about the mean "
+            "within the limits every controller shares, precession angle and rate and motor "
+            f"torque; evaluations per family: {budgets}; sea realisations, wave seeds "
+            f"{', '.join(str(x) for x in sorted(seeds))}; from "
+            f"{' and '.join(where_from.get(o, o) for o in sorted(origins))}; "
+            "docs/controllers.md#tuning).")
 
 
 # --------------------------------------------------------------------------- (a)
@@ -315,6 +356,14 @@ def answer_size(config, results: dict, n: _Numbers) -> tuple[str, list[dict]]:
                          f"{n.fmt(key, 'row', 'mass_kg')} kg with `{hold_ctrl}`: "
                          f"{n.fmt(key, 'row', 'power_W')} W spin-loss power, spin-up "
                          f"{n.fmt(key, 'row', 'spin_up_time_s')} s (figure endurance_front.png).")
+        keys = [endurance_key(m) for m in config.endurance_masses_kg]
+        note = tuning_note(config, results, n, keys,
+                           f"tuned on `{design['preset']}` at its own "
+                           f"{format_value(design.get('gyro_mass_kg'))} kg flywheel and applied "
+                           "unchanged to every other mass (the knobs are scale-free: pole scale "
+                           "and spread, weights, the brake's time constants; the linear designs "
+                           "redone on each flywheel's linearisation)")
+        parts.append(note)
     if crit_mass is not None and hold_mass is not None:
         if hold_mass >= crit_mass:
             verdict = (f"About {format_value(hold_mass)} kg: holding the design sea binds (the "
@@ -358,7 +407,8 @@ def answer_controller(config, results: dict, n: _Numbers) -> tuple[str, list[dic
             desc, known = _knowledge(v, name, m)
             held = bool(m.get("held")) and m.get("lost_at_s") is None
             margin = bound - m["max_abs_precession_deg"]
-            rows.append({"sea": v["title"], "controller": name, "held": held,
+            rows.append({"sea": v["title"], "controller": name,
+                         "settings": m.get("settings"), "held": held,
                          "roll_std_deg": m["roll_std_deg"], "mean_roll_deg": m["mean_roll_deg"],
                          "max_abs_precession_deg": m["max_abs_precession_deg"],
                          "precession_margin_deg": margin, "motor_energy_J": m["motor_energy_J"],
@@ -371,7 +421,7 @@ def answer_controller(config, results: dict, n: _Numbers) -> tuple[str, list[dic
             a["energy"].append(m["motor_energy_J"])
             a["paths"].append(key)
     table = _table("(c) Controllers over the study's seas (precession margin = bound - peak)",
-                   ["sea", "controller", "held", "roll_std_deg", "mean_roll_deg",
+                   ["sea", "controller", "settings", "held", "roll_std_deg", "mean_roll_deg",
                     "max_abs_precession_deg", "precession_margin_deg", "motor_energy_J",
                     "disturbance", "figure"], rows)
     ranked = sorted((name for name, a in agg.items() if a["held"] and name != "locked"),
@@ -409,6 +459,12 @@ def answer_controller(config, results: dict, n: _Numbers) -> tuple[str, list[dic
         lost = [c for c, a in agg.items() if not a["held"] and c != "locked"]
         if lost:
             text += " Lost or over a limit in some sea: " + ", ".join(lost) + "."
+    previews = [c for c, a in agg.items() if a["known"] == "preview"
+                and not (ranked and c == ranked[0])]
+    if previews:
+        text += (" " + ", ".join(f"`{c}`" for c in previews) + " knew the wave and wind over "
+                 "its horizon (preview): an upper bound that assumes a perfect wave forecast.")
+    text += " " + tuning_note(config, results, n, done, "each tuned on its own sea")
     return head + text, [table]
 
 

@@ -18,6 +18,7 @@ same motor limit (:mod:`studies.tuning`).
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -191,8 +192,28 @@ def space_for(name: str, key: str = "--controller") -> KnobSpace:
     return SPACES[FAMILY_OF_KIND[kind]]
 
 
-def user_set(name: str, spec) -> bool:
+def reference_spec(scenario):
+    """The ``[controller]`` settings a scenario's own are measured against: its preset's when
+    the scenario bears a built-in preset's name (a preset's gains or poles are its default,
+    not the user's), else the :class:`models.params.ControllerSpec` defaults."""
+    return _preset_spec(scenario.name) or type(scenario.controller)()
+
+
+@functools.lru_cache(maxsize=32)
+def _preset_spec(name: str):
+    from gyrostab.models.scenario import load_scenario, preset_names  # lazy: start-up (TOML)
+
+    return load_scenario(name).controller if name in preset_names() else None
+
+
+def user_set(name: str, spec, reference=None) -> bool:
     """Whether the scenario (its file or ``--set``) sets one of ``name``'s knob keys away from
-    the :class:`models.params.ControllerSpec` defaults: those settings are the user's."""
-    default = type(spec)()
+    ``reference`` (default the :class:`models.params.ControllerSpec` defaults; see
+    :func:`reference_spec`): those settings are the user's."""
+    default = type(spec)() if reference is None else reference
     return any(getattr(spec, k) != getattr(default, k) for k in space_for(name).user_keys)
+
+
+def user_set_in(name: str, scenario) -> bool:
+    """:func:`user_set` of ``scenario``'s settings against its :func:`reference_spec`."""
+    return user_set(name, scenario.controller, reference_spec(scenario))

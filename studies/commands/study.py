@@ -30,23 +30,46 @@ def register(sub) -> None:
     p.add_argument("--retry-failed", action="store_true",
                    help="on a resume, run the parts that failed before again")
     p.add_argument("--quick", action="store_true", help="a short smoke run (fewer cases, 3 s runs)")
-    p.add_argument("--tuned-cached", action="store_true",
-                   help="compare the controllers on the tuned settings `gyrostab tune` left in "
-                        "the cache, where it has them (the study never tunes)")
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument("--untuned", action="store_true",
+                      help="compare the controllers (and run the mass-endurance front) on the "
+                           "scenario's own settings instead of the tuned ones")
+    mode.add_argument("--tuned-cached", action="store_true",
+                      help="use tuned settings only where the cache of `gyrostab tune` or the "
+                           "shipped data have them (never tune during the study)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print study.json on standard output")
     p.set_defaults(func=run)
 
 
+#: Exit status of `gyrostab study` when a part failed or the co-design failed its simulated
+#: check (``verified: false``); 0 when every part ran and the co-design was verified, 2 for
+#: bad input (docs/study.md#exit-status).
+EXIT_FAILED = 1
+
+
+def study_failures(report: dict) -> list[str]:
+    """What makes the study FAILED: each failed part, and the co-design when it ran but failed
+    its verification."""
+    out = [f"part {k} failed" for k, t in report["tasks"].items() if not t["ok"]]
+    codesign = (report.get("results") or {}).get("codesign")
+    if isinstance(codesign, dict) and codesign.get("verified") is False:
+        out.append("the co-design failed its simulated check (verified: false)")
+    return out
+
+
 def run(args: argparse.Namespace) -> int:
-    """Run ``gyrostab study``; returns the exit status (1 when a part failed)."""
+    """Run ``gyrostab study``; returns the exit status (:data:`EXIT_FAILED` when a part failed or
+    the co-design was not verified, else 0)."""
     # lazy: start-up, the executors and the report builders (matplotlib) only when run
     from gyrostab.studies.study import POINTS_DIR, run_study
 
     scenario = scenario_from_args(args)
     config = QUICK if args.quick else None
-    if args.tuned_cached:
-        config = dataclasses.replace(config or StudyConfig(), compare_settings="cached")
+    if args.tuned_cached or args.untuned:
+        config = dataclasses.replace(config or StudyConfig(),
+                                     compare_settings="cached" if args.tuned_cached
+                                     else "default")
     check_outputs(args, files=())  # --out: before any task, and without creating it
     try:
         report = run_study(scenario, args.out, args.workers, quiet=args.quiet or args.json,
@@ -56,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"gyrostab study: stopped; the finished parts are in {args.out}/{POINTS_DIR}: run "
               "the same command again to resume", file=sys.stderr)
         raise
-    failed = [k for k, t in report["tasks"].items() if not t["ok"]]
+    failures = study_failures(report)
     if args.json:
         print_json(report)
     else:
@@ -66,6 +89,8 @@ def run(args: argparse.Namespace) -> int:
             bad = ([s["error"]] if s.get("error") else []) + list(s.get("failed") or [])
             state = "FAILED: " + "; ".join(bad) if bad else "ok"
             print(f"  {s['title']}: {state}")
-    if failed:
-        print(f"{len(failed)} part(s) failed: {', '.join(failed)}", file=sys.stderr)
-    return 1 if failed else 0
+        print("study: " + (f"FAILED ({'; '.join(failures)}), exit status {EXIT_FAILED}"
+                           if failures else "ok"))
+    if failures:
+        print("gyrostab study FAILED: " + "; ".join(failures), file=sys.stderr)
+    return EXIT_FAILED if failures else 0
