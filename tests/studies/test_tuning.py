@@ -19,8 +19,10 @@ SHORT_S = 3.0
 
 @pytest.fixture
 def tuning_cache(tmp_path, monkeypatch):
-    """The tuning cache in this test's folder (the compiled functions stay where they are)."""
+    """The tuning cache in this test's folder (the compiled functions stay where they are), and
+    no shipped tuning: what these tests tune or read is their own."""
     monkeypatch.setattr(tuning, "cache_home", lambda: tmp_path)
+    monkeypatch.setattr(tuning, "shipped_entry", lambda key: None)
     return tmp_path / "tuning"
 
 
