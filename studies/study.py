@@ -76,7 +76,7 @@ def _build_sections(config: StudyConfig, results: dict, scenario: Scenario) -> l
     and the model's limits, in that order; a builder that raises becomes a failed section."""
     sc, conf = scenario.to_dict(), config.to_dict()
     builders = ([summary] + list(BUILDERS) + [lambda c, r: scenario_section(sc, conf),
-                                              lambda c, r: limits(sc, conf)])
+                                              lambda c, r: limits(sc, conf, r)])
     ids = ["summary"] + [b.__name__ for b in BUILDERS] + ["scenario", "limits"]
     sections = []
     for build, sid in zip(builders, ids, strict=True):

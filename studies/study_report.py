@@ -337,6 +337,14 @@ BUILDERS = (stability, sizing, codesign, comparison, nmpc_stability, endurance, 
 
 
 # --------------------------------------------------------------------------- scenario, limits
+def _tuning_limits(config: dict) -> str:
+    """The tuning's own limits, when the study ran tuned settings."""
+    if config.get("compare_settings") == "default":
+        return "; the controllers ran their cases' own settings, untuned"
+    return ("; the controllers were tuned on two sea realisations of at most 10 s each "
+            "(the tuned knobs carry that sampling error), by a budget of evaluations, not "
+            "to convergence, and the front's knobs once at the design preset's flywheel, "
+            "not at each mass")
 def flatten(d: dict, prefix: str = "") -> list[dict]:
     """Every key of a nested dict as ``{"key": "a.b", "value"}`` rows, in the dict's order."""
     rows = []
@@ -361,8 +369,32 @@ def scenario_section(scenario: dict, config: dict) -> dict:
         _table("Study configuration", ["key", "value"], flatten(config))])
 
 
-def limits(scenario: dict, config: dict) -> dict:
-    """The model's limits in one paragraph, with the scenario's own model choices."""
+#: The main job's time budget, s of wall time on 2 cores from an empty cache (issue 14).
+STUDY_BUDGET_S = 180.0
+
+
+def _front_cost(config: dict, results: dict | None) -> str:
+    """The mass-endurance front's recorded part time (s) against the study's budget."""
+    masses = config.get("endurance_masses_kg") or ()
+    secs = [r.get("seconds") for m in masses
+            if (r := (results or {}).get(endurance_key(m))) and r.get("seconds") is not None]
+    if not secs:
+        return ""
+    total = float(sum(secs))
+    names = ", ".join(config.get("endurance_controllers") or ())
+    text = (f" The front's {len(secs)} masses with {names} took {format_value(total)} s of part "
+            "time")
+    if total > 2.0 * STUDY_BUDGET_S:  # two cores: twice the wall budget in part time
+        return text + (f", more than the main job's {STUDY_BUDGET_S:g} s budget on two cores "
+                       "allows for the whole study: most of it is the NMPC's runs, one per "
+                       "mass; `endurance_controllers` without `nmpc` keeps the linear laws "
+                       "and the brake.")
+    return text + "."
+
+
+def limits(scenario: dict, config: dict, results: dict | None = None) -> dict:
+    """The model's limits in one paragraph, with the scenario's own model choices (and, from
+    ``results``, the front's measured cost)."""
     v, d, w = scenario.get("vessel", {}), scenario.get("damping", {}), scenario.get("wave", {})
     hydro = {"none": "no added mass or radiation damping (dry roll inertia, as the thesis)",
              "constant": "added mass and radiation damping constant at the roll natural "
@@ -382,5 +414,5 @@ def limits(scenario: dict, config: dict) -> dict:
         "(an upper bound); the mass-endurance front is a grid of "
         f"{len(config.get('endurance_masses_kg') or ())} masses on one regular design sea; "
         "the co-design is one period of a regular wave, checked in the simulator for a few "
-        "periods.")
+        "periods" + _tuning_limits(config) + "." + _front_cost(config, results))
     return _section("limits", "Limits of the model", text)

@@ -99,8 +99,8 @@ def test_compare_csv(tmp_path, capsys):
     from gyrostab.studies.compare import TABLE_COLUMNS
 
     path = tmp_path / "cmp.csv"
-    assert main(["compare", "--scenario", "thesis-water-a", "--controllers", "pole,locked",
-                 "--duration", "0.5", "--csv", str(path)]) == 0
+    assert main(["compare", "--untuned", "--scenario", "thesis-water-a", "--controllers",
+                 "pole,locked", "--duration", "0.5", "--csv", str(path)]) == 0
     assert f"wrote {path}" in capsys.readouterr().err
     header, rows = _csv(path)
     assert header[:len(TABLE_COLUMNS)] == list(TABLE_COLUMNS) and "controller_stats" not in header

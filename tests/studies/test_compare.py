@@ -97,14 +97,14 @@ def test_compare_command_json_and_plot(tmp_path, capsys):
     from gyrostab.studies.cli import main
 
     png = tmp_path / "cmp.png"
-    rc = main(["compare", "--scenario", "thesis-water-a", "--controllers", "pole,locked",
-               "--duration", "1", "--json", "--plot", str(png)])
+    rc = main(["compare", "--untuned", "--scenario", "thesis-water-a", "--controllers",
+               "pole,locked", "--duration", "1", "--json", "--plot", str(png)])
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
     assert out["scenario"] == "thesis-water-a"
     assert set(out["controllers"]) == {"pole", "locked"}
     assert png.stat().st_size > 10_000
-    rc = main(["compare", "--scenario", "thesis-water-a", "--controllers", "pole",
+    rc = main(["compare", "--untuned", "--scenario", "thesis-water-a", "--controllers", "pole",
                "--duration", "0.5"])
     assert rc == 0
     assert "roll_reduction_pct" in capsys.readouterr().out
