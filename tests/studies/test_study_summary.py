@@ -88,3 +88,96 @@ def test_failed_parts_are_listed():
     assert {"check": "part compare:sea-slussen", "detail": "failed: boom"} in checks
     s = summary(CONFIG, results)
     assert "In Nacka Strand:" in s["text"]
+
+
+def _tuning(budget, seeds=(1, 2), origin="shipped"):
+    return {"tuned_as": "x", "origin": origin, "objective": "roll-std", "budget": budget,
+            "seeds": list(seeds), "duration_s": 10.0, "improvement_pct": 10.0, "key": "k"}
+
+
+def _tuned_results():
+    results = _results()
+    for key in results:
+        v = results[key]["value"]
+        v["tuning"] = {"pole": _tuning(40), "nmpc": _tuning(6),
+                       "nmpc-estimated": _tuning(6)}
+        for name, m in v["controllers"].items():
+            m["settings"] = "tuned" if name in v["tuning"] else "default"
+    return results
+
+
+def _block(s, head):
+    return next(b for b in s["text"].split("\n\n") if b.startswith(head))
+
+
+def test_the_controller_answer_says_how_they_were_tuned():
+    s = summary(CONFIG, _tuned_results())
+    c = _block(s, "**(c)")
+    assert "ran tuned settings, each tuned on its own sea (objective roll-std" in c
+    assert "evaluations per family: `pole` 40, `nmpc` 6, `nmpc-estimated` 6" in c
+    assert "wave seeds 1, 2" in c and "the tuned settings shipped with gyrostab" in c
+    # the budgets printed are the JSON's, with their paths
+    paths = [u["path"] for u in s["data"]["numbers"]]
+    assert ["compare:sea-slussen", "tuning", "pole", "budget"] in paths
+    rows = s["tables"][-1]["rows"]
+    assert {r["settings"] for r in rows if r["controller"] == "pole"} == {"tuned"}
+    assert {r["settings"] for r in rows if r["controller"] == "locked"} == {"default"}
+
+
+def test_untuned_study_says_so_and_a_preview_nmpc_is_an_upper_bound():
+    import dataclasses
+
+    config = dataclasses.replace(CONFIG, compare_settings="default")
+    results = _results()
+    for key in results:  # the preview NMPC is not the best here: the estimated one is
+        results[key]["value"]["controllers"]["nmpc"]["roll_std_deg"] = 5.0
+    c = _block(summary(config, results), "**(c)")
+    assert "ran the scenario's own settings, untuned" in c
+    assert "`nmpc` knew the wave and wind over its horizon (preview): an upper bound that " \
+           "assumes a perfect wave forecast" in c
+    assert "`nmpc-estimated` (NMPC, observer)" in c.split("In ")[1]
+
+
+def _endurance(mass, held):
+    row = {"mass_kg": mass, "angular_momentum_Nms": 100.0 * mass, "power_W": 10.0 * mass,
+           "spin_up_time_s": 60.0, "pole.held": held, "pole.endurance_s": 20.0 if held else 3.0,
+           "nmpc.held": True, "nmpc.endurance_s": 20.0}
+    design = {"preset": "design-wave-hold", "description": "d", "poles": [-20.0] * 4,
+              "duration_s": 20.0, "wave_height_m": 0.6, "wave_period_s": 1.9,
+              "roll_limit_deg": 10.0, "gyro_mass_kg": 20.0}
+    return {"ok": True, "status": "ok", "error": None, "figures": [], "seconds": 30.0,
+            "value": {"row": row, "design": design,
+                      "tuning": {"pole": _tuning(40), "nmpc": _tuning(6, seeds=(0,))}}}
+
+
+def test_the_size_answer_says_the_knobs_were_tuned_at_the_presets_flywheel():
+    config = StudyConfig(disturbed_presets=(), sites=SEAS, endurance_masses_kg=(5.0, 10.0),
+                         endurance_controllers=("pole", "nmpc"), replication_sections=(),
+                         stability_presets=())
+    results = {**_tuned_results(), "endurance:5": _endurance(5.0, False),
+               "endurance:10": _endurance(10.0, True)}
+    b = _block(summary(config, results), "**(b)")
+    assert "whose run held is 5 kg with `nmpc`" in b
+    assert "tuned on `design-wave-hold` at its own 20 kg flywheel and applied unchanged to " \
+           "every other mass" in b
+    assert "`pole` 40, `nmpc` 6" in b and "wave seeds 0, 1, 2" in b
+
+
+def test_the_study_exit_status_and_last_line_say_failed(monkeypatch, capsys, tmp_path):
+    from gyrostab.studies import study
+    from gyrostab.studies.cli import main
+    from gyrostab.studies.commands.study import EXIT_FAILED, study_failures
+
+    ok = {"tasks": {"codesign": {"ok": True}}, "results": {"codesign": {"verified": True}},
+          "sections": [], "elapsed_s": 1.0}
+    bad = {**ok, "results": {"codesign": {"verified": False}}}
+    broken = {**ok, "tasks": {"codesign": {"ok": True}, "sizing": {"ok": False}}}
+    assert study_failures(ok) == []
+    assert study_failures(bad) == ["the co-design failed its simulated check (verified: false)"]
+    assert study_failures(broken) == ["part sizing failed"]
+    for report, status in ((ok, 0), (bad, EXIT_FAILED), (broken, EXIT_FAILED)):
+        monkeypatch.setattr(study, "run_study", lambda *a, report=report, **k: report)
+        assert main(["study", "--out", str(tmp_path / "s")]) == status
+        last = capsys.readouterr().out.splitlines()[-1]
+        assert last == "study: ok" if status == 0 else last.startswith("study: FAILED (")
+    assert EXIT_FAILED == 1
