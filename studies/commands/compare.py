@@ -42,7 +42,8 @@ def register(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("--plot", default=None, metavar="FILE",
                         help="write a PNG overlaying roll, precession, torque, gyro torque")
     add_csv_arg(parser, "a row of metrics per controller (every scalar metric)")
-    parser.add_argument("--quiet", action="store_true", help="no 'wrote FILE' lines")
+    parser.add_argument("--quiet", action="store_true",
+                        help="no 'wrote FILE' lines and no tuning progress")
     parser.set_defaults(func=run)
     return parser
 

@@ -28,8 +28,10 @@ def register(sub) -> None:
                                    "to minimise the roll standard deviation over a few sea "
                                    "realisations within the limits every controller shares "
                                    "(precession angle and rate, motor torque). The result is "
-                                   "cached; `gyrostab compare --tuned` uses it. With "
-                                   "--frontier: sweep each family's main knob instead.")
+                                   "cached (a result shipped with gyrostab for the same "
+                                   "scenario and options is read instead of tuning); "
+                                   "`gyrostab compare` and `gyrostab study` use it by default. "
+                                   "With --frontier: sweep each family's main knob instead.")
     add_scenario_args(p, default=DEFAULT_SCENARIO)
     p.add_argument("--controller", metavar="NAME",
                    help="the controller to tune: pole, lqr, lqr-sat, brake or an nmpc name")
@@ -44,7 +46,8 @@ def register(sub) -> None:
     p.add_argument("--seed", type=int, default=0, metavar="N",
                    help="seed of the Latin-hypercube sampler (default 0)")
     p.add_argument("--no-cache", action="store_true",
-                   help="tune again even when a cached result exists (and store the new one)")
+                   help="tune again even when a cached or shipped result exists (and store the "
+                        "new one in the cache)")
     p.add_argument("--frontier", action="store_true",
                    help="sweep each family's main knob: roll std against the largest "
                         "precession and the motor energy")
@@ -140,7 +143,8 @@ def _print_tuning(args, r) -> None:
     lim = r.limits
     print(f"scenario {r.scenario}  controller {r.controller}  objective {r.objective}  "
           f"{len(r.evaluations)} evaluations over seeds {list(r.seeds)}, {r.duration_s:g} s"
-          + ("  (cached)" if r.cached else ""))
+          + (f"  ({'shipped with gyrostab' if r.origin == 'shipped' else 'cached'})"
+             if r.cached else ""))
     print(f"limits: precession {lim['precession_bound_deg']:g} deg, rate "
           f"{lim['precession_rate_limit_rad_s']:g} rad/s, torque {lim['torque_limit_Nm']:.4g} N m")
     rows = [{"setting": "default", **r.default}, {"setting": "tuned", **r.best}]
