@@ -62,3 +62,5 @@ def test_wheel_has_one_top_level_name(tmp_path):
     dist_info = {t for t in tops if t.endswith(".dist-info")}
     assert tops - dist_info == {"gyrostab"}
     assert "gyrostab/models/presets/newt-stockholm.toml" in names
+    # the shipped tuned settings (package data) travel with the wheel
+    assert "gyrostab/studies/tuning_data/design-wave-hold.json" in names
