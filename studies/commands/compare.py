@@ -59,10 +59,23 @@ def csv_rows(result) -> tuple[list[dict], list[str]]:
     return rows, list(TABLE_COLUMNS) + extra
 
 
+def tuning_line(scenario, names) -> str | None:
+    """The one line saying which controllers ``compare`` tunes first (none cached or shipped
+    for this scenario), with each family's budget; None when nothing is tuned."""
+    from gyrostab.studies.compare import tuning_needed  # lazy: start-up
+    from gyrostab.studies.tuning import resolve_options  # lazy: start-up (SciPy)
+
+    needed = tuning_needed(scenario, names)
+    if not needed:
+        return None
+    each = ", ".join(f"{n} ({resolve_options(scenario, n).budget} evaluations)" for n in needed)
+    return (f"compare: no cached or shipped tuning for this scenario: tuning {each} first, "
+            "cached for the next run (--untuned runs the scenario's own settings)")
+
+
 class _TuneProgress:
-    """One line on standard error before a controller is tuned (none cached or shipped for
-    this scenario), then a progress bar over its budget (:class:`studies.progress.Progress`);
-    nothing with ``--quiet``."""
+    """A progress bar on standard error over each tuning's budget
+    (:class:`studies.progress.Progress`); nothing with ``--quiet``."""
 
     def __init__(self, quiet: bool):
         self.quiet, self.bar = quiet, None
@@ -71,13 +84,8 @@ class _TuneProgress:
         from gyrostab.studies.progress import Progress  # lazy: only when a tuning runs
 
         self.close()
-        if self.quiet:
-            return
-        what = name if name == target else f"{name} (as {target})"
-        print(f"compare: no cached or shipped tuning of {what} for this scenario: tuning it now "
-              f"({budget} evaluations, cached for the next run; --untuned skips it)",
-              file=sys.stderr)
-        self.bar = Progress(budget, label=f"tune {target}", stream=sys.stderr)
+        if not self.quiet:
+            self.bar = Progress(budget, label=f"tune {target}", stream=sys.stderr)
 
     def progress(self, done: int, total: int) -> None:
         if self.bar is not None:
@@ -99,6 +107,9 @@ def run(args: argparse.Namespace) -> int:
     names = parse_controllers(args.controllers, scenario)
     check_outputs(args)  # before the runs, and without creating the files
     bar = _TuneProgress(args.quiet or args.json)
+    line = None if args.untuned else tuning_line(scenario, names)
+    if line and not bar.quiet:
+        print(line, file=sys.stderr)
     try:
         result = compare(scenario, names, args.duration, tuned=not args.untuned,
                          progress=bar.progress, notice=bar.notice)
