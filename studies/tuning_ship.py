@@ -6,7 +6,8 @@ default scenario in each Stockholm sea, :class:`studies.study_parts.StudyConfig`
 mass-endurance front's design preset (tuned at the preset's flywheel) and the README's
 compare examples; each is tuned for every family of :data:`SHIP_CONTROLLERS` with the default
 options (:data:`studies.tuning.DEFAULT_BUDGETS`, two realisations, sampler seed 0), and
-compare's default scenario also for ``nmpc-preview`` (in compare's default list). One file per
+compare's default scenario and ``newt-stockholm`` also for ``nmpc-preview`` (in compare's
+default list). One file per
 case records the preset and the scenario changes that make it; each entry is the tuning's
 result with its key, the gyrostab version and the date (docs/controllers.md#tuning). The cheap
 families run first, each entry is written as soon as it is tuned, and an entry whose key is
@@ -57,24 +58,30 @@ class ShipCase:
 def ship_cases(config: StudyConfig | None = None, base: str = DEFAULT_SCENARIO) -> list[ShipCase]:
     """The study's comparison cases of ``config`` (default :class:`StudyConfig`) on the study
     scenario ``base``, the design preset of the endurance front, and the README's compare
-    scenarios (``newt-stockholm`` as it is, compare's default scenario with ``nmpc-preview``
-    too); a case whose scenario another case already has is dropped."""
+    scenarios (``newt-stockholm`` as it is and compare's default scenario, both with
+    ``nmpc-preview`` too, compare's default list holding it); a case whose scenario another
+    case already has is merged into that one."""
     config = config or StudyConfig()
     cases = [ShipCase(p, p, {}, SHIP_CONTROLLERS + ((PREVIEW,) if p == COMPARE_SCENARIO else ()))
              for p in config.disturbed_presets]
     cases += [ShipCase(f"{base}+{sea_tag(site)}", base, sea_changes(tz))
               for site, tz in config.sites]
-    cases += [ShipCase(DESIGN_PRESET, DESIGN_PRESET), ShipCase(base, base)]
+    cases += [ShipCase(DESIGN_PRESET, DESIGN_PRESET),
+              ShipCase(base, base, {}, SHIP_CONTROLLERS + (PREVIEW,))]
     if COMPARE_SCENARIO not in config.disturbed_presets:
         cases.append(ShipCase(COMPARE_SCENARIO, COMPARE_SCENARIO, {},
                               SHIP_CONTROLLERS + (PREVIEW,)))
-    out, seen = [], set()
+    out = {}
     for c in cases:
         text = json.dumps(c.scenario().to_dict(), sort_keys=True, default=str)
-        if text not in seen:
-            seen.add(text)
-            out.append(c)
-    return out
+        if text in out:  # the same scenario: one case, the controllers of both
+            first = out[text]
+            more = tuple(n for n in c.controllers if n not in first.controllers)
+            out[text] = ShipCase(first.label, first.preset, first.changes,
+                                 first.controllers + more)
+        else:
+            out[text] = c
+    return list(out.values())
 
 
 def case_path(case: ShipCase) -> Path:
