@@ -32,7 +32,7 @@ from gyrostab.studies.points import PART_KEY, STUDY_WHAT
 from gyrostab.studies.report import linked_files, render_html, render_markdown
 from gyrostab.studies.study_parts import (DEFAULT_SCENARIO, QUICK, STOCKHOLM_HS_M,
                                           STOCKHOLM_SITES, StudyConfig, plan_keys)
-from gyrostab.studies.study_report import BUILDERS, limits, scenario_section
+from gyrostab.studies.study_report import BUILDERS, front_cost, limits, scenario_section
 from gyrostab.studies.study_summary import summary
 from gyrostab.studies.sweep import Axis, StudyDefinition
 
@@ -154,7 +154,8 @@ def run_study(scenario: Scenario, out, workers: int | None = None, quiet: bool =
         "title": f"gyrostab study: {scenario.name}",
         "intro": (f"{scenario.description or scenario.name}. Computed by gyrostab from the "
                   "scenario below; every number in this report is in study.json beside it. "
-                  f"{len(keys)} parts on {runner} in {elapsed:.0f} s{resumed}."),
+                  f"{len(keys)} parts on {runner} in {elapsed:.0f} s{resumed}."
+                  + front_cost(config.to_dict(), results)),
         "scenario": scenario.to_dict(),
         "config": config.to_dict(),
         "sections": sections,

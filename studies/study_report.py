@@ -337,6 +337,17 @@ BUILDERS = (stability, sizing, codesign, comparison, nmpc_stability, endurance, 
 
 
 # --------------------------------------------------------------------------- scenario, limits
+def _front_limits(config: dict) -> str:
+    """The front's cost when it runs the NMPC: one run per mass, most of the study's time."""
+    if "nmpc" not in (config.get("endurance_controllers") or ()):
+        return ""
+    return (" The mass-endurance front runs the NMPC once per mass for the whole design run: "
+            "measured, that alone is more than the main job's "
+            f"{STUDY_BUDGET_S:g} s budget on two cores (the intro gives this run's part time), "
+            "so a study within the budget leaves `nmpc` out of `endurance_controllers` until "
+            "the NMPC is faster; the linear laws and the brake cost a few seconds per mass.")
+
+
 def _tuning_limits(config: dict) -> str:
     """The tuning's own limits, when the study ran tuned settings."""
     if config.get("compare_settings") == "default":
@@ -373,8 +384,9 @@ def scenario_section(scenario: dict, config: dict) -> dict:
 STUDY_BUDGET_S = 180.0
 
 
-def _front_cost(config: dict, results: dict | None) -> str:
-    """The mass-endurance front's recorded part time (s) against the study's budget."""
+def front_cost(config: dict, results: dict | None) -> str:
+    """The mass-endurance front's recorded part time (s) against the study's budget (for the
+    report's intro: a wall-clock time, not a result)."""
     masses = config.get("endurance_masses_kg") or ()
     secs = [r.get("seconds") for m in masses
             if (r := (results or {}).get(endurance_key(m))) and r.get("seconds") is not None]
@@ -414,5 +426,5 @@ def limits(scenario: dict, config: dict, results: dict | None = None) -> dict:
         "(an upper bound); the mass-endurance front is a grid of "
         f"{len(config.get('endurance_masses_kg') or ())} masses on one regular design sea; "
         "the co-design is one period of a regular wave, checked in the simulator for a few "
-        "periods" + _tuning_limits(config) + "." + _front_cost(config, results))
+        "periods" + _tuning_limits(config) + "." + _front_limits(config))
     return _section("limits", "Limits of the model", text)
