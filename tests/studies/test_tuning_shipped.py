@@ -89,10 +89,14 @@ def test_the_default_study_finds_shipped_tuning_for_every_comparison(own_cache, 
 @pytest.mark.parametrize("scenario, names", [
     ("thesis-disturbed-periodic-wave", "pole,lqr,nmpc,nmpc-ipopt,locked"),
     ("newt-stockholm", "pole,lqr,brake,locked"),
+    ("thesis-disturbed-periodic-wave", None),  # compare's default scenario and list
+    ("newt-stockholm", None),
 ])
 def test_the_readme_compare_examples_need_no_tuning(own_cache, no_runs, scenario, names):
     sc = load_scenario(scenario)
-    assert compare_mod.tuning_needed(sc, names.split(",")) == []
+    names = names.split(",") if names else compare_mod.default_controllers(sc)
+    assert "brake" in names
+    assert compare_mod.tuning_needed(sc, names) == []
 
 
 def test_lookup_order_user_cache_then_shipped_then_none(own_cache, no_runs):
