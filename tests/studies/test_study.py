@@ -210,8 +210,10 @@ def test_a_failed_codesign_check_and_a_failed_part_say_failed(tmp_path, monkeypa
     from gyrostab.studies.cli import main
 
     monkeypatch.setattr(study, "run_study", lambda *a, **k: report)
-    main(["study", "--out", str(tmp_path / "again")])
+    assert main(["study", "--out", str(tmp_path / "again")]) == 1  # a part failed, not verified
     lines = capsys.readouterr().out.splitlines()
+    assert lines[-1].startswith("study: FAILED (part sizing failed; the co-design failed its "
+                                "simulated check (verified: false))")
     line = next(ln for ln in lines if ln.strip().startswith("Dynamic co-design"))
     assert ": FAILED: co-design not verified" in line
     assert next(ln for ln in lines if "Summary: the answers" in ln).strip().startswith(
