@@ -187,7 +187,8 @@ COMPARE_COLUMNS = ("controller", "settings", "stop_reason", "lost_at_s", "first_
 def comparison(config, results: dict) -> dict:
     """One table of controller metrics (s, deg, N m, J) and one figure per comparison case
     (the parts ``compare:TAG``)."""
-    title = "Controllers compared: NMPC against pole placement, LQR and the locked gyro"
+    title = ("Controllers compared: NMPC against pole placement, LQR, the precession brake and "
+             "the locked gyro")
     tables, figures, errors = [], [], []
     for key in compare_keys(config):
         if key not in results:
