@@ -94,8 +94,11 @@ def test_the_default_study_finds_shipped_tuning_for_every_comparison(own_cache, 
 ])
 def test_the_readme_compare_examples_need_no_tuning(own_cache, no_runs, scenario, names):
     sc = load_scenario(scenario)
-    names = names.split(",") if names else compare_mod.default_controllers(sc)
-    assert "brake" in names
+    if names is None:
+        names = compare_mod.default_controllers(sc)
+        assert "brake" in names and "nmpc-preview" in names
+    else:
+        names = names.split(",")
     assert compare_mod.tuning_needed(sc, names) == []
 
 
