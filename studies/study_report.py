@@ -178,7 +178,7 @@ def codesign(config, results: dict) -> dict:
 
 
 # --------------------------------------------------------------------------- comparison
-COMPARE_COLUMNS = ("controller", "stop_reason", "lost_at_s", "first_limit_s",
+COMPARE_COLUMNS = ("controller", "settings", "stop_reason", "lost_at_s", "first_limit_s",
                    "max_abs_precession_deg", "time_over_precession_limit_s", "roll_std_deg",
                    "roll_reduction_pct", "max_abs_motor_torque_Nm", "motor_energy_J",
                    "solve_ms_median", "solver_failures")
@@ -187,7 +187,8 @@ COMPARE_COLUMNS = ("controller", "stop_reason", "lost_at_s", "first_limit_s",
 def comparison(config, results: dict) -> dict:
     """One table of controller metrics (s, deg, N m, J) and one figure per comparison case
     (the parts ``compare:TAG``)."""
-    title = "Controllers compared: NMPC against pole placement, LQR and the locked gyro"
+    title = ("Controllers compared: NMPC against pole placement, LQR, the precession brake and "
+             "the locked gyro")
     tables, figures, errors = [], [], []
     for key in compare_keys(config):
         if key not in results:
@@ -209,11 +210,22 @@ def comparison(config, results: dict) -> dict:
             "placement lets it run to 90 deg under sustained disturbance, where the gyro is "
             "lost: its figures stop there and its roll reduction reads `lost`. Roll reduction "
             "is 1 - roll_std / roll_std_locked, against the locked gyro (the passive "
-            "reference; docs/study.md#fair-metrics); `pole` is the scenario's pole "
-            "placement (published gains on the thesis presets). Loading: the seas at the "
-            "scenario's flywheel and displacement; each thesis preset with its own.")
+            "reference; docs/study.md#fair-metrics). " + _settings_text(config) + " Loading: "
+            "the seas at the scenario's flywheel and displacement; each thesis preset with its "
+            "own.")
     return _section("comparison", title, text, tables, figures,
                     error="; ".join(errors) or None)
+
+
+def _settings_text(config) -> str:
+    """What the ``settings`` column of the comparison tables means under the study's mode."""
+    if config.compare_settings == "default":
+        return ("Every controller ran the case's own settings (untuned; `pole` on the thesis "
+                "presets is their published gains).")
+    return ("The `settings` column says how each controller was set: `tuned` (its knobs tuned "
+            "on that case for the least roll standard deviation within the shared limits, "
+            "docs/controllers.md#tuning), `default` (the case's own: no knobs, or no tuning "
+            "available) or `user` (the scenario sets the knobs itself).")
 
 
 def nmpc_stability(config, results: dict) -> dict:
@@ -273,8 +285,7 @@ def endurance(config, results: dict) -> dict:
                 "thickness, spin); endurance is the time until the precession or roll limit, "
                 f"capped at {duration:g} s. The hull alone rolls far past the "
                 "10 deg limit in this sea, so a light flywheel loses the craft and the time held "
-                "grows with mass; `pole` is pole placement on each flywheel's own linearisation "
-                f"at {design['poles']} 1/s.")
+                "grows with mass. " + _endurance_settings(config, results, design))
     else:
         text = f"Design scenario `{DESIGN_PRESET}`: no mass of the front was computed."
     cols = ["mass_kg", "angular_momentum_Nms", "radius_m", "spin_rad_s"]
@@ -283,6 +294,24 @@ def endurance(config, results: dict) -> dict:
     table = _table("Mass-endurance rows", cols, front.table_rows())
     return _section("endurance", title, text, [table], figures,
                     error="; ".join(errors) or None, data=front.to_dict())
+
+
+def _endurance_settings(config, results: dict, design: dict) -> str:
+    """How the front's controllers were set: the knobs tuned at the design preset's flywheel
+    and applied at every mass, or the preset's own poles."""
+    tuning = next((r["value"].get("tuning") for m in config.endurance_masses_kg
+                   if (r := results.get(endurance_key(m))) and r["ok"]), None) or {}
+    own = (f"`pole` is pole placement on each flywheel's own linearisation at "
+           f"{design['poles']} 1/s")
+    if not tuning:
+        return own + "; the other controllers run the preset's own settings."
+    names = ", ".join(f"`{c}`" for c in tuning)
+    return (f"{names} ran knobs tuned on `{DESIGN_PRESET}` at its own "
+            f"{format_value(design.get('gyro_mass_kg'))} kg flywheel (objective "
+            f"{next(iter(tuning.values()))['objective']}) and applied unchanged to every other "
+            "mass: the knobs are scale-free (pole scale and spread, LQR and NMPC weights, the "
+            "brake's time constants and target), the linear designs are redone on each "
+            "flywheel's linearisation and the motor torque limit is each flywheel's own.")
 
 
 # --------------------------------------------------------------------------- replication
@@ -309,6 +338,25 @@ BUILDERS = (stability, sizing, codesign, comparison, nmpc_stability, endurance, 
 
 
 # --------------------------------------------------------------------------- scenario, limits
+def _front_limits(config: dict) -> str:
+    """The front's cost when it runs the NMPC: one run per mass, most of the study's time."""
+    if "nmpc" not in (config.get("endurance_controllers") or ()):
+        return ""
+    return (" The mass-endurance front runs the NMPC once per mass for the whole design run: "
+            "measured, that alone is more than the main job's "
+            f"{STUDY_BUDGET_S:g} s budget on two cores (the intro gives this run's part time), "
+            "so a study within the budget leaves `nmpc` out of `endurance_controllers` until "
+            "the NMPC is faster; the linear laws and the brake cost a few seconds per mass.")
+
+
+def _tuning_limits(config: dict) -> str:
+    """The tuning's own limits, when the study ran tuned settings."""
+    if config.get("compare_settings") == "default":
+        return "; the controllers ran their cases' own settings, untuned"
+    return ("; the controllers were tuned on two sea realisations of at most 10 s each "
+            "(the tuned knobs carry that sampling error), by a budget of evaluations, not "
+            "to convergence, and the front's knobs once at the design preset's flywheel, "
+            "not at each mass")
 def flatten(d: dict, prefix: str = "") -> list[dict]:
     """Every key of a nested dict as ``{"key": "a.b", "value"}`` rows, in the dict's order."""
     rows = []
@@ -333,8 +381,33 @@ def scenario_section(scenario: dict, config: dict) -> dict:
         _table("Study configuration", ["key", "value"], flatten(config))])
 
 
-def limits(scenario: dict, config: dict) -> dict:
-    """The model's limits in one paragraph, with the scenario's own model choices."""
+#: The main job's time budget, s of wall time on 2 cores from an empty cache (issue 14).
+STUDY_BUDGET_S = 180.0
+
+
+def front_cost(config: dict, results: dict | None) -> str:
+    """The mass-endurance front's recorded part time (s) against the study's budget (for the
+    report's intro: a wall-clock time, not a result)."""
+    masses = config.get("endurance_masses_kg") or ()
+    secs = [r.get("seconds") for m in masses
+            if (r := (results or {}).get(endurance_key(m))) and r.get("seconds") is not None]
+    if not secs:
+        return ""
+    total = float(sum(secs))
+    names = ", ".join(config.get("endurance_controllers") or ())
+    text = (f" The front's {len(secs)} masses with {names} took {format_value(total)} s of part "
+            "time")
+    if total > 2.0 * STUDY_BUDGET_S:  # two cores: twice the wall budget in part time
+        return text + (f", more than the main job's {STUDY_BUDGET_S:g} s budget on two cores "
+                       "allows for the whole study: most of it is the NMPC's runs, one per "
+                       "mass; `endurance_controllers` without `nmpc` keeps the linear laws "
+                       "and the brake.")
+    return text + "."
+
+
+def limits(scenario: dict, config: dict, results: dict | None = None) -> dict:
+    """The model's limits in one paragraph, with the scenario's own model choices (and, from
+    ``results``, the front's measured cost)."""
     v, d, w = scenario.get("vessel", {}), scenario.get("damping", {}), scenario.get("wave", {})
     hydro = {"none": "no added mass or radiation damping (dry roll inertia, as the thesis)",
              "constant": "added mass and radiation damping constant at the roll natural "
@@ -354,5 +427,5 @@ def limits(scenario: dict, config: dict) -> dict:
         "(an upper bound); the mass-endurance front is a grid of "
         f"{len(config.get('endurance_masses_kg') or ())} masses on one regular design sea; "
         "the co-design is one period of a regular wave, checked in the simulator for a few "
-        "periods.")
+        "periods" + _tuning_limits(config) + "." + _front_limits(config))
     return _section("limits", "Limits of the model", text)

@@ -28,16 +28,22 @@ def register(subparsers) -> argparse.ArgumentParser:
                              + "): " + controllers_help())
     parser.add_argument("--duration", type=float, default=None, metavar="S",
                         help="simulated time, s (default the scenario's)")
-    parser.add_argument("--tuned", action="store_true",
-                        help="run each controller with knobs on its tuned settings (from the "
-                             "cache of `gyrostab tune`, or tuned now) unless the scenario sets "
-                             "them; the settings column says default, user or tuned")
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--untuned", action="store_true",
+                      help="run each controller on the scenario's own settings instead of its "
+                           "tuned ones")
+    mode.add_argument("--tuned", action="store_true",
+                      help="the default: each controller with knobs on its tuned settings "
+                           "(from the cache of `gyrostab tune`, the shipped ones, or tuned now "
+                           "and cached) unless the scenario sets them; the settings column "
+                           "says default, user or tuned")
     parser.add_argument("--json", action="store_true",
                         help='print {"scenario": ..., "controllers": {NAME: metrics}}')
     parser.add_argument("--plot", default=None, metavar="FILE",
                         help="write a PNG overlaying roll, precession, torque, gyro torque")
     add_csv_arg(parser, "a row of metrics per controller (every scalar metric)")
-    parser.add_argument("--quiet", action="store_true", help="no 'wrote FILE' lines")
+    parser.add_argument("--quiet", action="store_true",
+                        help="no 'wrote FILE' lines and no tuning progress")
     parser.set_defaults(func=run)
     return parser
 
@@ -53,14 +59,44 @@ def csv_rows(result) -> tuple[list[dict], list[str]]:
     return rows, list(TABLE_COLUMNS) + extra
 
 
-def _tune_progress(args):
-    """A progress line on standard error per tuning evaluation (none with ``--quiet``)."""
-    if args.quiet or not args.tuned:
-        return None
+def tuning_line(scenario, names) -> str | None:
+    """The one line saying which controllers ``compare`` tunes first (none cached or shipped
+    for this scenario), with each family's budget; None when nothing is tuned."""
+    from gyrostab.studies.compare import tuning_needed  # lazy: start-up
+    from gyrostab.studies.tuning import resolve_options  # lazy: start-up (SciPy)
 
-    def show(done: int, total: int) -> None:
-        print(f"compare: tuning {done}/{total}", file=sys.stderr)
-    return show
+    needed = tuning_needed(scenario, names)
+    if not needed:
+        return None
+    each = ", ".join(f"{n} ({resolve_options(scenario, n).budget} evaluations)" for n in needed)
+    return (f"compare: no cached or shipped tuning for this scenario: tuning {each} first, "
+            "cached for the next run (--untuned runs the scenario's own settings)")
+
+
+class _TuneProgress:
+    """A progress bar on standard error over each tuning's budget
+    (:class:`studies.progress.Progress`); nothing with ``--quiet``."""
+
+    def __init__(self, quiet: bool):
+        self.quiet, self.bar = quiet, None
+
+    def notice(self, name: str, target: str, budget: int) -> None:
+        from gyrostab.studies.progress import Progress  # lazy: only when a tuning runs
+
+        self.close()
+        if not self.quiet:
+            self.bar = Progress(budget, label=f"tune {target}", stream=sys.stderr)
+
+    def progress(self, done: int, total: int) -> None:
+        if self.bar is not None:
+            self.bar.update()
+            if done >= total:
+                self.close()
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -70,8 +106,15 @@ def run(args: argparse.Namespace) -> int:
     scenario = scenario_from_args(args)
     names = parse_controllers(args.controllers, scenario)
     check_outputs(args)  # before the runs, and without creating the files
-    result = compare(scenario, names, args.duration, tuned=args.tuned,
-                     progress=_tune_progress(args))
+    bar = _TuneProgress(args.quiet or args.json)
+    line = None if args.untuned else tuning_line(scenario, names)
+    if line and not bar.quiet:
+        print(line, file=sys.stderr)
+    try:
+        result = compare(scenario, names, args.duration, tuned=not args.untuned,
+                         progress=bar.progress, notice=bar.notice)
+    finally:
+        bar.close()
     if args.csv:
         write_csv(args.csv, *csv_rows(result))
     if args.plot:
