@@ -255,13 +255,28 @@ def compare_case(tag: str, scenario, config: StudyConfig):
     raise ParameterError("part", f"compare:{tag}", "a comparison of the study's configuration")
 
 
+#: Registry names that are the scenario's own ``nmpc`` when its disturbance knowledge is this.
+_SAME_AS_NMPC = {"estimated": "nmpc-estimated", "preview": "nmpc-preview"}
+
+
+def distinct_controllers(case, names) -> tuple:
+    """``names`` without the one that would run the scenario's own ``nmpc`` a second time
+    (``nmpc-estimated`` when the case's NMPC estimates the disturbance, ``nmpc-preview`` when
+    it previews it)."""
+    same = _SAME_AS_NMPC.get(case.controller.disturbance)
+    if "nmpc" not in names:
+        return tuple(names)
+    return tuple(n for n in names if n != same)
+
+
 def task_compare(scenario, config: StudyConfig, tag: str) -> PartResult:
     """The configured controllers on one case (:func:`studies.compare.compare`)."""
     from gyrostab.studies.compare import compare  # lazy: start-up (the controllers)
     from gyrostab.studies.plots_compare import plot_comparison  # lazy: matplotlib
 
     case, title = compare_case(tag, scenario, config)
-    res = compare(case, config.compare_controllers, config.compare_duration_s,
+    res = compare(case, distinct_controllers(case, config.compare_controllers),
+                  config.compare_duration_s,
                   tuned=SETTINGS_MODES[config.compare_settings])
     case_title = title if tag in config.disturbed_presets else f"{case.name}, {title}"
     fig = render_png(plot_comparison, res, f"compare_{tag}.png",

@@ -179,3 +179,17 @@ def test_bad_part_and_scheduler(tmp_path):
         study_parts.config_from_dict({"bogus": 1})
     assert main(["study", "--quick", "--scheduler", "tcp://127.0.0.1:1", "--quiet",
                  "--out", str(tmp_path / "s")]) == 2
+
+
+def test_the_study_runs_the_scenarios_own_nmpc_once():
+    """`nmpc-estimated` is the case's own `nmpc` when it estimates the disturbance (the
+    default): the comparison runs it once; a preview case keeps both."""
+    names = study_parts.StudyConfig().compare_controllers
+    estimated = load_scenario("newt-stockholm")
+    assert estimated.controller.disturbance == "estimated"
+    kept = study_parts.distinct_controllers(estimated, names)
+    assert "nmpc" in kept and "nmpc-estimated" not in kept and len(kept) == len(names) - 1
+    preview = study_parts.replace(estimated, controller={"disturbance": "preview"})
+    assert study_parts.distinct_controllers(preview, names) == tuple(names)
+    assert study_parts.distinct_controllers(preview, ("pole", "nmpc-preview")) == (
+        "pole", "nmpc-preview")
