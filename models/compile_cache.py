@@ -43,7 +43,10 @@ import casadi as ca
 
 from gyrostab.models.atomic import temp_owner_pid, write_text_atomic
 
-CFLAGS = ("-O2", "-fPIC", "-shared")
+#: -O1: measured on the default study's NMPC (newt-stockholm, cold cache, one run each): gcc
+#: 18.7 CPU s at -O1 against 23.7 at -O2 and 3.5 at -O0, closed-loop CPU per 10 s 2.68, 2.89 and
+#: 5.55 s: the generated straight-line code gains nothing from -O2's extra passes.
+CFLAGS = ("-O1", "-fPIC", "-shared")
 MANIFEST_FORMAT = 1
 #: Prefix of the temporary build folders; the pid and a host tag follow.
 BUILD_PREFIX = "tmp-build-"
