@@ -1,5 +1,5 @@
 """Shared fixtures: scenarios from the presets with overrides; an empty compile cache; a
-synthetic roll decay."""
+synthetic roll decay; one quick study run shared by the study tests."""
 import os
 import shutil
 
@@ -52,3 +52,20 @@ def synthetic_decay():
         return t, sol.y[0]
 
     return decay
+
+
+# The tests that read quick_study carry ``xdist_group("quick-study")`` (``--dist loadgroup``,
+# pyproject.toml): one worker runs them all, so the session fixture is built once, not twice.
+
+
+@pytest.fixture(scope="session")
+def quick_study(tmp_path_factory):
+    """``(out, report)``: one ``study --quick`` in this process (one worker), its folder
+    ``out`` and the report dict; tests read it, none writes to it (copy the folder first)."""
+    from gyrostab.models.scenario import load_scenario
+    from gyrostab.studies import study
+
+    out = tmp_path_factory.mktemp("quick-study")
+    report = study.run_study(load_scenario(study.DEFAULT_SCENARIO), out, workers=1, quiet=True,
+                             config=study.QUICK)
+    return out, report

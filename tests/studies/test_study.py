@@ -11,12 +11,8 @@ from gyrostab.studies.common import format_value
 from gyrostab.studies.report import linked_files, render_markdown
 
 
-@pytest.fixture(scope="module")
-def quick_study(tmp_path_factory):
-    out = tmp_path_factory.mktemp("study")
-    report = study.run_study(load_scenario(study.DEFAULT_SCENARIO), out, workers=1, quiet=True,
-                             config=study.QUICK)
-    return out, report
+#: ``quick_study`` (tests/conftest.py) is one quick study shared with test_study_engine.py.
+pytestmark = pytest.mark.xdist_group("quick-study")
 
 
 def test_writes_every_file_the_report_links(quick_study):

@@ -3,6 +3,7 @@ give the numbers of a plain run; a failed part is recorded (never "ok") and the 
 import json
 import math
 import re
+import shutil
 
 import pytest
 
@@ -46,11 +47,15 @@ def read(out):
     return json.loads((out / "study.json").read_text())
 
 
+#: ``quick_study`` (tests/conftest.py) is one quick study shared with test_study.py; the
+#: command line's own run of it is checked by the resume tests below (`study --quick`).
+pytestmark = pytest.mark.xdist_group("quick-study")
+
+
 @pytest.fixture(scope="module")
-def plain(tmp_path_factory):
-    out = tmp_path_factory.mktemp("plain")
-    assert main(["study", "--quick", "--workers", "1", "--quiet", "--out", str(out)]) == 0
-    return read(out)
+def plain(quick_study):
+    """The numbers of a plain quick study (one process, nothing recorded before)."""
+    return read(quick_study[0])
 
 
 class Interrupting(SerialExecutor):
@@ -90,14 +95,18 @@ def test_interrupted_then_resumed_study_gives_the_plain_numbers(plain, tmp_path)
         plain["results"]["sizing"]["static"]["flywheel"]["mass_kg"], rel=1e-12)
 
 
-def test_a_resume_of_a_finished_study_runs_nothing_and_refuses_another(plain, tmp_path):
-    args = ["study", "--quick", "--workers", "1", "--quiet", "--out", str(tmp_path)]
+def test_a_resume_of_a_finished_study_runs_nothing_and_refuses_another(quick_study, plain,
+                                                                      tmp_path):
+    # a finished quick study: a copy of the shared one's folder (its run is not repeated)
+    out = tmp_path / "finished"
+    shutil.copytree(quick_study[0], out)
+    args = ["study", "--quick", "--workers", "1", "--quiet", "--out", str(out)]
+    first = (out / study.POINTS_DIR / POINTS_FILE).read_text()
+    assert len(first.splitlines()) == len(study_parts.plan_keys(study.QUICK))
     assert main(args) == 0
-    first = (tmp_path / study.POINTS_DIR / POINTS_FILE).read_text()
-    assert main(args) == 0
-    assert (tmp_path / study.POINTS_DIR / POINTS_FILE).read_text() == first
-    assert differences(numbers(read(tmp_path)), numbers(plain)) == []
-    assert main(["study", "--workers", "1", "--quiet", "--out", str(tmp_path)]) == 2  # not quick
+    assert (out / study.POINTS_DIR / POINTS_FILE).read_text() == first
+    assert differences(numbers(read(out)), numbers(plain)) == []
+    assert main(["study", "--workers", "1", "--quiet", "--out", str(out)]) == 2  # not quick
 
 
 @pytest.mark.slow
