@@ -35,6 +35,13 @@ class RunCache:
         return self._runs[key]
 
 
+# Tests that read the same runs carry ``xdist_group("nmpc-shared-runs")`` (``--dist
+# loadgroup``, pyproject.toml): one worker runs them in file order, so a hold is run once
+# and serves the shorter requests of test_nmpc_stability.py instead of a second run on the
+# other worker.
+
+
 @pytest.fixture(scope="session")
 def nmpc_runs():
+    """The session's :class:`RunCache` (one per xdist worker)."""
     return RunCache()

@@ -131,23 +131,42 @@ def test_constant_wind_is_left_to_the_hull_as_a_steady_heel():
     assert abs(math.degrees(r.x[-1, 0])) < 3.0
 
 
-#: Shared runs (tests/mpc/conftest.py): the 60 s holds and the 15 s recoveries also serve
-#: tests/mpc/test_nmpc_stability.py.
-HOLD_S, RECOVER_S = 60.0, 15.0
+#: Shared runs (tests/mpc/conftest.py): the holds and the 15 s recoveries also serve
+#: tests/mpc/test_nmpc_stability.py. Hold lengths from the measured 60 s runs: on
+#: thesis-disturbed-periodic-wave (one 1.6 s period) the peak |precession| per period falls
+#: monotonically from 9.12 deg (first period) to 8.35 deg towards a periodic orbit (state
+#: repeats to 6e-6 after 60 s), so 20 s covers its peak and the test checks the decay; on
+#: thesis-disturbed-periodic the 5 s wave and the wind beat over 40 s (peaks per 5 s
+#: 42.9-54.1 deg, repeating after 40 s), so it keeps 60 s: the transient and a whole beat.
+HOLD_S = {"thesis-disturbed-periodic-wave": 20.0, "thesis-disturbed-periodic": 60.0}
+RECOVER_S = 15.0
+
+
+def _period_peaks_deg(sc, r, period_s):
+    """Max |precession| (deg) over each whole ``period_s`` of run ``r``."""
+    n = int(round(period_s / sc.simulation.dt))
+    theta = np.abs(np.degrees(r.x[:, 0]))
+    return [float(theta[k:k + n].max()) for k in range(0, len(theta) - n, n)]
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("nmpc-shared-runs")  # tests/mpc/conftest.py
 @pytest.mark.parametrize("name", ["thesis-disturbed-periodic-wave", "thesis-disturbed-periodic"])
-def test_holds_the_thesis_disturbed_cases_for_60_s(nmpc_runs, name):
-    sc, r, c = nmpc_runs.get(name, HOLD_S)
-    assert r.stop_reason == "duration" and r.duration == HOLD_S
+def test_holds_the_thesis_disturbed_cases(nmpc_runs, name):
+    sc, r, c = nmpc_runs.get(name, HOLD_S[name])
+    assert r.stop_reason == "duration" and r.duration == HOLD_S[name]
     assert r.metrics["max_abs_precession_deg"] <= 70.0 + 1.0
     if name == "thesis-disturbed-periodic-wave":   # the thesis's gains lose it (~8.7 s)
-        pole = Simulator(sc).run(make_controller(sc, "pole"), HOLD_S)
+        # a decaying transient: no later period's peak above the first's, none growing
+        peaks = _period_peaks_deg(sc, r, Simulator(sc).disturbance.longest_period)
+        assert max(peaks[1:]) <= peaks[0]
+        assert all(b <= a + 0.01 for a, b in zip(peaks[:-1], peaks[1:], strict=True))
+        pole = Simulator(sc).run(make_controller(sc, "pole"), HOLD_S[name])
         assert pole.stop_reason == "precession_limit" and pole.endurance_s < 10.0
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("nmpc-shared-runs")  # tests/mpc/conftest.py
 @pytest.mark.parametrize("name", ["thesis-water-a", "thesis-water-b"])
 def test_recovers_from_the_initial_roll(nmpc_runs, name):
     sc, r, c = nmpc_runs.get(name, RECOVER_S)
@@ -229,12 +248,14 @@ SETTLE_S = 2.0
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("nmpc-shared-runs")  # tests/mpc/conftest.py
 def test_estimated_disturbance_settles_to_the_preview_cost(nmpc_runs):
     # The observer's start (mpc.observer.INITIAL_STD, the first stage's inner rate bound):
     # closed-loop cost over 20 s was 84 (estimated) against 0.33 (preview); measured now
     # 4.5 against 0.45 over 0-20 s, the excess all in the first 2 s (the first sample acts
     # with no measurement of the moment), and 0.346 against 0.335 over 2-20 s.
-    sc, rp, _ = nmpc_runs.get("thesis-disturbed-periodic-wave", HOLD_S)
+    sc, rp, _ = nmpc_runs.get("thesis-disturbed-periodic-wave",
+                              HOLD_S["thesis-disturbed-periodic-wave"])
     _, re, c = nmpc_runs.get("thesis-disturbed-periodic-wave", 20.0, disturbance="estimated")
     n, k = int(round(20.0 / sc.simulation.dt)), int(round(SETTLE_S / sc.simulation.dt))
 

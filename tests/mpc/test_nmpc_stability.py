@@ -15,7 +15,7 @@ import pytest
 from gyrostab.models.scenario import preset_names
 from gyrostab.studies.nmpc_stability import COLUMNS, format_table, stability_row
 
-#: Long enough for every preset's transient and several wave periods; the shared 60 s
+#: Long enough for every preset's transient and several wave periods; the shared
 #: holds (test_nmpc.py) serve the two periodic presets.
 DURATION_S = 15.0
 DISTURBED = [n for n in preset_names() if "disturbed" in n or "wave" in n]
@@ -33,6 +33,7 @@ def _check(nmpc_runs, preset, **opts):
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("nmpc-shared-runs")  # tests/mpc/conftest.py
 @pytest.mark.parametrize("preset", preset_names())
 def test_default_nmpc_is_stable_on_every_preset(nmpc_runs, preset):
     _check(nmpc_runs, preset)
