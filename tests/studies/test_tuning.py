@@ -26,16 +26,6 @@ def tuning_cache(tmp_path, monkeypatch):
     return tmp_path / "tuning"
 
 
-@pytest.fixture
-def no_runs(monkeypatch):
-    """Any evaluation fails the test: what runs after this must not simulate."""
-    def refuse(*args, **kwargs):
-        raise AssertionError("simulated")
-
-    monkeypatch.setattr(tuning_eval.Evaluator, "__init__", refuse)
-    monkeypatch.setattr(tuning_eval.Evaluator, "evaluate", refuse)
-
-
 def _quadratic(space, centre):
     """An evaluate() whose score is the squared distance of the knob point to ``centre``."""
     calls = []

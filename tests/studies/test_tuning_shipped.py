@@ -10,7 +10,7 @@ import pytest
 from gyrostab import __version__
 from gyrostab.models.scenario import load_scenario, replace
 from gyrostab.studies import compare as compare_mod
-from gyrostab.studies import tuning, tuning_eval, tuning_shipped
+from gyrostab.studies import tuning, tuning_shipped
 from gyrostab.studies.endurance import DESIGN_PRESET, scaled_settings
 from gyrostab.studies.study_parts import (DEFAULT_SCENARIO, SETTINGS_MODES, StudyConfig,
                                           compare_case, compare_keys)
@@ -25,16 +25,6 @@ def own_cache(tmp_path, monkeypatch):
     """The user's tuning cache in this test's folder (empty); the shipped data stay."""
     monkeypatch.setattr(tuning, "cache_home", lambda: tmp_path)
     return tmp_path / "tuning"
-
-
-@pytest.fixture
-def no_runs(monkeypatch):
-    """Any tuning evaluation fails the test."""
-    def refuse(*args, **kwargs):
-        raise AssertionError("simulated")
-
-    monkeypatch.setattr(tuning_eval.Evaluator, "__init__", refuse)
-    monkeypatch.setattr(tuning, "Evaluator", refuse)
 
 
 def test_every_shipped_entry_has_the_key_the_code_computes_for_its_case():
