@@ -89,8 +89,11 @@ def run(args: argparse.Namespace) -> int:
             bad = ([s["error"]] if s.get("error") else []) + list(s.get("failed") or [])
             state = "FAILED: " + "; ".join(bad) if bad else "ok"
             print(f"  {s['title']}: {state}")
+        checks = sum(len(s.get("failed") or []) for s in report["sections"])
         print("study: " + (f"FAILED ({'; '.join(failures)}), exit status {EXIT_FAILED}"
-                           if failures else "ok"))
+                           if failures else
+                           f"every part ran; {checks} check(s) FAILED, listed above and in "
+                           "the report's summary" if checks else "ok"))
     if failures:
         print("gyrostab study FAILED: " + "; ".join(failures), file=sys.stderr)
     return EXIT_FAILED if failures else 0

@@ -180,4 +180,12 @@ def test_the_study_exit_status_and_last_line_say_failed(monkeypatch, capsys, tmp
         assert main(["study", "--out", str(tmp_path / "s")]) == status
         last = capsys.readouterr().out.splitlines()[-1]
         assert last == "study: ok" if status == 0 else last.startswith("study: FAILED (")
+    # every part ran, but the summary flagged checks: never "ok", and the status stays 0
+    flagged = {**ok, "sections": [{"title": "Summary", "failed": ["lqr: lost its gyro at 12 s",
+                                                                  "replication: 2 of 9 disagree"]}]}
+    monkeypatch.setattr(study, "run_study", lambda *a, **k: flagged)
+    assert main(["study", "--out", str(tmp_path / "s")]) == 0
+    last = capsys.readouterr().out.splitlines()[-1]
+    assert last == ("study: every part ran; 2 check(s) FAILED, listed above and in the "
+                    "report's summary")
     assert EXIT_FAILED == 1
