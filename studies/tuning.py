@@ -39,8 +39,6 @@ OBJECTIVES = ("roll-std",)
 #: law's (one compiled call per run), the brake's about ten times.
 DEFAULT_BUDGETS = {"pole": 40, "lqr": 40, "brake": 20, "nmpc": 6}
 DEFAULT_REALISATIONS = 2
-#: Longest default tuning run, s: the scenario's duration if shorter.
-DEFAULT_DURATION_S = 10.0
 MAX_BUDGET = 10000
 #: First compass step, as a fraction of each knob's range; the search stops below the last.
 FIRST_STEP, LAST_STEP = 0.25, 1.0 / 64.0
@@ -122,9 +120,10 @@ def _toml(v) -> str:
 
 # ----------------------------------------------------------------------------- the search
 def search(evaluate, space, budget: int, seed: int) -> list[dict]:
-    """``budget`` evaluations: the default (``evaluate({})``), then a Latin hypercube of
+    """At most ``budget`` evaluations: the default (``evaluate({})``), then a Latin hypercube of
     ``max(dim + 1, (budget - 1) // 2)`` points (at most what is left) seeded by ``seed``, then
-    compass steps from the best point. ``evaluate(changes) -> dict`` with ``score``; returns
+    compass steps from the best point until the budget is spent or the step falls below
+    :data:`LAST_STEP`. ``evaluate(changes) -> dict`` with ``score``; returns
     the evaluations in order, each with its ``knobs`` (None for the default) and
     ``settings``."""
     history = [{"knobs": None, "settings": {}, **evaluate({})}]
@@ -241,7 +240,9 @@ def resolve_options(scenario: Scenario, controller: str, objective: str = "roll-
                     duration: float | None = None, seed: int = 0) -> TuningOptions:
     """Check the options before any run (ParameterError naming the option, value and allowed
     range) and fill the defaults: the family's budget (:data:`DEFAULT_BUDGETS`),
-    :data:`DEFAULT_REALISATIONS`, the scenario's duration up to :data:`DEFAULT_DURATION_S`."""
+    :data:`DEFAULT_REALISATIONS`, the scenario's whole duration (s): a tuning on a shorter run
+    passed controllers that lost the gyro later in the comparison's window (a tuned LQR on a
+    Stockholm sea, at 12.7 s after a 10 s tuning)."""
     space = space_for(controller)
     if objective not in OBJECTIVES:
         raise ParameterError("--objective", objective, "one of " + ", ".join(OBJECTIVES))
@@ -252,7 +253,7 @@ def resolve_options(scenario: Scenario, controller: str, objective: str = "roll-
     _check_int("--seed", seed, 0, 2 ** 32 - 1)
     sim = scenario.simulation
     if duration is None:
-        duration = min(sim.duration, max(DEFAULT_DURATION_S, sim.metrics_start_s + 5.0))
+        duration = sim.duration
     check_run_length("--duration", duration, sim.dt, sim.substeps)
     if sim.metrics_start_s >= duration:
         raise ParameterError("--duration", duration,

@@ -42,7 +42,7 @@ def register(sub) -> None:
     p.add_argument("--seeds", type=int, default=None, metavar="N",
                    help="sea realisations per evaluation (wave.seed + k; default 2)")
     p.add_argument("--duration", type=float, default=None, metavar="S",
-                   help="simulated time per run, s (default the scenario's, at most 10 s)")
+                   help="simulated time per run, s (default the scenario's)")
     p.add_argument("--seed", type=int, default=0, metavar="N",
                    help="seed of the Latin-hypercube sampler (default 0)")
     p.add_argument("--no-cache", action="store_true",

@@ -42,7 +42,8 @@ def test_every_shipped_entry_has_the_key_the_code_computes_for_its_case():
             assert tuple(e["seeds"]) == opts.seeds and e["objective"] == "roll-std"
             assert e["gyrostab_version"] == __version__ and len(e["date"]) == 10
             assert e["controller"] == controller and e["scenario"] == sc.name
-            assert len(e["evaluations"]) == e["budget"]
+            # the compass search may converge (step below its last) before the budget
+            assert 1 <= len(e["evaluations"]) <= e["budget"]
             # the shipped best is the least score of its own evaluations, the default on a tie
             assert e["best"]["score"] == min(v["score"] for v in e["evaluations"])
 
