@@ -338,25 +338,16 @@ BUILDERS = (stability, sizing, codesign, comparison, nmpc_stability, endurance, 
 
 
 # --------------------------------------------------------------------------- scenario, limits
-def _front_limits(config: dict) -> str:
-    """The front's cost when it runs the NMPC: one run per mass, most of the study's time."""
-    if "nmpc" not in (config.get("endurance_controllers") or ()):
-        return ""
-    return (" The mass-endurance front runs the NMPC once per mass for the whole design run: "
-            "measured, that alone is more than the main job's "
-            f"{STUDY_BUDGET_S:g} s budget on two cores (the intro gives this run's part time), "
-            "so a study within the budget leaves `nmpc` out of `endurance_controllers` until "
-            "the NMPC is faster; the linear laws and the brake cost a few seconds per mass.")
-
-
 def _tuning_limits(config: dict) -> str:
     """The tuning's own limits, when the study ran tuned settings."""
     if config.get("compare_settings") == "default":
         return "; the controllers ran their cases' own settings, untuned"
-    return ("; the controllers were tuned on two sea realisations of at most 10 s each "
-            "(the tuned knobs carry that sampling error), by a budget of evaluations, not "
-            "to convergence, and the front's knobs once at the design preset's flywheel, "
-            "not at each mass")
+    return ("; the controllers were tuned on two sea realisations, each over its case's "
+            "whole run (the tuned knobs carry that sampling error), by a budget of "
+            "evaluations, not to convergence, and the front's knobs once at the design "
+            "preset's flywheel, not at each mass")
+
+
 def flatten(d: dict, prefix: str = "") -> list[dict]:
     """Every key of a nested dict as ``{"key": "a.b", "value"}`` rows, in the dict's order."""
     rows = []
@@ -427,5 +418,5 @@ def limits(scenario: dict, config: dict, results: dict | None = None) -> dict:
         "(an upper bound); the mass-endurance front is a grid of "
         f"{len(config.get('endurance_masses_kg') or ())} masses on one regular design sea; "
         "the co-design is one period of a regular wave, checked in the simulator for a few "
-        "periods" + _tuning_limits(config) + "." + _front_limits(config))
+        "periods" + _tuning_limits(config) + ".")
     return _section("limits", "Limits of the model", text)
