@@ -209,8 +209,12 @@ def test_dask_local_cluster_matches_serial_and_survives_a_lost_worker(definition
 # ----------------------------------------------------------------------- Ctrl-C, end to end
 def test_cli_ctrl_c_then_resume(tmp_path):
     out = tmp_path / "study"
-    args = ["sweep", "--set", "simulation.duration=20", "--set", "controller.gains=none",
-            "--vary", "gyro.mass=10:40:20", "--vary", "initial.roll_deg=2:20:10",
+    # 400 points of 40 s: several seconds of work in many chunks, so the interrupt comes while
+    # most of them are still to run (200 points of 20 s finished in under 4 s on an idle machine,
+    # before the first 20 were on record)
+    total = 400
+    args = ["sweep", "--set", "simulation.duration=40", "--set", "controller.gains=none",
+            "--vary", "gyro.mass=10:40:20", "--vary", "initial.roll_deg=2:20:20",
             "--workers", "2", "--out", str(out), "--quiet", "--no-plots", "--json"]
     env = dict(os.environ)
     proc = subprocess.Popen([sys.executable, "-m", "gyrostab", *args], cwd=tmp_path, env=env,
@@ -227,17 +231,17 @@ def test_cli_ctrl_c_then_resume(tmp_path):
     assert proc.returncode == 130, err.decode()
     before = points.read_text()
     n = len(before.splitlines())
-    assert 20 <= n < 200, "the study finished before it could be interrupted"
+    assert 20 <= n < total, "the study finished before it could be interrupted"
     assert json.loads((out / "results.json").read_text())["points"] == n
     assert main(args) == 0
     after = points.read_text()
     assert after.startswith(before)  # append-only: nothing recorded is rewritten
     records = [json.loads(x) for x in after.splitlines()]
-    assert len(records) == 200 and len({r["id"] for r in records}) == 200
+    assert len(records) == total and len({r["id"] for r in records}) == total
     table = json.loads((out / "results.json").read_text())
-    assert table["points"] == 200 and table["failed"] == 0
+    assert table["points"] == total and table["failed"] == 0
     base = json.loads((out / "study.json").read_text())["base"]
-    for row in table["rows"][::67]:  # spot checks against in-process runs
+    for row in table["rows"][::133]:  # spot checks against in-process runs
         m = run_point("simulate", base, [f"gyro.mass={row['gyro.mass']!r}",
                                          f"initial.roll_deg={row['initial.roll_deg']!r}"])
         assert {k: row[k] for k in m} == m
