@@ -217,9 +217,16 @@ def test_cli_ctrl_c_then_resume(tmp_path):
             "--vary", "gyro.mass=10:40:20", "--vary", "initial.roll_deg=2:20:20",
             "--workers", "2", "--out", str(out), "--quiet", "--no-plots", "--json"]
     env = dict(os.environ)
-    proc = subprocess.Popen([sys.executable, "-m", "gyrostab", *args], cwd=tmp_path, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            start_new_session=True)
+    # The child must start with Ctrl-C's default action, as from a shell: a child inherits an
+    # ignored SIGINT, and this test process may have one from an earlier test that ran a pool
+    # initialiser in-process (executors._worker_init ignores it), so the sweep would finish.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        proc = subprocess.Popen([sys.executable, "-m", "gyrostab", *args], cwd=tmp_path,
+                                env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                start_new_session=True)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     points = out / ex.POINTS_FILE
     deadline = time.time() + 60
     while time.time() < deadline and proc.poll() is None:
