@@ -57,26 +57,15 @@ def _inner_rates(*key):
 
 
 @functools.lru_cache(maxsize=64)
-def _qp_data_cached(key: tuple, N: int, jit: bool):
-    return ocp.qp_data_function(_prediction(*key), N, _inner_rates(*key))
-
-
-@functools.lru_cache(maxsize=64)
 def _stage_functions_cached(key: tuple, jit: bool):
     return compiled_stage_functions(_prediction(*key), _inner_rates(*key), EIG_FLOOR)
 
 
 def _stage_functions(key: tuple):
     """The compiled per-stage QP functions of the RTI build (:mod:`mpc.qp_build`), cached
-    per prediction and JIT setting (as :func:`_qp_data`)."""
+    per prediction and JIT setting (a function built with ``GYROSTAB_JIT=0`` is CasADi's
+    virtual machine, about 3x slower: it must not be reused once compilation is back on)."""
     return _stage_functions_cached(key, jit_enabled())
-
-
-def _qp_data(key: tuple, N: int):
-    """The QP data function, cached per prediction, horizon and JIT setting (a function
-    built with ``GYROSTAB_JIT=0`` is CasADi's virtual machine, about 3x slower: it must not
-    be reused once compilation is back on)."""
-    return _qp_data_cached(key, N, jit_enabled())
 
 
 def stage_offsets(hk: np.ndarray) -> np.ndarray:

@@ -61,6 +61,7 @@ def _solver_pair(monkeypatch, engine, hessian="projected", preset="thesis-distur
     RTISolver on the same problem with the numpy build."""
     from gyrostab.models.simulator import Simulator
     from gyrostab.mpc import nmpc as nm
+    from gyrostab.mpc import ocp
     from gyrostab.mpc.nmpc import NMPC
     from gyrostab.mpc.rti import RTISolver
 
@@ -71,8 +72,9 @@ def _solver_pair(monkeypatch, engine, hessian="projected", preset="thesis-distur
     c.setup(sim.plant)
     o = c.options
     key = (c.model, o.integrator, c.dt, c.intervals, c.substeps, o.x_scale, None, None)
-    ref = RTISolver(o.stages, nm._qp_data(key, o.stages), c.cost, engine=engine,
-                    hessian=hessian, inner_rates=c.intervals - 1)
+    qp_data = ocp.qp_data_function(nm._prediction(*key), o.stages, nm._inner_rates(*key))
+    ref = RTISolver(o.stages, qp_data, c.cost, engine=engine, hessian=hessian,
+                    inner_rates=c.intervals - 1)
     return c, ref, sim
 
 
