@@ -35,33 +35,26 @@ class SteadyHeel:
     def __call__(self, d_steady, guess: float = 0.0) -> float:
         """The heel (rad) under the steady disturbance ``d_steady = [M_wave, F_w dW]``, N m;
         0 where no equilibrium within +-80 deg is found (e.g. a capsizing moment)."""
-        d = np.asarray(d_steady, float)
-        if not np.any(d):
-            return 0.0
-        rho = float(guess)
-        for _ in range(30):
-            r, dr = (float(v) for v in self._fn(rho, d))
-            if dr == 0 or not math.isfinite(r):
-                return 0.0
-            step = -r / dr
-            rho += float(np.clip(step, -0.2, 0.2))
-            if abs(step) < 1e-12:
-                break
-        if (not (math.isfinite(rho) and abs(rho) < MAX_HEEL)
-                or abs(float(self._fn(rho, d)[0])) > 1e-6):
-            return 0.0
-        return rho
+        d = np.asarray(d_steady, float).reshape(ND, 1)
+        return float(self._solve(d, np.array([float(guess)]))[0])
 
     def table(self, moments: np.ndarray) -> np.ndarray:
-        """``rho_ref`` for a grid of steady roll moments entering as ``d = [M, 0]`` (N m):
-        the Newton iteration of :meth:`__call__` from 0 run on all moments at once (one mapped
-        residual call per iteration), each moment stopping where the scalar one does."""
+        """``rho_ref`` for a grid of steady roll moments entering as ``d = [M, 0]`` (N m), all
+        solved at once."""
         m = np.asarray(moments, float).ravel()
-        n = m.size
-        d = np.vstack([m, np.zeros((ND - 1, n))])
-        fn = self._fn.map(n) if n else None
-        rho = np.zeros(n)
-        active = m != 0.0            # a zero moment is upright (the scalar call's shortcut)
+        return self._solve(np.vstack([m, np.zeros((ND - 1, m.size))]), np.zeros(m.size))
+
+    def _solve(self, d: np.ndarray, rho: np.ndarray) -> np.ndarray:
+        """Newton's method from ``rho`` on every column of ``d`` (ND x n) at once (one mapped
+        residual call per iteration), each column stopping on its own: the heels (rad), 0 for a
+        zero disturbance and where no equilibrium within +-80 deg is found."""
+        n = d.shape[1]
+        if n == 0:
+            return np.zeros(0)
+        fn = self._fn if n == 1 else self._fn.map(n)
+        rho = np.array(rho, float)
+        zero = ~d.any(axis=0)        # no disturbance: upright
+        active = ~zero
         failed = np.zeros(n, bool)
         for _ in range(30):
             if not active.any():
@@ -74,11 +67,9 @@ class SteadyHeel:
                 step = np.where(active, -r / np.where(dr == 0, 1.0, dr), 0.0)
             rho = rho + np.clip(step, -0.2, 0.2)
             active &= ~(np.abs(step) < 1e-12)
-        if n:
-            r_end = np.asarray(fn(rho, d)[0]).ravel()
-            failed |= ~(np.isfinite(rho) & (np.abs(rho) < MAX_HEEL)) | (np.abs(r_end) > 1e-6)
-        failed &= m != 0.0
-        return np.where(failed | (m == 0.0), 0.0, rho)
+        r_end = np.asarray(fn(rho, d)[0]).ravel()
+        failed |= ~(np.isfinite(rho) & (np.abs(rho) < MAX_HEEL)) | (np.abs(r_end) > 1e-6)
+        return np.where(failed | zero, 0.0, rho)
 
 
 def reference_state(rho_ref: float) -> np.ndarray:
