@@ -415,7 +415,7 @@ class ControllerSpec:
         _in_range(s, self, "precession_bound_deg", 0.0, 90.0, lo_open=True)
         _choice(s, self, "design", ("sampled", "continuous"))
         _choice(s, self, "integrator", ("rk4", "rk2", "euler", "collocation"))
-        _choice(s, self, "solver", ("osqp-rti", "qrqp-rti", "ipopt"))
+        _choice(s, self, "solver", ("riccati-rti", "osqp-rti", "qrqp-rti", "ipopt"))
         _choice(s, self, "disturbance", ("preview", "estimated"))
         _choice(s, self, "hessian", ("projected", "gauss-newton"))
         _choice(s, self, "observer_frequency", ("known", "estimated"))

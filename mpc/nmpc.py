@@ -35,7 +35,8 @@ from gyrostab.mpc.observer import DisturbanceObserver
 from gyrostab.mpc.qp_build import compiled_stage_functions
 from gyrostab.mpc.rti import EIG_FLOOR, CostData, RTISolver
 
-SOLVER_KINDS = {"osqp-rti": ("rti", "osqp"), "qrqp-rti": ("rti", "qrqp"), "ipopt": ("nlp", None)}
+SOLVER_KINDS = {"riccati-rti": ("rti", "riccati"), "osqp-rti": ("rti", "osqp"),
+                "qrqp-rti": ("rti", "qrqp"), "ipopt": ("nlp", None)}
 #: RTI iterations on the first sample of a run (cold start), so the first move is converged.
 FIRST_SAMPLE_ITERATIONS = 5
 #: Most integrator substeps unrolled in one prediction stage (substeps per control period
@@ -57,15 +58,16 @@ def _inner_rates(*key):
 
 
 @functools.lru_cache(maxsize=64)
-def _stage_functions_cached(key: tuple, jit: bool):
-    return compiled_stage_functions(_prediction(*key), _inner_rates(*key), EIG_FLOOR)
+def _stage_functions_cached(key: tuple, hessian: str, jit: bool):
+    return compiled_stage_functions(_prediction(*key), _inner_rates(*key), EIG_FLOOR, hessian)
 
 
-def _stage_functions(key: tuple):
-    """The compiled per-stage QP functions of the RTI build (:mod:`mpc.qp_build`), cached
-    per prediction and JIT setting (a function built with ``GYROSTAB_JIT=0`` is CasADi's
-    virtual machine, about 3x slower: it must not be reused once compilation is back on)."""
-    return _stage_functions_cached(key, jit_enabled())
+def _stage_functions(key: tuple, hessian: str):
+    """The compiled per-stage QP functions of the RTI build (:mod:`mpc.qp_build`) for
+    ``hessian``, cached per prediction and JIT setting (a function built with
+    ``GYROSTAB_JIT=0`` is CasADi's virtual machine, about 3x slower: it must not be reused
+    once compilation is back on)."""
+    return _stage_functions_cached(key, hessian, jit_enabled())
 
 
 def stage_offsets(hk: np.ndarray) -> np.ndarray:
@@ -194,7 +196,7 @@ class NMPC(Controller):
         if kind == "rti":
             self.solver = RTISolver(N, None, self.cost, engine=engine, hessian=o.hessian,
                                     inner_rates=self.intervals - 1,
-                                    stage_functions=_stage_functions(key))
+                                    stage_functions=_stage_functions(key, o.hessian))
         else:
             self.solver = IpoptSolver(N, step, self.cost, inner=_inner_rates(*key))
         self._offsets = stage_offsets(hk)
@@ -224,6 +226,7 @@ class NMPC(Controller):
     def reset(self) -> None:
         """Start a new run: forget the previous input, the failure count and the solve log."""
         self._first = True
+        self._zref = np.zeros(NX)
         self._fail_run = 0
         self._u_prev = None
         self._t_prev = None
@@ -235,6 +238,7 @@ class NMPC(Controller):
         self.max_precession_violation = 0.0
         self.max_rate_violation = 0.0
         self._noise = np.asarray(self.spec.measurement_noise, float)
+        self._noisy = bool(self._noise.any())
         self._rng = np.random.default_rng(self.spec.noise_seed)
         if getattr(self, "solver", None) is not None:
             self.solver.reset()
@@ -259,7 +263,7 @@ class NMPC(Controller):
         t_start = time.perf_counter()
         x_true = np.asarray(x, float)[:NX]
         x = x_true
-        if self._noise.any():   # sensor noise (controller.measurement_noise), seeded per run
+        if self._noisy:   # sensor noise (controller.measurement_noise), seeded per run
             x = x_true + self._rng.normal(0.0, 1.0, NX) * self._noise
         if self.observer is not None:
             self.observer.update(t, x, self._u_prev)
@@ -270,7 +274,7 @@ class NMPC(Controller):
         else:
             solver.shift(t - self._t_prev)
         D = self.predicted_disturbance(t)
-        zref = np.zeros(4)
+        zref = self._zref
         zref[2] = self.rho_ref() / self.xs[2]
         # the cold start, and (estimated) the sample where the observer's first measurement
         # moves the predicted moment from nothing to the whole moment: converge the plan
@@ -296,7 +300,7 @@ class NMPC(Controller):
                 self.fallback_lqr += 1
                 fallback = "lqr"
         umax = self.cost.umax
-        u = float(np.clip(v, -umax, umax)) * self.us
+        u = min(max(float(v), -umax), umax) * self.us
         self._u_prev, self._t_prev = u, t
         o = self.options
         self.max_precession_violation = max(self.max_precession_violation,
@@ -304,7 +308,7 @@ class NMPC(Controller):
         self.max_rate_violation = max(self.max_rate_violation,
                                       abs(x_true[1]) - o.precession_rate_limit_rad_s)
         self.log["fallback"].append(fallback)
-        self.log["slack_max"].append(float(np.max(solver.it.S, initial=0.0)))
+        self.log["slack_max"].append(max(float(solver.it.slack_max), 0.0))
         self.log["step_s"].append(time.perf_counter() - t_start)
         return u
 

@@ -22,18 +22,24 @@ from gyrostab.mpc.ocp import NS, NX, NZ, QPStructure
 from gyrostab.mpc.psd import clip_psd
 
 #: Inputs of :func:`qp_build_function`, in order (units: scaled, see mpc.ocp).
-BUILD_INPUTS = ("w", "lam", "z0", "d", "p", "zref", "hc", "term", "cvec", "aconst")
+BUILD_INPUTS = ("w", "lam", "z0", "d", "p", "zref", "hc", "term", "cvec", "aconst", "hgn")
 #: Outputs of :func:`qp_build_function`, in order.
 BUILD_OUTPUTS = ("Px", "Ax", "q", "l", "u", "lbx")
 
 
-def stage_qp_function(step: ca.Function, floor: float) -> ca.Function:
+def stage_qp_function(step: ca.Function, floor: float,
+                      hessian: str = "projected") -> ca.Function:
     """Per stage: ``(w_k, z_next, lam, D, p, Hc, zref) -> (Hproj, J, defect, q_k)``.
 
     ``Hproj`` (25) the block ``Hc + d^2 (lam' F) / dw^2`` with eigenvalues clipped at
     ``floor``, column-major and exactly symmetric; ``J`` (20) the step's Jacobian on
     ``[z_k, v_k]`` column-major; ``defect = F(w_k) - z_next``; ``q_k = Hc (w_k - [zref, 0])``
-    the cost gradient (``Hc = 2 h_k M``)."""
+    the cost gradient (``Hc = 2 h_k M``).
+
+    With ``hessian="gauss-newton"`` the constraint curvature is dropped (Bock 1983): the
+    block is the constant ``Hc`` (its projection is given to the build once), so the
+    function is ``(w_k, z_next, D, p, Hc, zref) -> (J, defect, q_k)`` and needs only the
+    step's first derivatives, about a quarter of the exact Hessian's operations here."""
     w = ca.SX.sym("w", NZ)
     zn = ca.SX.sym("zn", NX)
     lam = ca.SX.sym("lam", NX)
@@ -43,9 +49,12 @@ def stage_qp_function(step: ca.Function, floor: float) -> ca.Function:
     zref = ca.SX.sym("zref", NX)
     F = step(w[:NX], w[NX], D, p)
     J = ca.densify(ca.jacobian(F, w))
+    qk = ca.mtimes(Hc, w - ca.vertcat(zref, 0))
+    if hessian == "gauss-newton":
+        return ca.Function("stage_qp_gn", [w, zn, D, p, Hc, zref],
+                           [ca.reshape(J, NX * NZ, 1), F - zn, qk])
     H, _ = ca.hessian(ca.dot(lam, F), w)
     Hp = clip_psd(Hc + ca.densify(H), floor)
-    qk = ca.mtimes(Hc, w - ca.vertcat(zref, 0))
     return ca.Function("stage_qp", [w, zn, lam, D, p, Hc, zref],
                        [ca.reshape(Hp, NZ * NZ, 1), ca.reshape(J, NX * NZ, 1), F - zn, qk])
 
@@ -76,8 +85,10 @@ def qp_build_function(stage: ca.Function, inner: ca.Function | None, qs: QPStruc
     ``lam`` (4N) the dynamics multipliers stage by stage, ``z0`` (4) the measured state,
     ``d`` (6N) the disturbance ``D`` (2 x 3N) column-major, ``p`` the model parameters,
     ``zref`` (4), ``hc`` (25N) the stage cost Hessians ``2 h_k M``, ``term`` (16) ``2 P``,
-    ``cvec = [l1, l2, b_theta, b_rate, g, umax, slack_hessian]`` and ``aconst`` the constant
-    entries of the constraint matrix (``qs``'s). Outputs :data:`BUILD_OUTPUTS`."""
+    ``cvec = [l1, l2, b_theta, b_rate, g, umax, slack_hessian]``, ``aconst`` the constant
+    entries of the constraint matrix (``qs``'s) and ``hgn`` (25N) the projected stage cost
+    Hessians, the Hessian blocks when ``stage`` is the Gauss-Newton one (``lam`` is then
+    unused). Outputs :data:`BUILD_OUTPUTS`."""
     N, L, ni = qs.N, qs.layout, qs.n_inner
     nw = qs.nw
     w = ca.MX.sym("w", nw)
@@ -90,12 +101,17 @@ def qp_build_function(stage: ca.Function, inner: ca.Function | None, qs: QPStruc
     term = ca.MX.sym("term", NX * NX)
     cvec = ca.MX.sym("cvec", 7)
     aconst = ca.MX.sym("aconst", qs._A_const.size)
+    hgn = ca.MX.sym("hgn", NZ * NZ * N)
     l1, l2, b0, b1, g, umax, slack_h = (cvec[i] for i in range(7))
     W = ca.reshape(w[:NZ * N], NZ, N)
     Zn = ca.reshape(_take(w, L.z_all[1:]), NX, N)
     D = ca.reshape(d, ND, 3 * N)
-    Hp, J, dfc, qb = stage.map(N)(W, Zn, ca.reshape(lam, NX, N), D, ca.repmat(p, 1, N),
-                                  ca.reshape(hc, NZ, NZ * N), ca.repmat(zref, 1, N))
+    common = (D, ca.repmat(p, 1, N), ca.reshape(hc, NZ, NZ * N), ca.repmat(zref, 1, N))
+    if stage.n_in() == 6:                                 # Gauss-Newton: constant blocks
+        J, dfc, qb = stage.map(N)(W, Zn, *common)
+        Hp = hgn
+    else:
+        Hp, J, dfc, qb = stage.map(N)(W, Zn, ca.reshape(lam, NX, N), *common)
     S = w[NZ * N + NX:]                                   # slacks, (k, i) stage by stage
     zN = w[NZ * N:NZ * N + NX]
     # -- Hessian and gradient ----------------------------------------------------------
@@ -137,17 +153,17 @@ def qp_build_function(stage: ca.Function, inner: ca.Function | None, qs: QPStruc
     lo = _take(ca.vertcat(*[g_[1] for g_ in groups]), order)
     up = _take(ca.vertcat(*[g_[2] for g_ in groups]), order)
     lbx = ca.vertcat(-inf(NZ * N + NX), -S)
-    ins = [w, lam, z0, d, p, zref, hc, term, cvec, aconst]
+    ins = [w, lam, z0, d, p, zref, hc, term, cvec, aconst, hgn]
     return ca.Function("qp_build", ins, [Px, Ax, q, lo, up, lbx],
                        list(BUILD_INPUTS), list(BUILD_OUTPUTS))
 
 
 def compiled_stage_functions(step: ca.Function, inner: ca.Function | None,
-                             floor: float) -> tuple:
-    """``(stage, inner)`` of :func:`stage_qp_function` and :func:`inner_qp_function`, each
-    compiled (:func:`models.compile_cache.compiled`; the per-stage function only, the
-    mapped wrapper is not compiled)."""
-    st = compiled(stage_qp_function(step, floor))
+                             floor: float, hessian: str = "projected") -> tuple:
+    """``(stage, inner)`` of :func:`stage_qp_function` (for ``hessian``) and
+    :func:`inner_qp_function`, each compiled (:func:`models.compile_cache.compiled`; the
+    per-stage function only, the mapped wrapper is not compiled)."""
+    st = compiled(stage_qp_function(step, floor, hessian))
     fi = compiled(inner_qp_function(inner)) if inner is not None else None
     return st, fi
 
@@ -166,6 +182,14 @@ class BufferedCall:
             self._buf.set_arg(i, memoryview(a))
         for i, a in enumerate(self.outputs):
             self._buf.set_res(i, memoryview(a))
+
+    def bind_input(self, i: int, array: np.ndarray) -> None:
+        """Make ``array`` (float64, contiguous, of input ``i``'s size) input ``i``'s buffer, so
+        another call's output feeds this one without a copy."""
+        if array.dtype != np.float64 or array.size != self.inputs[i].size:
+            raise ValueError(f"input {i} needs {self.inputs[i].size} float64 values")
+        self.inputs[i] = array
+        self._buf.set_arg(i, memoryview(array))
 
     def __call__(self) -> list:
         """Evaluate on the current :attr:`inputs`; returns :attr:`outputs` (reused arrays)."""

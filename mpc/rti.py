@@ -25,6 +25,7 @@ assembly it is tested against.
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -34,10 +35,11 @@ import scipy.sparse as sp
 
 from gyrostab.mpc.ocp import NS, NX, NZ, Layout, QPStructure
 from gyrostab.mpc.qp_build import BufferedCall, qp_build_function
+from gyrostab.mpc.riccati_qp import RiccatiQP
 
 EIG_FLOOR = 1e-6          # smallest eigenvalue kept in a projected stage block (scaled units)
 HESSIANS = ("projected", "gauss-newton")
-ENGINES = ("osqp", "qrqp")
+ENGINES = ("riccati", "osqp", "qrqp")
 OSQP_OK = ("solved", "solved inaccurate")
 #: OSQP's infinity (``OSQP_INFTY``): bounds beyond it are no bounds.
 OSQP_INFINITY = 1e30
@@ -121,6 +123,9 @@ class Iterate:
         self.w = np.zeros(layout.nw)
         self.lam = np.zeros((layout.N, NX))
         self.node_times = np.concatenate([[0.0], np.cumsum(hk)])
+        self._slack_start = int(layout.s_all[0, 0])
+        if not np.array_equal(layout.s_all.ravel(), np.arange(self._slack_start, layout.nw)):
+            raise AssertionError("the slacks are not the tail of the decision vector")
         self._shifts: dict = {}
         self._flat: dict = {}
 
@@ -172,6 +177,11 @@ class Iterate:
         """(N, 2) slacks of the iterate."""
         return self.w[self.L.s_all]
 
+    @property
+    def slack_max(self) -> float:
+        """The largest slack of the iterate (the slacks are the tail of ``w``)."""
+        return float(self.w[self._slack_start:].max())
+
 
 def project_psd(blocks: np.ndarray, floor: float = EIG_FLOOR) -> np.ndarray:
     """Each symmetric block of ``blocks`` (n, k, k) with its eigenvalues clipped at ``floor``
@@ -207,7 +217,8 @@ class RTISolver:
         self.qp_data, self.cost = qp_data, cost
         self.L = Layout(N)
         self.it = Iterate(self.L, cost.hk)
-        self.qs = QPStructure(N, upper_only=(engine == "osqp"), bound_rows=(engine == "osqp"),
+        sparse_engine = engine in ("osqp", "riccati")    # OSQP's pattern (bound rows)
+        self.qs = QPStructure(N, upper_only=sparse_engine, bound_rows=sparse_engine,
                               damping=cost.g, inner_rates=inner_rates)
         self.n_inner = int(inner_rates)
         c = cost
@@ -216,11 +227,17 @@ class RTISolver:
         self._slack = np.full(NS * N, max(2 * c.l2, EIG_FLOOR))
         self._lam_zero = np.zeros((NX, N))
         self._Hc_gn = project_psd(self._Hc)
-        self._infinity = OSQP_INFINITY if engine == "osqp" else np.inf
+        self._infinity = OSQP_INFINITY if sparse_engine else np.inf
         self._fast = None
+        self._constant_P = hessian == "gauss-newton"
         if stage_functions is not None:
             self._fast = self._buffered_build(*stage_functions)
         self._setup_done = False
+        self._riccati = None
+        if engine == "riccati":        # compiled now, not on the first sample
+            self._riccati = RiccatiQP(self.qs, cost.g)
+            if self._fast is not None:
+                self._riccati.bind(*self._fast.outputs[:5])
         self._y = None
         self._y_shifts: dict = {}
         self.last_qp_iterations = 0
@@ -259,12 +276,13 @@ class RTISolver:
         c, qs = self.cost, self.qs
         fast = BufferedCall(qp_build_function(stage, inner if self.n_inner else None, qs,
                                               self._infinity))
-        _, _, _, _, _, _, hc, term, cvec, aconst = fast.inputs
+        _, _, _, _, _, _, hc, term, cvec, aconst, hgn = fast.inputs
         hc[:] = self._Hc.ravel()
         term[:] = self._term
         cvec[:] = [c.l1, c.l2, c.bound[0], c.bound[1], c.g, c.umax,
                    max(2 * c.l2, EIG_FLOOR)]
         aconst[:] = qs._A_const
+        hgn[:] = self._Hc_gn.transpose(0, 2, 1).ravel()        # column-major blocks
         self._fast_d = fast.inputs[3].reshape(3 * self.N, 2).T   # D (2 x 3N), column-major
         return fast
 
@@ -354,13 +372,20 @@ class RTISolver:
         finite (the Hessian projection cannot decompose them) are a failed solve, so the
         controller takes its fallback."""
         try:
-            with np.errstate(all="ignore"):
+            if self._fast is None:
+                with np.errstate(all="ignore"):
+                    Px, Ax, q, lo, up, lbx = self.qp_values(z0, D, p, zref)
+            else:
                 Px, Ax, q, lo, up, lbx = self.qp_values(z0, D, p, zref)
         except np.linalg.LinAlgError:
             return SolveOutcome(False, "non-finite QP data", 0.0, 0)
-        if not (np.isfinite(Px).all() and np.isfinite(Ax).all() and np.isfinite(q).all()
-                and not np.isnan(lo).any() and not np.isnan(up).any()):
+        # one sum per array finds a NaN or an infinity anywhere in it (the bounds may hold
+        # infinities of one sign: l only -inf, u only +inf)
+        if not (math.isfinite(Px.sum() + Ax.sum() + q.sum())
+                and not math.isnan(lo.sum()) and not math.isnan(up.sum())):
             return SolveOutcome(False, "non-finite QP data", 0.0, 0)
+        if self.engine == "riccati":
+            return self._solve_riccati(Px, Ax, q, lo, up)
         if self.engine == "osqp":
             return self._solve_osqp(Px, Ax, q, lo, up)
         return self._solve_qrqp(Px, Ax, q, lo, up, lbx)
@@ -371,6 +396,14 @@ class RTISolver:
         self.it.w += dw
         self.it.lam = y_dyn.reshape(self.N, NX)
         return True
+
+    def _solve_riccati(self, Px, Ax, q, lo, up) -> SolveOutcome:
+        t0 = time.perf_counter()
+        ok, status, x, y_dyn, iterations = self._riccati.solve(Px, Ax, q, lo, up)
+        elapsed = time.perf_counter() - t0
+        if ok:
+            ok = self._accept(x, y_dyn)
+        return SolveOutcome(ok, status, elapsed, iterations)
 
     def _solve_osqp(self, Px, Ax, q, lo, up) -> SolveOutcome:
         import osqp  # lazy: a heavy import that only the 'osqp-rti' solver needs
@@ -389,7 +422,9 @@ class RTISolver:
             # osqp-python's own update() clips the bounds (done in the build) and keeps
             # copies for derivatives (not used): its extension's calls directly
             self._solver.update_data_vec(q=q, l=lo, u=up)
-            self._solver.update_data_mat(P_x=Px, P_i=None, A_x=Ax, A_i=None)
+            # a Gauss-Newton Hessian is constant: only the constraint matrix changes
+            self._solver.update_data_mat(P_x=None if self._constant_P else Px, P_i=None,
+                                         A_x=Ax, A_i=None)
         y0 = self._y if self._y is not None else np.zeros(qs.m)
         self._solver.warm_start(self._x0, y0)
         self._solver.solve()
