@@ -358,7 +358,9 @@ class ControllerSpec:
                                   "period, at least 1 s")
     prediction_step: float = _f(0.0, "s", "NMPC prediction grid step; 0: automatic (>= dt)")
     integrator: str = _f("rk4", "-", "NMPC integrator: 'rk4', 'rk2', 'euler' or 'collocation'")
-    solver: str = _f("osqp-rti", "-", "NMPC solver: 'osqp-rti', 'qrqp-rti' or 'ipopt'")
+    solver: str = _f("riccati-rti", "-", "NMPC solver: 'riccati-rti' (real-time iteration, "
+                                         "structure-exploiting interior point), 'osqp-rti', "
+                                         "'qrqp-rti' or 'ipopt'")
     disturbance: str = _f("estimated", "-", "NMPC disturbance knowledge: 'estimated' (the "
                                             "observer, from the measured states) or 'preview' "
                                             "(an upper bound: assumes a perfect wave forecast)")
@@ -370,8 +372,10 @@ class ControllerSpec:
     torque_weight: float = _f(0.01, "-", "NMPC stage weight on the scaled torque")
     soft_l1_weight: float = _f(1000.0, "-", "NMPC exact-penalty weight on constraint slack")
     soft_l2_weight: float = _f(10.0, "-", "NMPC quadratic weight on constraint slack")
-    hessian: str = _f("projected", "-", "NMPC RTI Hessian: 'projected' (exact, each stage "
-                                        "block projected onto the PSD cone) or 'gauss-newton'")
+    hessian: str = _f("gauss-newton", "-", "NMPC RTI Hessian: 'gauss-newton' (the cost's; "
+                                           "constraint curvature dropped) or 'projected' "
+                                           "(exact, each stage block projected onto the PSD "
+                                           "cone)")
     observer_frequency: str = _f("estimated", "-", "NMPC 'estimated' disturbance: wave "
                                                    "frequency 'estimated' online by the "
                                                    "observer or 'known' (from the scenario)")

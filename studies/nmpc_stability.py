@@ -45,8 +45,9 @@ def stability_row(preset: str, hessian: str, result: SimulationResult) -> dict:
     }
 
 
-def run_preset(preset: str, hessian: str = "projected", duration: float = DEFAULT_DURATION_S,
-               solver: str = "osqp-rti", overrides=()) -> tuple[dict, SimulationResult]:
+def run_preset(preset: str, hessian: str = "gauss-newton",
+               duration: float = DEFAULT_DURATION_S, solver: str = "riccati-rti",
+               overrides=()) -> tuple[dict, SimulationResult]:
     """The NMPC (``solver``, ``hessian``, the preset's other ``[controller]`` keys as the
     NMPC's defaults) on ``preset`` for ``duration`` s: ``(row, result)``."""
 
@@ -58,8 +59,9 @@ def run_preset(preset: str, hessian: str = "projected", duration: float = DEFAUL
     return row, result
 
 
-def stability_table(presets=None, hessians=("projected",), duration: float = DEFAULT_DURATION_S,
-                    solver: str = "osqp-rti") -> list[dict]:
+def stability_table(presets=None, hessians=("gauss-newton",),
+                    duration: float = DEFAULT_DURATION_S,
+                    solver: str = "riccati-rti") -> list[dict]:
     """Rows (see :data:`COLUMNS`) for every preset of ``presets`` (default: all of
     :func:`models.scenario.preset_names`) and every Hessian of ``hessians``."""
     names = list(presets) if presets is not None else preset_names()

@@ -8,7 +8,8 @@ Timings are medians over ``repeat`` runs in one process; they are never asserted
 BENCH_GROUPS = {
     "core": "20 s closed-loop simulation, 1000-run batch, speed-up on restarted solve_ivp",
     "hydro": "one free-trim GZ curve (0..180 deg) of the 40-section Britfair hull",
-    "nmpc": "NMPC RTI step time (OSQP, qrqp) against converged IPOPT, closed-loop cost ratio",
+    "nmpc": "NMPC RTI step time (riccati-rti; beside OSQP, the exact Hessian, an active limit, "
+            "qrqp) against converged IPOPT, closed-loop cost ratio",
     "sizing": "static sizing, dynamic co-design, 20-point mass-power front",
     "sweep": "pole-placement sweep throughput on all local cores (400 points per study)",
     "study": "the default study end to end (minutes; opt-in)",

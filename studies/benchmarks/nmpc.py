@@ -1,13 +1,15 @@
-"""NMPC benchmark: the RTI step time (OSQP) against the converged IPOPT NMPC, and their
-closed-loop costs, on the thesis's periodic wave with constant wind.
+"""NMPC benchmark: the RTI step time against the converged IPOPT NMPC, and their closed-loop
+costs, on the thesis's periodic wave with constant wind.
 
-One closed-loop run per solver (the solver built once, before the timed run); the step time
-is the controller's whole ``__call__`` (the observer's update, the shift, the QP build in one
-in-place CasADi call, OSQP update and solve, the Python around them), taken from the
-controller's own log. The NMPC runs as configured by default: estimated disturbance, the
-precession bounds also on the first stage's inner control periods. Besides the default 20
-stages over 1 s, the same 1 s horizon on 50 stages of 0.02 s (the size of issue 13's acados
-comparison).
+One closed-loop run per configuration (the solver built once, before the timed run); the step
+time is the controller's whole ``__call__`` (the observer's update, the shift, the QP build in
+one in-place CasADi call, the QP solve, the Python around them), taken from the controller's
+own log. The NMPC runs as configured by default: ``riccati-rti`` with the Gauss-Newton
+Hessian, estimated disturbance, the precession bounds also on the first stage's inner control
+periods. Besides the default 20 stages over 1 s, the same 1 s horizon on 50 stages of 0.02 s
+(the size of issue 13's acados comparison). For comparison, not targets: the same run with
+OSQP and with the projected exact Hessian, and a run whose 40 degree precession limit is
+active (``ACTIVE``: the interior point solves most of its QPs, the active-set guess cannot).
 """
 from __future__ import annotations
 
@@ -21,11 +23,19 @@ CASE = "thesis-disturbed-periodic-wave"
 HORIZON_S = 1.0          # 20 stages of 0.05 s
 N50_STEP_S = 0.02        # 50 stages over the same horizon
 RTI_DURATION_S = 20.0
+#: A run whose precession limit is active (tests/mpc/test_nmpc_issue13.py's 40 degree case).
+ACTIVE = ("thesis-disturbed-periodic", ['controller.kind="nmpc"',
+                                        'controller.disturbance="preview"',
+                                        "controller.precession_bound_deg=40.0",
+                                        "wave.height=0.2"])
+ACTIVE_DURATION_S = 10.0
 IPOPT_DURATION_S = 10.0  # the cost ratio compares the first 10 s of both runs
 
 
-def _run(scenario, solver: str, duration: float, **options):
-    controller = NMPC.from_scenario(scenario, solver=solver, horizon=HORIZON_S, **options)
+def _run(scenario, solver: str | None, duration: float, **options):
+    if solver is not None:
+        options["solver"] = solver
+    controller = NMPC.from_scenario(scenario, horizon=HORIZON_S, **options)
     sim = Simulator(scenario)
     controller.setup(sim.plant)        # build (and compile) outside the timed run
     result = sim.run(controller, duration)
@@ -34,24 +44,34 @@ def _run(scenario, solver: str, duration: float, **options):
 
 def run(repeat: int = 3) -> dict:
     """Keys: ``nmpc_rti_step_ms_median``, ``nmpc_rti_step_ms_p99``, ``nmpc_rti_solve_ms_median``,
-    ``nmpc_rti_step_ms_median_n50`` (50 stages), ``nmpc_ipopt_step_ms_median``,
+    ``nmpc_rti_step_ms_median_n50`` (50 stages), ``nmpc_rti_osqp_step_ms_median``,
+    ``nmpc_rti_exact_hessian_step_ms_median``, ``nmpc_rti_active_step_ms_median`` and
+    ``_p99``, ``nmpc_rti_active_failures``, ``nmpc_ipopt_step_ms_median``,
     ``nmpc_speedup_vs_ipopt``, ``nmpc_rti_cost_ratio``, ``nmpc_rti_qrqp_step_ms_median``,
     ``nmpc_rti_failures``, ``nmpc_build_s``."""
     scenario = load_scenario(CASE)
     medians, p99s, solves = [], [], []
     rti_result = None
     for _ in range(max(1, repeat)):
-        ctrl, rti_result = _run(scenario, "osqp-rti", RTI_DURATION_S)
+        ctrl, rti_result = _run(scenario, None, RTI_DURATION_S)
         st = ctrl.stats()
         medians.append(st["step_ms_median"])
         p99s.append(st["step_ms_p99"])
         solves.append(st["solve_ms_median"])
         build = st["build_time_s"]
         failures = st["solver_failures"]
-    n50 = []
-    for _ in range(max(1, repeat)):
-        c50, _ = _run(scenario, "osqp-rti", RTI_DURATION_S, prediction_step=N50_STEP_S)
-        n50.append(c50.stats()["step_ms_median"])
+
+    def median_of(repeats, **options):
+        return statistics.median(
+            _run(scenario, None, RTI_DURATION_S, **options)[0].stats()["step_ms_median"]
+            for _ in range(max(1, repeats)))
+
+    n50 = median_of(repeat, prediction_step=N50_STEP_S)
+    osqp_median = median_of(1, solver="osqp-rti")
+    exact_median = median_of(1, hessian="projected")
+    active = load_scenario(*ACTIVE)
+    actrl, _ = _run(active, None, ACTIVE_DURATION_S)
+    ast = actrl.stats()
     qctrl, _ = _run(scenario, "qrqp-rti", 5.0)
     ictrl, ipopt_result = _run(scenario, "ipopt", IPOPT_DURATION_S)
     n = int(round(IPOPT_DURATION_S / scenario.simulation.dt))
@@ -65,7 +85,12 @@ def run(repeat: int = 3) -> dict:
         "nmpc_rti_step_ms_median": rti_median,
         "nmpc_rti_step_ms_p99": statistics.median(p99s),
         "nmpc_rti_solve_ms_median": statistics.median(solves),
-        "nmpc_rti_step_ms_median_n50": statistics.median(n50),
+        "nmpc_rti_step_ms_median_n50": n50,
+        "nmpc_rti_osqp_step_ms_median": osqp_median,
+        "nmpc_rti_exact_hessian_step_ms_median": exact_median,
+        "nmpc_rti_active_step_ms_median": ast["step_ms_median"],
+        "nmpc_rti_active_step_ms_p99": ast["step_ms_p99"],
+        "nmpc_rti_active_failures": ast["solver_failures"],
         "nmpc_rti_qrqp_step_ms_median": qctrl.stats()["step_ms_median"],
         "nmpc_ipopt_step_ms_median": ipopt_median,
         "nmpc_speedup_vs_ipopt": ipopt_median / rti_median,

@@ -201,10 +201,9 @@ def test_wave_too_large_is_a_reported_soft_violation_not_an_exception():
     assert r.stop_reason == "duration" and np.isfinite(r.x).all()
     assert st["max_precession_violation_deg"] > 0.0
     # With the precession bound also on the first stage's inner control periods (issue 13)
-    # this overwhelmed loop's QP does not always converge: 61 of 1000 steps stop at OSQP's
-    # iteration limit (qrqp fails on as many), measured. They are counted and reported, and
-    # the step falls back to the shifted plan; a known limit (docs/controllers.md).
-    assert st["solver_failures"] <= 0.1 * st["solves"]
+    # OSQP stops 108 of this overwhelmed loop's 1004 QPs at its iteration limit (measured);
+    # the default riccati-rti's interior point solves every one (docs/controllers.md)
+    assert st["solver_failures"] == 0
 
 
 #: The thesis's Stockholm sites (docs/study.md#stockholm-sea-states): Lidingobron,

@@ -23,7 +23,7 @@ DISTURBED = [n for n in preset_names() if "disturbed" in n or "wave" in n]
 
 def _check(nmpc_runs, preset, **opts):
     sc, r, c = nmpc_runs.get(preset, DURATION_S, **opts)
-    row = stability_row(preset, opts.get("hessian", "projected"), r)
+    row = stability_row(preset, opts.get("hessian", "gauss-newton"), r)
     row["precession_bound_deg"] = sc.controller.precession_bound_deg
     assert set(COLUMNS) == set(row)
     assert row["stop_reason"] == "duration", format_table([row])
@@ -41,8 +41,8 @@ def test_default_nmpc_is_stable_on_every_preset(nmpc_runs, preset):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("preset", DISTURBED)
-def test_gauss_newton_hessian_is_stable_on_the_disturbed_presets(nmpc_runs, preset):
-    _check(nmpc_runs, preset, hessian="gauss-newton")
+def test_projected_exact_hessian_is_stable_on_the_disturbed_presets(nmpc_runs, preset):
+    _check(nmpc_runs, preset, hessian="projected")
 
 
 def test_stability_table_rows_and_format():
