@@ -61,9 +61,9 @@ def run(repeat: int = 3) -> dict:
         build = st["build_time_s"]
         failures = st["solver_failures"]
 
-    def median_of(repeats, **options):
+    def median_of(repeats, solver=None, **options):
         return statistics.median(
-            _run(scenario, None, RTI_DURATION_S, **options)[0].stats()["step_ms_median"]
+            _run(scenario, solver, RTI_DURATION_S, **options)[0].stats()["step_ms_median"]
             for _ in range(max(1, repeats)))
 
     n50 = median_of(repeat, prediction_step=N50_STEP_S)
