@@ -43,6 +43,11 @@ class BandPass:
                           butterworth_section(max(hi, 1.01 * lo), dt, False))
         self.reset()
 
+    @property
+    def sections(self) -> tuple:
+        """``((b0, b1, b2, a1, a2) high-pass, (...) low-pass)``, the sampled sections."""
+        return self._sections
+
     def reset(self) -> None:
         """Forget the past; the next sample starts the filter in its steady state for a
         constant input of that sample's value (the high-pass removes it: no start-up step)."""

@@ -42,6 +42,16 @@ class LagFrequencyEstimator:
         self._settle = int(math.ceil(settle_s / dt))
         self.reset()
 
+    @property
+    def decay(self) -> float:
+        """Forgetting factor of the sums per sample, ``exp(-dt / forget_s)``."""
+        return self._decay
+
+    @property
+    def settle_samples(self) -> int:
+        """Samples seen before an estimate replaces the guess, ``ceil(settle_s / dt)``."""
+        return self._settle
+
     def reset(self) -> None:
         """Forget every sample; the estimate is the guess again."""
         self._buf = [0.0] * (2 * self.lag + 1)     # ring buffer, newest at self._head

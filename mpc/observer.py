@@ -22,6 +22,11 @@ frequency comes from the lagged autocorrelation (:class:`mpc.frequency.LagFreque
 exact for a regular wave, the mean zero-crossing frequency ``sqrt(m2 / m0)`` of a sea), with a
 forgetting time of ``FORGET_S``. The estimate is frozen at the first guess for the first
 ``SETTLE_S`` and whenever the measurement leaves the band. Only past samples are used.
+
+The whole step is one compiled CasADi call evaluated in place on a fixed state vector
+(:mod:`mpc.observer_step`, the same equations written as CasADi expressions), and so is the
+prediction at fixed offsets (:meth:`DisturbanceObserver.predict_offsets`): no numpy on the
+control path.
 """
 from __future__ import annotations
 
@@ -30,11 +35,13 @@ import casadi as ca
 import numpy as np
 
 from gyrostab.models.compile_cache import compiled
-from gyrostab.models.dynamics import ND, NP, NX, GyroRollModel
+from gyrostab.models.dynamics import NX, GyroRollModel
+from gyrostab.models.errors import ParameterError
 from gyrostab.models.integrators import plant_step_function
 from gyrostab.mpc.bandpass import BandPass
 from gyrostab.mpc.frequency import LagFrequencyEstimator
-from gyrostab.mpc.qp_build import BufferedCall
+from gyrostab.mpc.observer_step import (StateLayout, config_size, observer_predict_function,
+                                        observer_update_function)
 
 #: Default noise levels: moment random walks in N m / sqrt(s), measurement noise in N m.
 BIAS_WALK, HARMONIC_WALK, MOMENT_NOISE = 50.0, 150.0, 5.0
@@ -62,7 +69,10 @@ OBSERVER_SUBSTEPS = 2
 
 class DisturbanceObserver:
     """Kalman filter on ``[b, c_1, s_1, ...]``; ``frequencies`` in rad/s, ``rate_noise``
-    the measured roll rate's noise std (rad/s)."""
+    the measured roll rate's noise std (rad/s).
+
+    ``theta``, ``P``, ``phase`` and ``omega`` are views of the state vector the compiled step
+    updates in place (read them; :meth:`reset` sets them)."""
 
     def __init__(self, model: GyroRollModel, p, dt: float, frequencies=(),
                  estimate_frequency: bool = False, bias_walk: float = BIAS_WALK,
@@ -75,50 +85,49 @@ class DisturbanceObserver:
         n = 1 + 2 * self.nh
         q = np.full(n, harmonic_walk ** 2 * dt)
         q[0] = bias_walk ** 2 * dt
-        self._Qn, self._Rn = np.diag(q), moment_noise ** 2
         # a measured roll rate with white noise of std rate_noise (rad/s) puts the noise of
         # the difference of two samples, sqrt(2) rate_noise / G_3 (N m), on the moment residual
-        self._rate_var = 2.0 * float(rate_noise) ** 2
-        ns = 2 * OBSERVER_SUBSTEPS + 1
-        step = plant_step_function(model, dt, OBSERVER_SUBSTEPS)
-        x = ca.SX.sym("x", NX)
-        u = ca.SX.sym("u")
-        m = ca.SX.sym("m", ns)
-        delta = ca.SX.sym("delta")
-        pp = ca.SX.sym("p", NP)
-        D = ca.vertcat((m + delta).T, ca.DM.zeros(ND - 1, ns))
-        xn = step(x, u, D, pp)[0]
-        G = ca.jacobian(xn, delta)
-        self._F = compiled(ca.Function("observer_step", [x, u, m, pp],
-                                       [ca.substitute(ca.vertcat(xn, G), delta, 0)]))
-        # evaluated in place (no argument conversion per step): inputs x, u, m, p
-        self._Fcall = BufferedCall(self._F)
-        self._Fcall.inputs[3][:] = self.p
-        self._tau = np.arange(ns) * dt / (ns - 1)
-        self._band = None
+        config = [*q, moment_noise ** 2, 2.0 * float(rate_noise) ** 2]
+        lag = 0
         if self.estimate_frequency and self.nh:
             self.band = (BAND[0] * self.omega0[0], BAND[1] * self.omega0[0])
-            self._band = BandPass(*self.band, dt)
-            self._freq = LagFrequencyEstimator(self.omega0[0], dt, self.band, FORGET_S,
-                                               SETTLE_S)
+            band = BandPass(*self.band, dt)
+            freq = LagFrequencyEstimator(self.omega0[0], dt, self.band, FORGET_S, SETTLE_S)
+            lag = freq.lag
+            config += [*band.sections[0], *band.sections[1], *freq.band, freq.decay,
+                       freq.lag * freq.dt, freq.settle_samples]
+        self._layout = StateLayout(self.nh, lag)
+        step = plant_step_function(model, dt, OBSERVER_SUBSTEPS)
+        fn = compiled(observer_update_function(step, self.dt, self.nh, lag))
+        self._s = np.zeros(self._layout.size)          # the state, updated in place
+        self._s_next = np.zeros(self._layout.size)
+        self._meas = np.zeros(NX + 3)                   # t, x, u, go
+        self._config = np.asarray(config, float)
+        if self._config.size != config_size(self.nh, lag):
+            raise AssertionError("observer configuration does not match its layout")
+        self._update, self._keep = _bound(fn, [self._s, self._meas, self.p, self._config],
+                                          [self._s_next])
+        sl = self._layout.slices
+        self.theta = self._s[sl["theta"]]
+        self.P = self._s[sl["P"]].reshape(n, n)
+        self.phase, self.omega = self._s[sl["phase"]], self._s[sl["omega"]]
+        self._updates = sl["updates"].start
+        self._predict = None
         self.reset()
 
     # ------------------------------------------------------------------------------------
     def reset(self):
         """Back to the initial estimate: zero disturbance states, initial covariance, nominal
         frequencies (rad/s)."""
-        n = 1 + 2 * self.nh
-        self.theta = np.zeros(n)
-        self.P = np.diag(np.full(n, INITIAL_STD ** 2))
+        self._s[:] = 0.0
+        self.P[:] = np.diag(np.full(self.P.shape[0], INITIAL_STD ** 2))
         self.P[0, 0] = INITIAL_BIAS_STD ** 2
-        self.omega = self.omega0.copy()
-        self.phase = np.zeros(self.nh)
-        self._prev = None
-        self._last = None            # (moment N m, phases rad) of the previous step
-        if self._band is not None:
-            self._band.reset()
-            self._freq.reset()
-        self.updates = 0
+        self.omega[:] = self.omega0
+
+    @property
+    def updates(self) -> int:
+        """Kalman updates taken since :meth:`reset` (steps with a plant step to compare)."""
+        return int(self._s[self._updates])
 
     def _moment(self, phase_offsets: np.ndarray) -> np.ndarray:
         """M_hat at phase offsets (nh, n) from the current phases."""
@@ -135,6 +144,33 @@ class DisturbanceObserver:
         M = self._moment(self.omega[:, None] * tau[None, :])
         return np.vstack([M, np.zeros_like(M)])
 
+    def set_prediction_offsets(self, offsets, out: np.ndarray | None = None) -> np.ndarray:
+        """Fix the offsets (s, after the last update) that :meth:`predict_offsets` predicts
+        at, and the (2, n) array it writes into (``out``, C order, else a new one); returns
+        that array. The prediction function is compiled once per number of offsets."""
+        tau = np.array(offsets, float).ravel()
+        if out is None:
+            out = np.zeros((2, tau.size))
+        if out.shape != (2, tau.size) or out.dtype != float or not out.flags.c_contiguous:
+            raise ParameterError("out", out.shape, f"a C-ordered float array of shape (2, "
+                                 f"{tau.size}) (one column per offset)")
+        out[1] = 0.0
+        fn = compiled(observer_predict_function(self.nh, tau.size, self._layout.lag))
+        evaluate, keep = _bound(fn, [self._s, tau], [out[0]])
+        self._predict = (evaluate, out, keep)
+        return out
+
+    def predict_offsets(self) -> np.ndarray:
+        """``[M, 0]`` (N m, (2, n)) at the offsets of :meth:`set_prediction_offsets` from the
+        last update, written in place into its array (returned); ``predict(t, t +
+        offsets)`` to rounding."""
+        if self._predict is None:
+            raise ParameterError("prediction offsets", None, "set by set_prediction_offsets "
+                                 "before predict_offsets")
+        evaluate, out, _ = self._predict
+        evaluate()
+        return out
+
     @property
     def steady(self) -> float:
         """The estimated steady roll moment ``b``, N m."""
@@ -146,43 +182,28 @@ class DisturbanceObserver:
         return np.hypot(self.theta[1::2], self.theta[2::2])
 
     def update(self, t: float, x, u_prev: float | None):
-        """Take the measurement ``x`` at ``t``; ``u_prev`` the torque held since the last one."""
-        x = np.asarray(x, float)
-        if self._prev is not None and u_prev is not None:
-            t_prev, x_prev = self._prev
-            m = self._moment(self.omega[:, None] * self._tau[None, :])
-            fc = self._Fcall
-            fc.inputs[0][:] = x_prev
-            fc.inputs[1][0] = u_prev
-            fc.inputs[2][:] = m
-            out = fc()[0]
-            xn, G = out[:NX], out[NX:].copy()
-            if abs(G[3]) > 0:
-                innov = (x[3] - xn[3]) / G[3]
-                mid = self.phase + self.omega * self.dt / 2
-                phi = np.concatenate([[1.0], np.column_stack([np.cos(mid), np.sin(mid)]).ravel()])
-                P = self.P + self._Qn
-                Pphi = P @ phi
-                S = phi @ Pphi + self._Rn + self._rate_var / G[3] ** 2
-                K = Pphi / S
-                measured = float(np.mean(m)) + innov    # the moment over the step, N m
-                self.theta = self.theta + K * innov
-                self.P = P - np.outer(K, Pphi)
-                self.updates += 1
-                if self._band is not None:
-                    self._measure_frequency(measured, mid)
-            self.phase = self.phase + self.omega * (t - t_prev)
-        self._prev = (t, x)
+        """Take the measurement ``x`` at ``t``; ``u_prev`` the torque held since the last one
+        (None: no torque yet, the sample is only kept)."""
+        meas = self._meas
+        meas[0] = t
+        meas[1:NX + 1] = x
+        if u_prev is None:
+            meas[NX + 1] = meas[NX + 2] = 0.0
+        else:
+            meas[NX + 1] = u_prev
+            meas[NX + 2] = 1.0
+        self._update()
+        self._s[:] = self._s_next
 
-    def _measure_frequency(self, measured: float, mid: np.ndarray) -> None:
-        """The first harmonic's frequency (rad/s) from the step's measured moment (N m) at the
-        phases ``mid`` (rad): its change since the last step less that of the other
-        harmonics, both with the current estimate (its own updates are no signal), band-passed
-        and measured (module docstring)."""
-        if self._last is not None:
-            m0, mid0 = self._last
-            c, s = self.theta[3::2], self.theta[4::2]
-            others = float(c @ (np.cos(mid[1:]) - np.cos(mid0[1:]))
-                           + s @ (np.sin(mid[1:]) - np.sin(mid0[1:])))
-            self.omega[0] = self._freq(self._band(measured - m0 - others))
-        self._last = (measured, mid.copy())
+
+def _bound(fn: ca.Function, inputs: list, outputs: list):
+    """The evaluation of ``fn`` on the numpy arrays ``inputs`` into ``outputs`` (contiguous
+    float arrays bound once through ``Function.buffer``, as :class:`mpc.qp_build.BufferedCall`):
+    ``(evaluate, keep)``, ``evaluate()`` taking no arguments; hold ``keep`` (the function, the
+    buffer and the arrays) as long as ``evaluate`` is used."""
+    buf, evaluate = fn.buffer()
+    for i, a in enumerate(inputs):
+        buf.set_arg(i, memoryview(a))
+    for i, a in enumerate(outputs):
+        buf.set_res(i, memoryview(a))
+    return evaluate, (fn, buf, inputs, outputs)
