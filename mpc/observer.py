@@ -147,7 +147,8 @@ class DisturbanceObserver:
     def set_prediction_offsets(self, offsets, out: np.ndarray | None = None) -> np.ndarray:
         """Fix the offsets (s, after the last update) that :meth:`predict_offsets` predicts
         at, and the (2, n) array it writes into (``out``, C order, else a new one); returns
-        that array. The prediction function is compiled once per number of offsets."""
+        that array. The prediction function is compiled once per number of harmonics and of
+        offsets."""
         tau = np.array(offsets, float).ravel()
         if out is None:
             out = np.zeros((2, tau.size))
@@ -155,8 +156,9 @@ class DisturbanceObserver:
             raise ParameterError("out", out.shape, f"a C-ordered float array of shape (2, "
                                  f"{tau.size}) (one column per offset)")
         out[1] = 0.0
-        fn = compiled(observer_predict_function(self.nh, tau.size, self._layout.lag))
-        evaluate, keep = _bound(fn, [self._s, tau], [out[0]])
+        fn = compiled(observer_predict_function(self.nh, tau.size))
+        head = self._s[:StateLayout(self.nh).size]     # the fields every lag's layout starts with
+        evaluate, keep = _bound(fn, [head, tau], [out[0]])
         self._predict = (evaluate, out, keep)
         return out
 

@@ -211,11 +211,11 @@ def _frequency(L: StateLayout, S: dict, new: dict, cfg, n: int, ok, measured, mi
     return ca.if_else(ca.logic_and(go, take), w, omega0)
 
 
-def observer_predict_function(nh: int, n_tau: int, lag: int = 0) -> ca.Function:
+def observer_predict_function(nh: int, n_tau: int) -> ca.Function:
     """``(s, tau) -> M``: the predicted moment (N m) at the ``n_tau`` offsets ``tau`` (s) from
-    the last update, :meth:`mpc.observer.DisturbanceObserver.predict` (state layout of
-    :class:`StateLayout` with ``nh`` and ``lag``)."""
-    L = StateLayout(nh, lag)
+    the last update, :meth:`mpc.observer.DisturbanceObserver.predict`; ``s`` the state of
+    :class:`StateLayout` ``(nh, 0)``, the leading part of the state for any lag."""
+    L = StateLayout(nh)
     s = ca.SX.sym("s", L.size)
     tau = ca.SX.sym("tau", n_tau)
     S = L.split(s)

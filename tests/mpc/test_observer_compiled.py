@@ -64,6 +64,9 @@ class NumpyObserver:
             self._band = BandPass(*self.band, dt)
             self._freq = LagFrequencyEstimator(self.omega0[0], dt, self.band, ob.FORGET_S,
                                                ob.SETTLE_S)
+        self.reset()
+
+    def reset(self):
         n = 1 + 2 * self.nh
         self.theta = np.zeros(n)
         self.P = np.diag(np.full(n, ob.INITIAL_STD ** 2))
@@ -72,7 +75,14 @@ class NumpyObserver:
         self.phase = np.zeros(self.nh)
         self._prev = None
         self._last = None
+        if self._band is not None:
+            self._band.reset()
+            self._freq.reset()
         self.updates = 0
+
+    @property
+    def steady(self):
+        return float(self.theta[0])
 
     def _moment(self, phase_offsets):
         b, c, s = self.theta[0], self.theta[1::2], self.theta[2::2]
