@@ -88,22 +88,25 @@ class DisturbanceObserver:
         # a measured roll rate with white noise of std rate_noise (rad/s) puts the noise of
         # the difference of two samples, sqrt(2) rate_noise / G_3 (N m), on the moment residual
         config = [*q, moment_noise ** 2, 2.0 * float(rate_noise) ** 2]
-        lag = 0
-        if self.estimate_frequency and self.nh:
+        estimate = self.estimate_frequency and self.nh > 0
+        self._ring = None
+        if estimate:
             self.band = (BAND[0] * self.omega0[0], BAND[1] * self.omega0[0])
             band = BandPass(*self.band, dt)
             freq = LagFrequencyEstimator(self.omega0[0], dt, self.band, FORGET_S, SETTLE_S)
-            lag = freq.lag
+            self._lag = freq.lag
+            # the estimator's ring buffer, newest sample at self._head (mpc.observer_step)
+            self._ring = [0.0] * (2 * freq.lag + 1)
             config += [*band.sections[0], *band.sections[1], *freq.band, freq.decay,
-                       freq.lag * freq.dt, freq.settle_samples]
-        self._layout = StateLayout(self.nh, lag)
+                       freq.lag * freq.dt, freq.settle_samples, 2 * freq.lag]
+        self._layout = StateLayout(self.nh, estimate)
         step = plant_step_function(model, dt, OBSERVER_SUBSTEPS)
-        fn = compiled(observer_update_function(step, self.dt, self.nh, lag))
+        fn = compiled(observer_update_function(step, self.dt, self.nh, estimate))
         self._s = np.zeros(self._layout.size)          # the state, updated in place
         self._s_next = np.zeros(self._layout.size)
         self._meas = np.zeros(NX + 3)                   # t, x, u, go
         self._config = np.asarray(config, float)
-        if self._config.size != config_size(self.nh, lag):
+        if self._config.size != config_size(self.nh, estimate):
             raise AssertionError("observer configuration does not match its layout")
         self._update, self._keep = _bound(fn, [self._s, self._meas, self.p, self._config],
                                           [self._s_next])
@@ -112,6 +115,9 @@ class DisturbanceObserver:
         self.P = self._s[sl["P"]].reshape(n, n)
         self.phase, self.omega = self._s[sl["phase"]], self._s[sl["omega"]]
         self._updates = sl["updates"].start
+        if estimate:
+            self._i_lag, self._i_lag2 = sl["y_lag"].start, sl["y_lag2"].start
+            self._i_new, self._i_count = sl["y_new"].start, sl["count"].start
         self._predict = None
         self.reset()
 
@@ -120,6 +126,9 @@ class DisturbanceObserver:
         """Back to the initial estimate: zero disturbance states, initial covariance, nominal
         frequencies (rad/s)."""
         self._s[:] = 0.0
+        if self._ring is not None:
+            self._ring[:] = [0.0] * len(self._ring)
+            self._head = 0
         self.P[:] = np.diag(np.full(self.P.shape[0], INITIAL_STD ** 2))
         self.P[0, 0] = INITIAL_BIAS_STD ** 2
         self.omega[:] = self.omega0
@@ -194,8 +203,21 @@ class DisturbanceObserver:
         else:
             meas[NX + 1] = u_prev
             meas[NX + 2] = 1.0
+        ring, s = self._ring, self._s
+        if ring is None:
+            self._update()
+            s[:] = self._s_next
+            return
+        # y_{k-L} and y_{k-2L} of the sample the step may take (LagFrequencyEstimator)
+        size, h = len(ring), self._head
+        s[self._i_lag] = ring[(h + self._lag - 1) % size]
+        s[self._i_lag2] = ring[(h + 2 * self._lag - 1) % size]
+        count = s[self._i_count]
         self._update()
-        self._s[:] = self._s_next
+        s[:] = self._s_next
+        if s[self._i_count] != count:          # the estimator took a sample: store it
+            self._head = h = (h - 1) % size
+            ring[h] = float(s[self._i_new])
 
 
 def _bound(fn: ca.Function, inputs: list, outputs: list):

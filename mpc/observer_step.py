@@ -7,12 +7,14 @@ numpy buffers) gives their numbers to rounding.
 Every branch of the step is a ``ca.if_else`` on flags kept in the state (first sample, no
 torque yet, ``G_3 = 0``, no previous measured moment, the frequency estimator's start-up,
 settle time and out-of-band freeze); the structure (number of harmonics, whether the frequency
-is measured, the estimator's lag) is fixed when the function is built. The ring buffer of the
-lagged autocorrelation becomes a shift register ``y_{k-j}``, ``j = 0 .. 2L``.
+is measured) is fixed when the function is built. The ring buffer of the lagged
+autocorrelation (``2 L + 1`` samples, ``L`` up to tens of thousands for a slow first guess)
+stays outside: the caller puts ``y_{k-L}`` and ``y_{k-2L}`` in the state before the call and
+stores the new sample ``y_k`` the call leaves there (:class:`mpc.observer.DisturbanceObserver`).
 
 Numbers that may change between scenarios (noise levels, filter coefficients, band, forgetting
-factor, settle count) are an input vector, :data:`CONFIG_FIELDS`, so one compiled function
-serves every boat with the same model structure, sample time and lag.
+factor, lag, settle count) are an input vector, :data:`CONFIG_FIELDS`, so one compiled
+function serves every boat with the same model structure and sample time.
 """
 from __future__ import annotations
 
@@ -25,24 +27,25 @@ BANDPASS_MEMORY = 8
 
 
 class StateLayout:
-    """Offsets of the observer's state vector. ``nh`` harmonics, ``lag`` the frequency
-    estimator's lag in samples (0: the frequency is not measured).
+    """Offsets of the observer's state vector. ``nh`` harmonics, ``estimate`` whether the
+    first one's frequency is measured.
 
     Fields: ``theta`` (1 + 2 nh, N m), ``P`` (row-major, N^2 m^2), ``phase`` (rad), ``omega``
     (rad/s), ``x_prev`` (the previous measurement), ``t_prev`` (s), ``has_prev``, ``updates``;
-    with a lag also ``last_m`` (N m), ``last_mid`` (rad), ``has_last``, ``bp`` (band-pass
-    memory), ``bp_started``, ``ring`` (2 lag + 1 samples, newest first), ``count``, ``num``,
+    with the estimate also ``last_m`` (N m), ``last_mid`` (rad), ``has_last``, ``bp`` (band-pass
+    memory), ``bp_started``, ``y_lag``, ``y_lag2`` (the estimator's samples ``y_{k-L}``,
+    ``y_{k-2L}``, set by the caller), ``y_new`` (the sample taken), ``count``, ``num``,
     ``den`` (the estimator's sums)."""
 
-    def __init__(self, nh: int, lag: int = 0):
+    def __init__(self, nh: int, estimate: bool = False):
         n = 1 + 2 * nh
-        self.nh, self.lag, self.n = nh, lag, n
+        self.nh, self.estimate, self.n = nh, bool(estimate), n
         fields = [("theta", n), ("P", n * n), ("phase", nh), ("omega", nh), ("x_prev", NX),
                   ("t_prev", 1), ("has_prev", 1), ("updates", 1)]
-        if lag:
+        if estimate:
             fields += [("last_m", 1), ("last_mid", nh), ("has_last", 1),
-                       ("bp", BANDPASS_MEMORY), ("bp_started", 1), ("ring", 2 * lag + 1),
-                       ("count", 1), ("num", 1), ("den", 1)]
+                       ("bp", BANDPASS_MEMORY), ("bp_started", 1), ("y_lag", 1), ("y_lag2", 1),
+                       ("y_new", 1), ("count", 1), ("num", 1), ("den", 1)]
         self.slices, start = {}, 0
         for name, size in fields:
             self.slices[name] = slice(start, start + size)
@@ -56,15 +59,16 @@ class StateLayout:
 
 #: Entries of the configuration input: ``q`` the random walks' variances per step (N^2 m^2,
 #: one per state), ``r`` the moment noise variance (N^2 m^2), ``rate_var`` twice the rate
-#: noise variance (rad^2/s^2); with a lag also the band-pass sections ``hp``, ``lp`` (b0, b1,
-#: b2, a1, a2 each), the band ``lo``, ``hi`` (rad/s), the forgetting factor ``decay``, the lag
-#: ``lag_s`` (s) and the settle count ``settle`` (samples).
-CONFIG_FIELDS = ("q", "r", "rate_var", "hp", "lp", "lo", "hi", "decay", "lag_s", "settle")
+#: noise variance (rad^2/s^2); with a frequency estimate also the band-pass sections ``hp``,
+#: ``lp`` (b0, b1, b2, a1, a2 each), the band ``lo``, ``hi`` (rad/s), the forgetting factor
+#: ``decay``, the lag ``lag_s`` (s), the settle count ``settle`` and ``two_lag`` (samples).
+CONFIG_FIELDS = ("q", "r", "rate_var", "hp", "lp", "lo", "hi", "decay", "lag_s", "settle",
+                 "two_lag")
 
 
-def config_size(nh: int, lag: int) -> int:
-    """Length of the configuration input for ``nh`` harmonics and ``lag`` (0: no estimate)."""
-    return 1 + 2 * nh + 2 + (10 + 5 if lag else 0)
+def config_size(nh: int, estimate: bool) -> int:
+    """Length of the configuration input for ``nh`` harmonics, with or without the estimate."""
+    return 1 + 2 * nh + 2 + (10 + 6 if estimate else 0)
 
 
 def _dot(a: list, b: list):
@@ -103,20 +107,20 @@ def _sel(cond, a: list, b: list) -> list:
 
 
 def observer_update_function(step: ca.Function, dt: float, nh: int,
-                             lag: int) -> ca.Function:
+                             estimate: bool) -> ca.Function:
     """``(s, meas, p, c) -> s_next``: one :meth:`mpc.observer.DisturbanceObserver.update`.
 
     ``step`` the plant step of :func:`models.integrators.plant_step_function` over ``dt`` (s)
     with ``2 substeps + 1`` disturbance samples; ``s`` the state (:class:`StateLayout`),
     ``meas = [t (s), x (NX), u (N m), go]`` with ``go = 0`` when no torque is known yet,
     ``p`` the model parameters, ``c`` the configuration (:data:`CONFIG_FIELDS`)."""
-    L = StateLayout(nh, lag)
+    L = StateLayout(nh, estimate)
     n = L.n
     ns = step.size2_in(2)
     s = ca.SX.sym("s", L.size)
     meas = ca.SX.sym("meas", NX + 3)
     pp = ca.SX.sym("p", NP)
-    cfg = ca.SX.sym("c", config_size(nh, lag))
+    cfg = ca.SX.sym("c", config_size(nh, estimate))
     S = L.split(s)
     t, x, u, go = meas[0], [meas[1 + i] for i in range(NX)], meas[NX + 1], meas[NX + 2]
     q = [cfg[i] for i in range(n)]
@@ -155,8 +159,8 @@ def observer_update_function(step: ca.Function, dt: float, nh: int,
     new["P"] = _sel(ok, P_k, S["P"])
     new["updates"] = [ca.if_else(ok, S["updates"][0] + 1, S["updates"][0])]
     omega_new = list(omega)
-    if lag:
-        omega_new[0] = _frequency(L, S, new, cfg, n, ok, measured, mid, theta_k)
+    if L.estimate:
+        omega_new[0] = _frequency(S, new, cfg, n, ok, measured, mid, theta_k)
     new["omega"] = omega_new
     new["phase"] = _sel(active, [p + w * (t - S["t_prev"][0])
                                  for p, w in zip(phase, omega_new, strict=True)], phase)
@@ -166,16 +170,14 @@ def observer_update_function(step: ca.Function, dt: float, nh: int,
                        ["s", "meas", "p", "c"], ["s_next"])
 
 
-def _frequency(L: StateLayout, S: dict, new: dict, cfg, n: int, ok, measured, mid: list,
-               theta_k: list):
+def _frequency(S: dict, new: dict, cfg, n: int, ok, measured, mid: list, theta_k: list):
     """The first harmonic's frequency (rad/s) after the step, and the estimator's state put in
     ``new``: :meth:`mpc.observer.DisturbanceObserver._measure_frequency`, the band-pass and
     :meth:`mpc.frequency.LagFrequencyEstimator.__call__`."""
     base = n + 2
     hp = tuple(cfg[base + i] for i in range(5))
     lp = tuple(cfg[base + 5 + i] for i in range(5))
-    lo, hi, decay, lag_s, settle = (cfg[base + 10 + i] for i in range(5))
-    lag = L.lag
+    lo, hi, decay, lag_s, settle, two_lag = (cfg[base + 10 + i] for i in range(6))
     go = ca.logic_and(ok, S["has_last"][0] > 0)
     m0, mid0 = S["last_m"][0], S["last_mid"]
     c, s = theta_k[3::2], theta_k[4::2]
@@ -186,13 +188,11 @@ def _frequency(L: StateLayout, S: dict, new: dict, cfg, n: int, ok, measured, mi
     start = [xin, xin, 0.0, 0.0] + [0.0] * (BANDPASS_MEMORY - 4)
     mem = _sel(S["bp_started"][0] > 0, S["bp"], start)
     y, mem_new = _band_pass((hp, lp), mem, xin)
-    # LagFrequencyEstimator: newest sample first, y_{k-j} at j
-    ring = [y] + S["ring"][:-1]
+    # LagFrequencyEstimator with y_k = y, y_{k-L} and y_{k-2L} from the caller's ring
     count = S["count"][0] + 1
-    full = count > 2 * lag
-    mid_y = ring[lag]
-    num = ca.if_else(full, decay * S["num"][0] + mid_y * (ring[0] + ring[2 * lag]),
-                     S["num"][0])
+    full = count > two_lag
+    mid_y = S["y_lag"][0]
+    num = ca.if_else(full, decay * S["num"][0] + mid_y * (y + S["y_lag2"][0]), S["num"][0])
     den = ca.if_else(full, decay * S["den"][0] + 2.0 * mid_y * mid_y, S["den"][0])
     settled = ca.logic_and(ca.logic_and(full, count >= settle), den > 0.0)
     ratio = ca.fmin(1.0, ca.fmax(-1.0, num / ca.if_else(den > 0.0, den, 1.0)))
@@ -201,7 +201,7 @@ def _frequency(L: StateLayout, S: dict, new: dict, cfg, n: int, ok, measured, mi
     omega0 = S["omega"][0]
     new["bp"] = _sel(go, mem_new, S["bp"])
     new["bp_started"] = [ca.if_else(go, 1.0, S["bp_started"][0])]
-    new["ring"] = _sel(go, ring, S["ring"])
+    new["y_new"] = [ca.if_else(go, y, S["y_new"][0])]
     new["count"] = [ca.if_else(go, count, S["count"][0])]
     new["num"] = [ca.if_else(go, num, S["num"][0])]
     new["den"] = [ca.if_else(go, den, S["den"][0])]
@@ -214,7 +214,7 @@ def _frequency(L: StateLayout, S: dict, new: dict, cfg, n: int, ok, measured, mi
 def observer_predict_function(nh: int, n_tau: int) -> ca.Function:
     """``(s, tau) -> M``: the predicted moment (N m) at the ``n_tau`` offsets ``tau`` (s) from
     the last update, :meth:`mpc.observer.DisturbanceObserver.predict`; ``s`` the state of
-    :class:`StateLayout` ``(nh, 0)``, the leading part of the state for any lag."""
+    :class:`StateLayout` ``(nh)``, the leading part of the state with the estimate too."""
     L = StateLayout(nh)
     s = ca.SX.sym("s", L.size)
     tau = ca.SX.sym("tau", n_tau)

@@ -166,14 +166,19 @@ CASES = [
     ("newt-stockholm", "natural", True, 0.01),
     ("thesis-disturbed-periodic", "natural+wind", True, 0.0),
     ("thesis-disturbed-periodic", "none", False, 0.01),
+    ("thesis-disturbed-periodic-wave", "slow", True, 0.0),
 ]
+#: A slow first guess (rad/s): a lag of 500 samples, the estimator's sums start at 10 s.
+SLOW_GUESS = 0.1
 
 
 @pytest.mark.parametrize("preset,start,estimate,rate_noise", CASES)
 def test_compiled_step_gives_the_numpy_step(preset, start, estimate, rate_noise):
     sim, model, t, x, u = recorded(preset)
     freqs = ()
-    if start != "none":
+    if start == "slow":
+        freqs = (SLOW_GUESS,)
+    elif start != "none":
         freqs = (roll_natural_frequency(model, sim.p),)
     if start == "natural+wind":
         freqs += wind_frequencies(sim.disturbance)
@@ -199,7 +204,7 @@ def test_compiled_step_gives_the_numpy_step(preset, start, estimate, rate_noise)
             _close(obs.predict_offsets(), want, "predict_offsets", k)
     assert obs.updates == len(t) - 1
     assert obs.predict_offsets() is buf
-    if estimate and freqs:        # the estimate moved off the first guess
+    if estimate and start.startswith("natural"):     # the estimate moved off the guess
         assert abs(obs.omega[0] - freqs[0]) > 0.1
 
 
