@@ -78,7 +78,7 @@ class DisturbanceObserver:
                  estimate_frequency: bool = False, bias_walk: float = BIAS_WALK,
                  harmonic_walk: float = HARMONIC_WALK, moment_noise: float = MOMENT_NOISE,
                  rate_noise: float = 0.0):
-        self.p, self.dt = np.asarray(p, float), float(dt)
+        self.p, self.dt = np.array(p, float), float(dt)     # a contiguous copy, bound
         self.omega0 = np.asarray([w for w in frequencies if w > 0], float)
         self.nh = self.omega0.size
         self.estimate_frequency = bool(estimate_frequency)
