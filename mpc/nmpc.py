@@ -214,6 +214,8 @@ class NMPC(Controller):
             self.observer = DisturbanceObserver(
                 self.model, self.p, self.dt, start, estimate_frequency=not known,
                 rate_noise=self.spec.measurement_noise[3])
+            # the prediction at the stage offsets, compiled and written in place
+            self.observer.set_prediction_offsets(self._offsets)
             moments = np.linspace(-2000.0, 2000.0, 401)
             self._heel_grid = (moments, self._heel.table(moments))
         steady = np.array([self.disturbance.wave_steady, self.disturbance.wind_steady])
@@ -226,6 +228,7 @@ class NMPC(Controller):
     def reset(self) -> None:
         """Start a new run: forget the previous input, the failure count and the solve log."""
         self._first = True
+        self._t_observed = None
         self._zref = np.zeros(NX)
         self._fail_run = 0
         self._u_prev = None
@@ -254,10 +257,12 @@ class NMPC(Controller):
 
     def predicted_disturbance(self, t: float) -> np.ndarray:
         """The disturbance (2, 3N) the prediction uses at ``t``."""
-        times = t + self._offsets
         if self.observer is None:
-            return self.disturbance(times)
-        return self.observer.predict(t, times)
+            return self.disturbance(t + self._offsets)
+        t_obs = t if self._t_observed is None else self._t_observed
+        if t == t_obs:   # the offsets from the update just taken (the usual call): in place
+            return self.observer.predict_offsets()
+        return self.observer.predict(t_obs, t + self._offsets)
 
     def __call__(self, t: float, x) -> float:
         t_start = time.perf_counter()
@@ -267,6 +272,7 @@ class NMPC(Controller):
             x = x_true + self._rng.normal(0.0, 1.0, NX) * self._noise
         if self.observer is not None:
             self.observer.update(t, x, self._u_prev)
+            self._t_observed = t
         z = x / self.xs
         solver = self.solver
         if self._first:
