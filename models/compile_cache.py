@@ -110,11 +110,15 @@ def environment_key() -> dict:
     }
 
 
-def build_key(fn: ca.Function) -> dict:
-    """Everything the library built from ``fn`` depends on (see the module docstring)."""
-    return {"function": fn.name(),
-            "function_sha256": hashlib.sha256(fn.serialize().encode()).hexdigest(),
-            **environment_key()}
+def build_key(fn: ca.Function, expand: bool = True) -> dict:
+    """Everything the library built from ``fn`` depends on (see the module docstring); an
+    MX function generated as it is (``expand=False``, see :func:`compiled`) says so."""
+    key = {"function": fn.name(),
+           "function_sha256": hashlib.sha256(fn.serialize().encode()).hexdigest(),
+           **environment_key()}
+    if not expand:
+        key["expand"] = False
+    return key
 
 
 def artifact_stem(key: dict) -> str:
@@ -332,7 +336,7 @@ def _build(fn: ca.Function, key: dict, library: Path) -> None:
                                 dir=library.parent))
     _ACTIVE_BUILDS.add(tmp)
     try:
-        gen = _with_cse(fn)
+        gen = _with_cse(fn) if key.get("expand", True) else fn
         cg = ca.CodeGenerator(gen.name() + ".c")
         cg.add(gen)
         cg.generate(str(tmp) + os.sep)
@@ -379,16 +383,22 @@ def _verified_library(fn: ca.Function, key: dict, library: Path) -> Path:
     return library
 
 
-def compiled(fn: ca.Function) -> ca.Function:
+def compiled(fn: ca.Function, expand: bool = True) -> ca.Function:
     """``fn`` as compiled C (CasADi code generation and the system compiler; about 3x faster
     than CasADi's virtual machine on the plant step), cached on disk and verified before it is
     loaded, or ``fn`` itself where no compiler works (same results, slower).
+
+    The function is first rebuilt in SX with common-subexpression elimination, which unrolls
+    an MX function's maps and ``mapaccum`` s into straight-line code. ``expand=False`` keeps
+    them as loops over the mapped function (an MX function generated as it is): for the
+    interior-point iteration of ``mpc.riccati_qp`` at 20 stages, gcc 1.9 s and 44 us per call
+    against 10.1 s and 24 us unrolled (measured), and the unrolled code grows with the horizon.
 
     The compiled function evaluates only (no derivatives): compile the final function.
     """
     if not jit_enabled():
         return fn
-    key = build_key(fn)
+    key = build_key(fn, expand)
     stem = artifact_stem(key)
     if stem in _LOADED:
         return _LOADED[stem]

@@ -505,9 +505,10 @@ class RiccatiQP:
         self.qs, self.N, self.ni = qs, qs.N, qs.n_inner
         self._jit = jit_enabled()
         step, guess, self.sizes, self.m_total = _functions(qs.N, qs.n_inner)
-        self._unpack = BufferedCall(compiled(_unpack_function(qs)))
-        self._step = BufferedCall(compiled(step))
-        self._guess = BufferedCall(compiled(guess))
+        # loops kept (compile_cache.compiled): one library per horizon compiles in seconds
+        self._unpack = BufferedCall(compiled(_unpack_function(qs), expand=False))
+        self._step = BufferedCall(compiled(step, expand=False))
+        self._guess = BufferedCall(compiled(guess, expand=False))
         # the unpacked data are the iteration's and the guess's inputs (same arrays; g is
         # input 16)
         for call in (self._step, self._guess):
