@@ -32,7 +32,7 @@ import casadi as ca
 import numpy as np
 
 from gyrostab.models.compile_cache import compiled, jit_enabled
-from gyrostab.mpc.ocp import NS, NX, NZ, QPStructure
+from gyrostab.mpc.ocp import NS, NX, NZ, Layout, QPStructure
 from gyrostab.mpc.qp_build import BufferedCall
 
 #: Largest number of interior-point iterations; more is a failed solve.
@@ -442,8 +442,12 @@ def _guess_function(data, back, fwd, solve0) -> ca.Function:
         viol += [r_in - s_in - Uin, Lin - r_in - s_in]
     worst = ca.mmax(ca.vertcat(*[ca.vec(x) for x in viol]))
     mu_s = hs * ds + gs                           # multipliers of the slack bounds
-    out = ca.vertcat(V.T, ca.vec(Z), ca.vec(ds), ca.vec(LAM))
-    return ca.Function("ipm_guess", data, [out, ca.vertcat(worst, ca.mmin(mu_s))])
+    # the step in the QP's own layout (mpc.ocp.Layout), then the multipliers
+    lay = Layout(N)
+    src = ca.vertcat(d0, V.T, ca.vec(Z), ca.vec(ds))
+    pos = np.concatenate([lay.z_all[0], lay.v_all, lay.z_all[1:].ravel(), lay.s_all.ravel()])
+    x = src[[int(i) for i in np.argsort(pos)]]
+    return ca.Function("ipm_guess", data, [x, ca.vec(LAM), ca.vertcat(worst, ca.mmin(mu_s))])
 
 
 def _unpack_function(qs: QPStructure) -> ca.Function:
@@ -492,7 +496,8 @@ def _unpack_function(qs: QPStructure) -> ca.Function:
     Uin = take(up, qs.inner_up_rows, (n_out, 1)) if ni else ca.MX(0, 1)
     Lin = take(lo, qs.inner_lo_rows, (n_out, 1)) if ni else ca.MX(0, 1)
     outs = [Hm, qm, H0, q0, Pt, qN, hs, gs, U, Lb, Sm, tl, tu, J, c, d0, Jr, Uin, Lin]
-    return ca.Function("ipm_unpack", [Px, Ax, q, lo, up], outs)
+    scale = 1.0 + ca.mmax(ca.fabs(q))                 # the stopping test's scale
+    return ca.Function("ipm_unpack", [Px, Ax, q, lo, up], outs + [scale])
 
 
 class RiccatiQP:
@@ -512,8 +517,8 @@ class RiccatiQP:
         # the unpacked data are the iteration's and the guess's inputs (same arrays; g is
         # input 16)
         for call in (self._step, self._guess):
-            outs = iter(self._unpack.outputs)
-            for i in range(len(self._unpack.outputs) + 1):
+            outs = iter(self._unpack.outputs[:-1])
+            for i in range(len(self._unpack.outputs)):
                 if i == 16:
                     call.inputs[i][0] = damping
                     continue
@@ -541,22 +546,23 @@ class RiccatiQP:
             self._unpack.bind_input(i, a)
 
     def solve(self, Px, Ax, q, lo, up) -> tuple:
-        """``(ok, status, x, y_dyn, iterations)`` for the QP with these values."""
+        """``(ok, status, x, y_dyn, iterations)`` for the QP with these values (``x`` may be
+        the solver's own buffer, valid until the next solve)."""
         un = self._unpack
         for buf, a in zip(un.inputs, (Px, Ax, q, lo, up), strict=True):
             if a is not buf:                    # bound to the build's outputs: no copy
                 buf[:] = a
-        scale = 1.0 + float(np.abs(q).max())
-        if not math.isfinite(scale):
-            return False, "non-finite QP data", None, None, 0
         un()
+        # (C's fmax skips a NaN: q and the guess are summed to find one)
+        scale = float(un.outputs[-1][0])
+        if not math.isfinite(float(q.sum())):
+            return False, "non-finite QP data", None, None, 0
         self._guess()
-        guess, (worst, mu_min) = self._guess.outputs
-        # (C's fmax skips a NaN: the guess's own values are checked too)
-        if worst <= TOL and mu_min >= -TOL and math.isfinite(guess.sum()):
+        x, lam, (worst, mu_min) = self._guess.outputs
+        if worst <= TOL and mu_min >= -TOL and math.isfinite(float(x.sum())):
             self.iterations = 0
             self.guessed = True
-            return True, "solved", self._to_x(guess), guess[self._lam_slice].copy(), 0
+            return True, "solved", x, lam.copy(), 0
         self.guessed = False
         it = self._it
         it[:] = 0.0
