@@ -31,7 +31,7 @@ import math
 import casadi as ca
 import numpy as np
 
-from gyrostab.models.compile_cache import compiled, jit_enabled
+from gyrostab.models.compile_cache import compiled
 from gyrostab.mpc.ocp import NS, NX, NZ, Layout, QPStructure
 from gyrostab.mpc.qp_build import BufferedCall
 
@@ -51,6 +51,14 @@ LOOSE = 100.0
 STEP_FRACTION = 0.995
 #: Starting inequality slack and multiplier (scaled units: the data are of order one).
 START = 1.0
+#: Warm start: the interior point starts from the previous interior-point solution's
+#: inequality slacks and multipliers, each raised to at least this (a floor that keeps the
+#: start off the boundary; E. A. Yildirim and S. J. Wright, "Warm-start strategies in
+#: interior-point methods for linear programming", SIAM J. Optim. 12(3), 2002), the primal
+#: step from zero. Measured over 10 s with a 40 deg limit active (50 stages): median
+#: iterations 14 -> 6, QP median 2.0 -> 0.68 ms; in the overwhelmed 1.5 m case 17 -> 6; costs
+#: equal to 1e-6 relative, no failure, with floors from 1e-4 to 1e-1.
+WARM_FLOOR = 1e-3
 #: Rows per stage: torque (2), soft bounds (4), slack bounds (2); the terminal node has no
 #: torque rows.
 M_MID, M_TERM = 8, 6
@@ -508,7 +516,6 @@ class RiccatiQP:
 
     def __init__(self, qs: QPStructure, damping: float):
         self.qs, self.N, self.ni = qs, qs.N, qs.n_inner
-        self._jit = jit_enabled()
         step, guess, self.sizes, self.m_total = _functions(qs.N, qs.n_inner)
         # loops kept (compile_cache.compiled): one library per horizon compiles in seconds
         self._unpack = BufferedCall(compiled(_unpack_function(qs), expand=False))
@@ -537,8 +544,13 @@ class RiccatiQP:
         self._off = off
         self.iterations = 0
         self.guessed = False
+        self._warm = None
         self.last_info = np.zeros(6)
         self._lam_slice = slice(off[3], off[3] + NX * N)
+
+    def reset(self) -> None:
+        """Forget the warm start (a new closed-loop run starts as the first one did)."""
+        self._warm = None
 
     def bind(self, Px, Ax, q, lo, up) -> None:
         """Read the QP's values from these arrays (the compiled build's outputs) in place."""
@@ -553,8 +565,8 @@ class RiccatiQP:
             if a is not buf:                    # bound to the build's outputs: no copy
                 buf[:] = a
         un()
-        # (C's fmax skips a NaN: q and the guess are summed to find one)
         scale = float(un.outputs[-1][0])
+        # C's fmax skips a NaN, so q and the guess are summed to find one
         if not math.isfinite(float(q.sum())):
             return False, "non-finite QP data", None, None, 0
         self._guess()
@@ -566,7 +578,10 @@ class RiccatiQP:
         self.guessed = False
         it = self._it
         it[:] = 0.0
-        it[self._tmu] = START
+        if self._warm is not None:     # the last interior-point solution's t and mu
+            it[self._tmu] = np.maximum(self._warm, WARM_FLOOR)
+        else:
+            it[self._tmu] = START
         status = "max iterations"
         tol = np.array([TOL, TOL, TOL * scale, GAP_TOL * scale / self.m_total])
         best, best_it = np.inf, None
@@ -592,7 +607,9 @@ class RiccatiQP:
             status = "solved inaccurate"
             it = best_it
         if status not in ("solved", "solved inaccurate"):
+            self._warm = None
             return False, status, None, None, k
+        self._warm = it[self._tmu].copy()
         return True, status, self._to_x(it), it[self._lam_slice].copy(), k
 
     def _to_x(self, it: np.ndarray) -> np.ndarray:

@@ -247,6 +247,8 @@ class RTISolver:
         """Reset the iterate (see :meth:`Iterate.reset`) and drop the QP's dual warm start."""
         self.it.reset(z0)
         self._y = None
+        if self._riccati is not None:
+            self._riccati.reset()
 
     def shift(self, s: float):
         """Advance the iterate (and OSQP's dual warm start) by ``s`` seconds."""

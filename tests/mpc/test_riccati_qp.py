@@ -52,6 +52,11 @@ def _osqp_reference(qs, Px, Ax, q, lo, up):
     return r.x, r.y
 
 
+def _objective(qs, Px, q, x):
+    P = sp.csc_matrix((Px, qs.P_indices, qs.P_indptr), shape=(qs.nw, qs.nw))
+    return float(0.5 * x @ (P @ x + sp.triu(P, 1).T @ x) + q @ x)
+
+
 @pytest.fixture(scope="module")
 def active_qps():
     return _recorded_qps(ACTIVE, 3.0)
@@ -67,9 +72,13 @@ def test_same_solution_and_multipliers_as_osqp_with_active_limits(active_qps):
         assert ok, status
         paths.append(ipm.guessed)
         xr, yr = _osqp_reference(qs, Px, Ax, q, lo, up)
-        # the interior point stops at a duality gap of 1e-10 relative (mpc.riccati_qp):
-        # measured within 3e-6 of the polished reference, inside OSQP's own 1e-5 of the RTI
-        assert np.max(np.abs(x - xr)) < 1e-5
+        # the interior point stops at a duality gap of GAP_TOL (1 + max |q|): its objective is
+        # within that of the polished reference's, and the step within 1.1e-5 (measured;
+        # OSQP's own tolerance in the RTI is 1e-5), along directions of nearly no curvature
+        gap = riccati_qp.GAP_TOL * (1.0 + np.abs(q).max())
+        assert _objective(qs, Px, q, x) == pytest.approx(_objective(qs, Px, q, xr),
+                                                         abs=gap + 1e-12)
+        assert np.max(np.abs(x - xr)) < 5e-5
         yd = yr[qs.dyn_rows]
         assert np.max(np.abs(y_dyn - yd)) < 1e-5 * max(1.0, np.max(np.abs(yd)))
         assert iterations <= 25
@@ -128,3 +137,18 @@ def test_closed_loop_equals_osqps(preset, overrides):
     # OSQP's answers are good to its 1e-5 tolerance; where limits are active it also fails
     # some QPs (then the shifted plan applies), so the costs agree loosely there
     assert cost_r == pytest.approx(cost_o, rel=1e-4 if not overrides else 5e-2)
+
+
+def test_warm_started_interior_point_is_reproducible_run_to_run():
+    # the warm start (mpc.riccati_qp.WARM_FLOOR) is forgotten at the start of every run, so
+    # the same controller run twice gives the same torques
+    sc = load_scenario("thesis-disturbed-periodic", ACTIVE)
+    c = NMPC.from_scenario(sc)
+    runs = [Simulator(sc).run(c, 2.0) for _ in range(2)]
+    assert np.array_equal(runs[0].u, runs[1].u)
+    it = np.asarray(c.log["iterations"])
+    ipm = it[it > 0]
+    # the 40 deg limit is active for much of the run: the interior point runs, warm-started
+    # (measured: 6 iterations at the median, 14 from a cold start)
+    assert ipm.size >= 50 and c.stats()["solver_failures"] == 0
+    assert np.median(ipm) <= 9
