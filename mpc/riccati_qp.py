@@ -465,13 +465,14 @@ def _unpack_function(qs: QPStructure) -> ca.Function:
         raise ValueError("the Riccati QP solver takes the QP with slack bound rows")
     N, L, ni = qs.N, qs.layout, qs.n_inner
     pos_P = {int(sv): i for i, sv in enumerate(qs.P_src)}
-    pos_A = {int(sv): i for i, sv in enumerate(qs._A_src) if qs.A_is_jac[i]}
+    pos_A = {int(sv): int(i) for i, sv in zip(np.flatnonzero(qs.A_is_jac), qs.A_jac_src,
+                                              strict=True)}
 
     def hblock(base, k, n):
         return [pos_P[base + k * n * n + min(a, b) * n + max(a, b)]
                 for b in range(n) for a in range(n)]          # column-major
 
-    Px, Ax = ca.MX.sym("Px", qs.P_src.size), ca.MX.sym("Ax", qs._A_src.size)
+    Px, Ax = ca.MX.sym("Px", qs.P_src.size), ca.MX.sym("Ax", qs.A_indices.size)
     q, lo, up = ca.MX.sym("q", qs.nw), ca.MX.sym("l", qs.m), ca.MX.sym("u", qs.m)
 
     def take(x, idx, shape):
