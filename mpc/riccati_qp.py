@@ -123,8 +123,9 @@ class _Stage:
         return ca.vertcat(ca.mtimes(self.H, self.y[:nr]) + self.q, self.hs * s + self.gs)
 
     def reduced(self, ess, egs):
-        """Newton-system blocks with the slacks eliminated: ``(Red, gred, Ainv, Ars, gsl)``
-        (``ess``, ``egs``: diagonal and gradient added to the slacks from outside)."""
+        """Newton-system blocks with the slacks eliminated and the rows' residual: ``(Red,
+        gred, Ainv, Ars, gsl, ri)`` (``ess``, ``egs``: diagonal and gradient added to the
+        slacks from outside)."""
         t, mu, rc = self.t, self.mu, self.rc
         ri = self.Gy + t - self.h
         G = self.G
@@ -169,8 +170,7 @@ def _mid_functions():
                         ca.reshape(Ars, NZ * NS, 1), gsl, e, res])
     dr, xs = ca.SX.sym("dr", NZ), ca.SX.sym("xs", NS)
     Ainv_s, Ars_s, gsl_s = ca.SX.sym("Ai", NS, NS), ca.SX.sym("Ars", NZ, NS), ca.SX.sym("gsl", NS)
-    ri_s = st.Gy + st.t - st.h
-    dy, dt, dmu = st.recover(dr, Ainv_s, Ars_s, gsl_s, xs, ri_s)
+    dy, dt, dmu = st.recover(dr, Ainv_s, Ars_s, gsl_s, xs, ri)
     rec_ins = st.data + [y, st.t, st.mu, st.rc, dr, ca.reshape(Ainv_s, 4, 1),
                          ca.reshape(Ars_s, NZ * NS, 1), gsl_s, xs]
     rec = ca.Function("ipm_mid_rec", rec_ins,
@@ -220,7 +220,7 @@ def _term_functions():
         ca.reshape(Ars, NX * NS, 1), gsl, res])
     dr = ca.SX.sym("dr", NX)
     Ainv_s, Ars_s, gsl_s = ca.SX.sym("Ai", NS, NS), ca.SX.sym("Ars", NX, NS), ca.SX.sym("gsl", NS)
-    dy, dt, dmu = st.recover(dr, Ainv_s, Ars_s, gsl_s, zero, st.Gy + st.t - st.h)
+    dy, dt, dmu = st.recover(dr, Ainv_s, Ars_s, gsl_s, zero, ri)
     rec = ca.Function("ipm_term_rec", st.data + [st.y, st.t, st.mu, st.rc, dr,
                                                  ca.reshape(Ainv_s, 4, 1),
                                                  ca.reshape(Ars_s, NX * NS, 1), gsl_s],
@@ -248,16 +248,13 @@ def _zero_functions(ni: int):
     u = ca.vertcat(v0, s1)
     rows = [v0 - g * d0[1], -(v0 - g * d0[1])]
     h = [tu, -tl]
-    for j in range(2 * ni):                  # rates use the rate slack, then angles the angle's
-        sj = s1[1] if j < ni else s1[0]
-        val = ca.dot(Jr[j, :NX].T, d0) + Jr[j, NX] * v0
-        rows.append(val - sj)
-        h.append(Uin[j])
-    for j in range(2 * ni):
-        sj = s1[1] if j < ni else s1[0]
-        val = ca.dot(Jr[j, :NX].T, d0) + Jr[j, NX] * v0
-        rows.append(-val - sj)
-        h.append(-Lin[j])
+    # inner rows: rates use the rate slack, then angles the angle's
+    vals = [ca.dot(Jr[j, :NX].T, d0) + Jr[j, NX] * v0 for j in range(2 * ni)]
+    slacks = [s1[1] if j < ni else s1[0] for j in range(2 * ni)]
+    rows += [val - sj for val, sj in zip(vals, slacks, strict=True)]
+    h += [Uin[j] for j in range(2 * ni)]
+    rows += [-val - sj for val, sj in zip(vals, slacks, strict=True)]
+    h += [-Lin[j] for j in range(2 * ni)]
     Gu, hv = ca.vertcat(*rows), ca.vertcat(*h)
     G = ca.jacobian(Gu, u)
     m = Gu.numel()
@@ -410,6 +407,14 @@ def _functions(N: int, ni: int):
     return step, guess, sizes, m_total
 
 
+def _layout_order(N: int) -> np.ndarray:
+    """Indices into ``[dz_0, dv_0..dv_{N-1}, dz_1..dz_N, ds_1..ds_N]`` (the solver's own
+    order, node by node) that give the QP's layout (:class:`mpc.ocp.Layout`)."""
+    lay = Layout(N)
+    pos = np.concatenate([lay.z_all[0], lay.v_all, lay.z_all[1:].ravel(), lay.s_all.ravel()])
+    return np.argsort(pos)
+
+
 def _guess_function(data, back, fwd, solve0) -> ca.Function:
     """The active-set guess: every slack at its bound (``ds = -S``, no soft bound violated),
     every other row inactive. The equality-constrained QP that leaves is one Riccati pass
@@ -451,10 +456,8 @@ def _guess_function(data, back, fwd, solve0) -> ca.Function:
     worst = ca.mmax(ca.vertcat(*[ca.vec(x) for x in viol]))
     mu_s = hs * ds + gs                           # multipliers of the slack bounds
     # the step in the QP's own layout (mpc.ocp.Layout), then the multipliers
-    lay = Layout(N)
     src = ca.vertcat(d0, V.T, ca.vec(Z), ca.vec(ds))
-    pos = np.concatenate([lay.z_all[0], lay.v_all, lay.z_all[1:].ravel(), lay.s_all.ravel()])
-    x = src[[int(i) for i in np.argsort(pos)]]
+    x = src[[int(i) for i in _layout_order(N)]]
     return ca.Function("ipm_guess", data, [x, ca.vec(LAM), ca.vertcat(worst, ca.mmin(mu_s))])
 
 
@@ -535,13 +538,8 @@ class RiccatiQP:
         self._new, self._info = self._step.outputs
         off = np.cumsum([0] + self.sizes)
         self._tmu = np.concatenate([np.arange(off[i], off[i + 1]) for i in range(4, 10)])
-        L = qs.layout
         N = qs.N
-        self._x = np.zeros(qs.nw)
-        self._v_out = L.v_all
-        self._z_out = L.z_all[1:].ravel()           # node-major z_1..z_N
-        self._s_out = L.s_all.ravel()
-        self._z0_out = L.z_all[0]
+        self._order = _layout_order(N)
         self._off = off
         self.iterations = 0
         self.guessed = False
@@ -602,7 +600,6 @@ class RiccatiQP:
             if merit < best:
                 best, best_it = merit, it.copy()
             it[:] = self._new
-        self.iterations = k
         self.last_info = info.copy()
         if status == "max iterations" and best <= LOOSE:
             status = "solved inaccurate"
@@ -614,11 +611,7 @@ class RiccatiQP:
         return True, status, self._to_x(it), it[self._lam_slice].copy(), k
 
     def _to_x(self, it: np.ndarray) -> np.ndarray:
-        """The step in the QP's layout from the flat iterate ``it`` (v, z, s first)."""
-        off = self._off
-        x = self._x
-        x[self._z0_out] = self._unpack.outputs[15]          # d0: the fixed first step
-        x[self._v_out] = it[off[0]:off[1]]
-        x[self._z_out] = it[off[1]:off[2]]
-        x[self._s_out] = it[off[2]:off[3]]
-        return x.copy()
+        """The step in the QP's layout from the flat iterate ``it`` (v, z, s first), with the
+        same order as the guess's (:func:`_layout_order`)."""
+        d0 = self._unpack.outputs[15]                     # the fixed first step
+        return np.concatenate([d0, it[:self._off[3]]])[self._order]

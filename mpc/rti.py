@@ -301,9 +301,7 @@ class RTISolver:
                     np.maximum(lo, -inf), np.minimum(up, inf), np.maximum(lbx, -inf))
         w, lam, z0b, _, pb, zrefb = fast.inputs[:6]
         w[:] = self.it.w
-        if self.hessian == "gauss-newton":
-            lam[:] = 0.0
-        else:
+        if self.hessian != "gauss-newton":     # the Gauss-Newton build has no multipliers
             lam[:] = self.it.lam.ravel()
         z0b[:] = z0
         self._fast_d[:] = D
