@@ -6,7 +6,7 @@ One file per shipped hull at the loading of the preset that uses it, default per
 (newt-stockholm, the default study). Each records the Capytaine version and the mesh hash.
 ``--loadings`` writes the records of newt-stockholm's hull carrying the whole gyro unit of the
 flywheel masses of :data:`SHIPPED_LOADINGS` (``newt-round-bilge-<displacement>kg.json``, with
-their heading data), so that the sizing's candidates and the mass-endurance front (2 to 40 kg
+their heading data), so that the sizing's candidates and the mass-endurance front (0.5 to 40 kg
 flywheels, 437 to 581 kg afloat) find a shipped record within the near-loading window without
 Capytaine.
 ``headings/newt-round-bilge.json`` holds the excitation of newt-stockholm's hull at the headings

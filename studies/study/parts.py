@@ -55,7 +55,9 @@ class StudyConfig:
     #: "cached" the tuned ones where the cache or the shipped data have them (never tuning);
     #: "default" the scenario's own. Knobs the scenario sets itself are always kept.
     compare_settings: str = "tuned"
-    endurance_masses_kg: tuple = (2.0, 5.0, 10.0, 15.0, 20.0, 30.0, 40.0)
+    #: The front's flywheel masses (kg): from below the lightest that meets the comfort
+    #: criterion on NEWT (0.5 and 1 kg do not) to twice the thesis's 20 kg, about doubling.
+    endurance_masses_kg: tuple = (0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 40.0)
     endurance_controllers: tuple = ("pole", "lqr", "brake", "nmpc")
     endurance_duration_s: float | None = None  # None: each sea's stationary record
     sizing_front_points: int = 12

@@ -7,7 +7,8 @@ Built from part results alone (no physics), like the summary (docs/study.md#the-
   :attr:`sizing.options.SizingOptions.unit_factor`, 3.77 times the flywheel from Seakeeper 1,
   :mod:`sizing.commercial`): the static sizing for the criteria alone, the sizing with the
   stroke of the craft's own sea, the dynamic co-design and the lightest mass of the
-  mass-endurance front whose run held. Sorted by unit mass.
+  mass-endurance front at which a controller holds in the design sea and meets the comfort
+  criterion in every sea (its lightest held mass when none does). Sorted by unit mass.
 - **Rule.** The recommended unit is the lightest candidate that (i) meets the stability
   criteria the study names at the loading with that unit aboard, credited nothing for the
   device (IS Code 2008 A 2.1.3: a stabiliser may not count in the intact criteria), (ii) meets
@@ -28,8 +29,9 @@ from __future__ import annotations
 
 import math
 
+from gyrostab.models.errors import GyrostabError
 from gyrostab.models.operability.criteria import DEFAULT_COMFORT, NORDFORSK, NORDFORSK_WORK
-from gyrostab.studies.study.parts import endurance_key, unit_tag
+from gyrostab.studies.study.parts import endurance_key, sea_tag, unit_tag
 
 #: Controllers from the simplest (a fixed linear law) to the most involved (an NMPC that
 #: previews the wave); a simpler controller not distinguishable from the best is recommended.
@@ -38,6 +40,10 @@ SIMPLICITY = ("pole", "lqr", "brake", "nmpc", "nmpc-estimated", "nmpc-preview")
 UNIT_STEP_FACTOR = 1.5
 #: The damping scales of the sensitivity (``damping.scale``): half, the default and double.
 DAMPING_SCALES = (0.5, 1.0, 2.0)
+#: The front's candidate: its lightest mass meeting the comfort criterion in every sea, or,
+#: when none does, its lightest mass that holds.
+FRONT_CANDIDATE = "front's lightest comfortable mass"
+FRONT_HELD_CANDIDATE = "front's lightest held mass"
 #: The flywheel keys of ``size --json`` a unit carries.
 FLYWHEEL_KEYS = ("mass_kg", "radius_m", "thickness_m", "spin_rad_s", "spin_rpm",
                  "angular_momentum_Nms", "rim_speed_m_s", "rim_stress_MPa", "material", "wheel",
@@ -120,21 +126,60 @@ def _codesign_candidate(results: dict) -> list[dict]:
                       f"dynamic co-design in the regular design wave ({verified})")]
 
 
+def _forecast(name: str) -> bool:
+    """True for a controller that is told the future disturbance (it cannot be built)."""
+    from gyrostab.mpc.registry import controller_entry  # lazy: start-up
+
+    try:
+        return controller_entry(name).preview
+    except GyrostabError:
+        return False
+
+
+def front_comfortable(config, row: dict, limit_deg: float) -> list[str]:
+    """The front's controllers (no forecast) that, at ``row``'s mass, hold in the design sea
+    and in every sea of the study and meet the comfort limit ``limit_deg`` (roll std, deg) in
+    every sea over the front's stationary records."""
+    seas = [sea_tag(site) for site, _ in config.sites]
+    out = []
+    for c in config.endurance_controllers:
+        if _forecast(c) or not row.get(f"{c}.held") or not seas:
+            continue
+        stds = [row.get(f"{s}.{c}.roll_std_deg") for s in seas]
+        if all(row.get(f"{s}.{c}.held") for s in seas) and all(
+                x is not None and x <= limit_deg for x in stds):
+            out.append(c)
+    return out
+
+
 def _front_candidate(config, results: dict) -> list[dict]:
+    """The front's lightest mass at which a controller holds in the design sea and meets the
+    comfort criterion in every sea (the front runs every sea over its stationary record);
+    when no mass does, its lightest held mass, said so."""
+    limit, _ = comfort_limit(config)
     rows = []
     for m in config.endurance_masses_kg:
         key = endurance_key(m)
         if _ok(results, key):
-            row = results[key]["value"]["row"]
-            if any(row.get(f"{c}.held") for c in config.endurance_controllers):
-                rows.append(row)
-    if not rows:
+            rows.append(results[key]["value"]["row"])
+    rows.sort(key=lambda r: r["mass_kg"])
+    for row in rows:
+        good = front_comfortable(config, row, limit)
+        if good:
+            return [make_unit(FRONT_CANDIDATE, row, None, row.get("power_W"),
+                              row.get("spin_up_time_s"),
+                              f"the mass-endurance front's lightest mass that holds in the "
+                              f"design sea and meets RMS roll <= {limit:g} deg in every sea "
+                              f"({', '.join(good)})")]
+    held = [r for r in rows if any(r.get(f"{c}.held") for c in config.endurance_controllers)]
+    if not held:
         return []
-    row = min(rows, key=lambda r: r["mass_kg"])
-    held = ", ".join(c for c in config.endurance_controllers if row.get(f"{c}.held"))
-    return [make_unit("front's lightest held mass", row, None, row.get("power_W"),
+    row = held[0]
+    names = ", ".join(c for c in config.endurance_controllers if row.get(f"{c}.held"))
+    return [make_unit(FRONT_HELD_CANDIDATE, row, None, row.get("power_W"),
                       row.get("spin_up_time_s"),
-                      f"the mass-endurance front's lightest mass whose run held ({held})")]
+                      f"the mass-endurance front's lightest mass whose run held ({names}); "
+                      f"no mass of the front meets RMS roll <= {limit:g} deg in every sea")]
 
 
 def candidates(config, results: dict) -> list[dict]:

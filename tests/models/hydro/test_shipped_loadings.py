@@ -1,5 +1,5 @@
 """The shipped NEWT records chain over the loadings the sizing's candidates and the
-mass-endurance front float at (2 to 40 kg flywheels with their whole unit aboard): every such
+mass-endurance front float at (0.5 to 40 kg flywheels with their whole unit aboard): every such
 craft finds a shipped record and its heading data, so the default install (no Capytaine) runs
 them."""
 import pytest

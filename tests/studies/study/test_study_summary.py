@@ -182,6 +182,41 @@ def test_the_fronts_lightest_held_mass_is_a_candidate_unit():
     assert "No unit tried meets the comfort criterion" in b
 
 
+def _with_seas(entry, stds, held=True):
+    """``entry``'s row with the front's sea keys: ``stds`` the roll std (deg) per sea of
+    :data:`SEAS` for both controllers."""
+    row = entry["value"]["row"]
+    row.update(radius_m=0.1, thickness_m=0.02, spin_rad_s=900.0)
+    for (site, _), std in zip(SEAS, stds, strict=True):
+        tag = "sea-" + site.lower().replace(" ", "-")
+        for c in ("pole", "nmpc"):
+            row.update({f"{tag}.{c}.held": held, f"{tag}.{c}.roll_std_deg": std})
+    return entry
+
+
+def test_the_fronts_lightest_comfortable_mass_is_the_candidate_not_the_lightest_held():
+    from gyrostab.studies.study.recommend import FRONT_CANDIDATE, candidates
+
+    config = StudyConfig(disturbed_presets=(), sites=SEAS, endurance_masses_kg=(1.0, 5.0, 10.0),
+                         endurance_controllers=("pole", "nmpc"), replication_sections=(),
+                         stability_presets=())
+    # every mass holds; 1 kg rolls 6 deg in the second sea, 5 kg exactly at the 2.5 deg limit
+    results = {"endurance:1": _with_seas(_endurance(1.0, True), (2.0, 6.0)),
+               "endurance:5": _with_seas(_endurance(5.0, True), (2.0, 2.5)),
+               "endurance:10": _with_seas(_endurance(10.0, True), (1.0, 1.5))}
+    (front,) = candidates(config, results)
+    assert front["candidate"] == FRONT_CANDIDATE and front["mass_kg"] == 5.0
+    assert "RMS roll <= 2.5 deg in every sea (pole, nmpc)" in front["source"]
+    # a run lost in a sea disqualifies the mass however small its roll
+    results["endurance:5"] = _with_seas(_endurance(5.0, True), (1.0, 1.0), held=False)
+    (front,) = candidates(config, results)
+    assert front["mass_kg"] == 10.0
+    # a given comfort limit moves the answer
+    import dataclasses
+    (front,) = candidates(dataclasses.replace(config, comfort_rms_roll_deg=6.0), results)
+    assert front["mass_kg"] == 1.0
+
+
 def test_the_study_exit_status_and_last_line_say_failed(monkeypatch, capsys, tmp_path):
     from gyrostab.studies.cli.main import main
     from gyrostab.studies.cli.study import EXIT_FAILED, study_failures
