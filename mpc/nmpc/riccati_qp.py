@@ -648,6 +648,10 @@ class RiccatiQP:
         self._new, self._info = self._step.outputs
         off = np.cumsum([0] + self.sizes)
         self._tmu = np.concatenate([np.arange(off[i], off[i + 1]) for i in range(4, 10)])
+        #: The inequality slacks and multipliers: the iterate's tail (a slice, no gather).
+        self._tmu_tail = slice(int(self._tmu[0]), None)
+        if not np.array_equal(self._tmu, np.arange(self._tmu[0], off[-1])):
+            raise AssertionError("the slacks and multipliers are not the iterate's tail")
         N = qs.N
         self._order = _layout_order(N)
         self._off = off
@@ -723,29 +727,38 @@ class RiccatiQP:
         the flat iterate it ends on (the solver's buffer or a copy)."""
         it = self._it
         it[:] = 0.0
+        tmu = self._tmu_tail
         if self._warm is not None:     # the last interior-point solution's t and mu
-            it[self._tmu] = np.maximum(self._warm, WARM_FLOOR)
+            np.maximum(self._warm, WARM_FLOOR, out=it[tmu])
         else:
-            it[self._tmu] = START
+            it[tmu] = START
         status = "max iterations"
-        tol = np.array([TOL, TOL, TOL * scale, GAP_TOL * scale / self.m_total])
-        best, best_it = np.inf, None
+        t0, t1 = TOL, TOL
+        t2, t3 = TOL * scale, GAP_TOL * scale / self.m_total
+        best, best_it = math.inf, None
+        evaluate, info, new = self._step.evaluate, self._info, self._new
         k = 0
+        # the loop's arithmetic on Python floats (the four ratios are numpy's to the bit):
+        # a few microseconds less per iteration than array operations
         for k in range(MAX_ITER + 1):
             self.iterations = k
-            self._step()
-            info = self._info
-            # the worst of the four tests as a multiple of its tolerance (NaN: not solved)
-            merit = float(np.max(info[:4] / tol))
-            if merit <= 1.0:
+            evaluate()
+            r0, r1, r2, r3, a, _ = info.tolist()
+            # the worst of the four tests as a multiple of its tolerance (NaN: not solved;
+            # the ratios are not negative, so their sum is NaN exactly when one is)
+            q0, q1, q2, q3 = r0 / t0, r1 / t1, r2 / t2, r3 / t3
+            merit = max(q0, q1, q2, q3)
+            if math.isnan(q0 + q1 + q2 + q3):
+                merit = math.nan
+            elif merit <= 1.0:
                 status = "solved"
                 break
-            if not np.isfinite(info[4]) or np.isnan(merit):
+            if not math.isfinite(a) or math.isnan(merit):
                 status = "non-finite step"
                 break
             if merit < best:
                 best, best_it = merit, it.copy()
-            it[:] = self._new
+            it[:] = new
         self.last_info = info.copy()
         if status == "max iterations" and best <= LOOSE:
             status = "solved inaccurate"
@@ -753,7 +766,7 @@ class RiccatiQP:
         if status not in ("solved", "solved inaccurate"):
             self._warm = None
             return False, status, None, k
-        self._warm = it[self._tmu].copy()
+        self._warm = it[tmu].copy()
         return True, status, it, k
 
     def _solution_call(self) -> BufferedCall:
