@@ -16,6 +16,7 @@ the bound is not finite or above ``below``, so the verdict is that of the eigenv
 from __future__ import annotations
 
 import functools
+import math
 import os
 
 import casadi as ca
@@ -23,7 +24,7 @@ import numpy as np
 import scipy.linalg
 
 from gyrostab.models.dynamics.model import GyroRollModel
-from gyrostab.models.util.buffered import map_rows
+from gyrostab.models.util.buffered import BufferedCall, map_rows
 from gyrostab.models.util.compile_cache import compiled
 
 JACOBIAN_CHUNK = 256   # states per call of the compiled, mapped plant Jacobian
@@ -159,3 +160,32 @@ def fastest_local_modes(model: GyroRollModel, p, X: np.ndarray, d: np.ndarray,
             rad[good] = np.max(np.abs(np.linalg.eigvals(A[good])), axis=1)
         lam[need] = rad
     return lam
+
+
+class StateScreen:
+    """:func:`fastest_local_modes` with ``below`` at one state at a time, for a loop that checks
+    its states as it goes (the simulator's loop): the compiled bound function of
+    :func:`balanced_bounds` evaluated in place on one state (the same function as the mapped
+    call's, so the same numbers, without a padded chunk and its buffers per call), the
+    Jacobian's eigenvalues only where the bound is not below."""
+
+    def __init__(self, model: GyroRollModel, p):
+        self.model, self.p = model, np.asarray(p, float).ravel()
+        self._call = BufferedCall(bound_function(model))
+        self._x, self._d, p_in, t_in = self._call.inputs
+        p_in[:] = self.p
+        t_in[:] = balancing(model, tuple(self.p))
+        self._out = self._call.outputs[0]
+
+    def fastest(self, x, d, below: float) -> float:
+        """``fastest_local_modes(model, p, x[None], d[None], below)[0]`` (1/s)."""
+        x, d = np.asarray(x, float), np.asarray(d, float)
+        if not (np.isfinite(x).all() and np.isfinite(d).all()):
+            return math.inf
+        self._x[:] = x
+        self._d[:] = d
+        self._call.evaluate()
+        bound, total = self._out.tolist()
+        if math.isfinite(total) and bound <= below:
+            return bound
+        return float(fastest_local_modes(self.model, self.p, x[None, :], d[None, :])[0])

@@ -55,6 +55,7 @@ from gyrostab.models.dynamics.integrators import (
     plant_step,
 )
 from gyrostab.models.dynamics.local_modes import (
+    StateScreen,
     balanced_bounds,
     balancing,
     bound_values,
@@ -331,6 +332,31 @@ def _stage_times(t0: float, dt: float, substeps: int, steps: int) -> np.ndarray:
     return t0 + dt * np.arange(steps)[:, None] + offsets[None, :]
 
 
+#: Periods per call of a whole-run function (``mapaccum``) in a longer run: CasADi builds the
+#: function of a few thousand periods in a few hundredths of a second, of 16384 periods and
+#: more in over a second (measured on the sway-roll plant), so a long run (a stationary record
+#: of tens of thousands of periods) goes in calls of this many and one of the rest, the state
+#: carried from each call to the next (the same numbers as one call).
+ACCUMULATE_CHUNK = 4096
+
+
+def accumulated(make, x0, Dflat, *args) -> tuple:
+    """``(X, U, Q)`` of a whole-run function over the columns of ``Dflat`` (one per period):
+    ``make(n)`` the function of ``n`` periods (``(x0, D, *args) -> (X, U, Q)``,
+    :func:`models.dynamics.integrators.feedback_simulator` and its kin), called on
+    :data:`ACCUMULATE_CHUNK` periods at a time beyond that many."""
+    steps = Dflat.shape[1]
+    if steps <= ACCUMULATE_CHUNK:
+        return call(make(steps), x0, Dflat, *args)
+    parts, x = [], x0
+    for i in range(0, steps, ACCUMULATE_CHUNK):
+        n = min(ACCUMULATE_CHUNK, steps - i)
+        part = call(make(n), x, Dflat[:, i:i + n], *args)
+        parts.append(part)
+        x = part[0][:, -1]
+    return tuple(np.hstack(p) for p in zip(*parts, strict=True))
+
+
 class Simulator:
     """Closed-loop simulator of one craft (a :class:`models.craft.Craft`, or a scenario built
     into one); build once, run many controllers or states. ``model`` and ``disturbance``
@@ -350,6 +376,7 @@ class Simulator:
         self.rho_limit = math.radians(sim.roll_limit_deg)
         self._dist_cache: dict = {}
         self._elevation_cache: dict = {}
+        self._screen = None
 
     def _steps(self, duration: float | None) -> int:
         """Control periods of a run of ``duration`` s (default the scenario's), checked
@@ -425,18 +452,21 @@ class Simulator:
 
     def _run_feedback(self, feedback, x0, D, steps):
         K, umax = feedback
-        sim = feedback_simulator(self.model, self.dt, self.substeps, steps)
         # Column k is D[:, k, :] flattened column-major, as CasADi's reshape reads it.
         Dflat = D.transpose(2, 0, 1).reshape(-1, steps)
-        X, U, W = call(sim, x0, Dflat, self.p, self._gains(K), umax or 0.0)
+        X, U, W = accumulated(
+            lambda n: feedback_simulator(self.model, self.dt, self.substeps, n), x0, Dflat,
+            self.p, self._gains(K), umax or 0.0)
         X = np.vstack([x0, X.T])
         return X, U.ravel(), W.T
 
     def _run_law(self, law, x0, D, steps):
-        """The whole run of a controller's CasADi law (``closed_loop_law``) in one call."""
-        sim = law_simulator(self.model, self.dt, self.substeps, steps, law)
+        """The whole run of a controller's CasADi law (``closed_loop_law``) in whole-run
+        calls (:func:`accumulated`)."""
         Dflat = D.transpose(2, 0, 1).reshape(-1, steps)
-        X, U, W = call(sim, x0, Dflat, self.p)
+        X, U, W = accumulated(
+            lambda n: law_simulator(self.model, self.dt, self.substeps, n, law), x0, Dflat,
+            self.p)
         return np.vstack([x0, X.T]), U.ravel(), W.T
 
     def _run_loop(self, controller, x0, D, steps, rho_stop: float | None = None):
@@ -471,9 +501,10 @@ class Simulator:
 
     def _resolved(self, x, d, h: float) -> bool:
         """Whether RK4 at substep ``h`` resolves the fastest local mode at state ``x``."""
-        lam = fastest_local_modes(self.model, self.p, np.asarray(x, float)[None, :],
-                                  np.asarray(d, float)[None, :], RK4_STABILITY_LIMIT / h)
-        return bool(lam[0] * h <= RK4_STABILITY_LIMIT)
+        if self._screen is None:      # one state at a time, in place (the same numbers)
+            self._screen = StateScreen(self.model, self.p)
+        lam = self._screen.fastest(x, d, RK4_STABILITY_LIMIT / h)
+        return bool(lam * h <= RK4_STABILITY_LIMIT)
 
     def _limit_times(self, t, X) -> dict:
         """``first_limit_s``: the first time (s, interpolated as the stop) ``|theta|`` reaches
