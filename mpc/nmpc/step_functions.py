@@ -9,6 +9,8 @@ functions, generated to C, from its driver, so both give the same numbers.
 """
 from __future__ import annotations
 
+import functools
+
 import casadi as ca
 import numpy as np
 
@@ -49,10 +51,13 @@ def shift_function(N: int, h: float) -> ca.Function:
                        ["w", "lam", "s"], ["w_s", "lam_s"])
 
 
+@functools.lru_cache(maxsize=16)
 def _with_cse(fn: ca.Function) -> ca.Function:
     """The SX function ``fn`` rebuilt with common-subexpression elimination (what
     :func:`models.util.compile_cache.compiled` compiles), so an MX function that calls it
-    generates the same code for it."""
+    generates the same code for it. Kept per function: the controller's stage functions are
+    cached per prediction, and their rebuild took a quarter of a second per controller of
+    ``newt-stockholm`` (measured)."""
     ins = [fn.sx_in(i) for i in range(fn.n_in())]
     return ca.Function(fn.name(), ins, fn.call(ins), fn.name_in(), fn.name_out(), {"cse": True})
 
