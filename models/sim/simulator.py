@@ -501,9 +501,10 @@ class Simulator:
 
     def _resolved(self, x, d, h: float) -> bool:
         """Whether RK4 at substep ``h`` resolves the fastest local mode at state ``x``."""
-        if self._screen is None:      # one state at a time, in place (the same numbers)
-            self._screen = StateScreen(self.model, self.p)
-        lam = self._screen.fastest(x, d, RK4_STABILITY_LIMIT / h)
+        screen = self._screen        # one state at a time, in place (the same numbers)
+        if screen is None or screen[0] is not self.model or screen[1] is not self.p:
+            screen = self._screen = (self.model, self.p, StateScreen(self.model, self.p))
+        lam = screen[2].fastest(x, d, RK4_STABILITY_LIMIT / h)
         return bool(lam * h <= RK4_STABILITY_LIMIT)
 
     def _limit_times(self, t, X) -> dict:

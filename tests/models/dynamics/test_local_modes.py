@@ -129,3 +129,16 @@ def test_buffered_call_and_rows_give_the_plain_call_numbers(preset):
                                          rel=1e-14)
     with pytest.raises(ValueError, match="takes 4 x 1"):
         call(sim.model.energy, np.zeros(3), sim.p)
+
+
+@pytest.mark.parametrize("limit", [300.0, 30000.0])
+def test_one_state_screen_is_the_mapped_screen_to_the_bit(preset, limit):
+    s = preset("thesis-water-a")
+    craft = Craft.from_scenario(s)
+    model, p = craft.model, craft.p.copy()
+    X, d = random_states(400, seed=5)
+    mapped = local_modes.fastest_local_modes(model, p, X, d, below=limit)
+    screen = local_modes.StateScreen(model, p)
+    one = np.array([screen.fastest(x, dd, limit) for x, dd in zip(X, d, strict=True)])
+    assert np.array_equal(one, mapped)
+    assert np.isinf(one).any() and (one <= limit).any() and (one > limit).any()

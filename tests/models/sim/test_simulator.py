@@ -204,3 +204,17 @@ def test_spread_metrics_are_about_the_mean():
                                                    + m["roll_std_deg"] ** 2, rel=1e-9)
     assert m["mean_precession_deg"] == pytest.approx(-5.0, abs=1e-2)
     assert m["precession_std_deg"] == pytest.approx(8.0 / np.sqrt(2), rel=1e-3)
+
+
+def test_long_run_in_chunks_is_the_one_call_run_to_the_bit(preset, monkeypatch):
+    """A run longer than ``ACCUMULATE_CHUNK`` periods goes in calls of that many with the
+    state carried: the same states, torques and quadratures as one call over the run."""
+    from gyrostab.models.sim import simulator
+
+    s = preset("thesis-disturbed-periodic", "simulation.duration=10.05")
+    whole = Simulator(s).run(make_controller(s))
+    monkeypatch.setattr(simulator, "ACCUMULATE_CHUNK", 128)   # 1005 periods: 8 calls
+    chunked = Simulator(s).run(make_controller(s))
+    assert whole.x.shape == chunked.x.shape == (1006, 4)
+    assert np.array_equal(whole.x, chunked.x) and np.array_equal(whole.u, chunked.u)
+    assert np.array_equal(whole.work, chunked.work)
