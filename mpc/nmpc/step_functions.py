@@ -56,7 +56,7 @@ def _with_cse(fn: ca.Function) -> ca.Function:
     """The SX function ``fn`` rebuilt with common-subexpression elimination (what
     :func:`models.util.compile_cache.compiled` compiles), so an MX function that calls it
     generates the same code for it. Kept per function: the controller's stage functions are
-    cached per prediction, and their rebuild took a quarter of a second per controller of
+    cached per prediction, and their rebuild takes a quarter of a second per controller of
     ``newt-stockholm`` (measured)."""
     ins = [fn.sx_in(i) for i in range(fn.n_in())]
     return ca.Function(fn.name(), ins, fn.call(ins), fn.name_in(), fn.name_out(), {"cse": True})
