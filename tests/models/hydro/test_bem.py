@@ -11,6 +11,7 @@ import pytest
 from gyrostab.models.errors import GyrostabError, ParameterError
 from gyrostab.models.hull.hulls import box_hull, load_hull
 from gyrostab.models.hull.mesh import hull_mesh
+from gyrostab.models.hydro import bem
 from gyrostab.models.hydro.coefficients import (
     cache_root,
     hydro_coefficients,
@@ -124,19 +125,22 @@ def _solve_or_skip(*args, **kw):
 
 
 @pytest.mark.slow
-def test_cache_returns_the_solve_fast(cache):
-    import time
-
+def test_cache_returns_the_solve_without_solving(cache, monkeypatch):
     args = (box_hull(2.0, 0.8, 1.0), 300.0, 0.3, None, RHO, [1.0, 2.0])
     first = _solve_or_skip(*args, panels=200)
     assert first.source == "solve"
     assert len(list(cache_root().glob("*.json"))) == 1
-    t0 = time.perf_counter()
+    solve = bem.solve
+
+    def refuse(*a, **kw):
+        raise AssertionError("solved again")
+
+    monkeypatch.setattr(bem, "solve", refuse)  # the cached answer needs no BEM solve
     again = hydro_coefficients(*args, panels=200)
-    assert (time.perf_counter() - t0) < 0.5
     assert again.source == "cache"
     np.testing.assert_array_equal(again.added_mass, first.added_mass)
     np.testing.assert_array_equal(again.excitation, first.excitation)
+    monkeypatch.setattr(bem, "solve", solve)
     other = hydro_coefficients(*args[:-1], [1.0, 2.5], panels=200)  # other periods: new solve
     assert other.source == "solve"
 
