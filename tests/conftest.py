@@ -1,6 +1,7 @@
 """Shared fixtures: scenarios from the presets with overrides; an empty compile cache; a
 synthetic roll decay; a ship-like mesh file with a dome below its baseline; one quick study run
 shared by the study tests."""
+import contextlib
 import os
 import shutil
 
@@ -112,8 +113,73 @@ def dome_ship(tmp_path):
     return write_mesh_file(mesh, tmp_path / "ship.stl")
 
 
-# The tests that read quick_study carry ``xdist_group("quick-study")`` (``--dist loadgroup``,
-# pyproject.toml): one worker runs them all, so the session fixture is built once, not twice.
+class CodesignOnce:
+    """The co-design solve (:func:`sizing.dynamic.solve_dynamic`) and its simulated check
+    (:func:`sizing.dynamic.verify_in_simulator`) as :mod:`sizing.verified` calls them, each run
+    once per distinct input in this process and shared by the tests that need the same one (the
+    study of newt-stockholm solves its regular design wave's co-design in every test that runs
+    the study). Both are deterministic: a shared answer is the answer a new solve gives, and what
+    the tests check, the verdicts and reports built on them, is unchanged."""
+
+    def __init__(self):
+        self.solves, self.checks = {}, {}
+
+    def solve_once(self, craft, options, dyn):
+        import json
+
+        from gyrostab.sizing.options import DynamicOptions, SizingOptions
+
+        # keyed as solve_dynamic reads its arguments (None: the defaults): the craft's scenario
+        # without its name and description, which the solve does not read
+        sc = {k: v for k, v in craft.scenario.to_dict().items()
+              if k not in ("name", "description")}
+        key = (json.dumps(sc, sort_keys=True, default=repr), repr(options or SizingOptions()),
+               repr(dyn or DynamicOptions()))
+        if key not in self.solves:
+            from gyrostab.sizing.dynamic import solve_dynamic
+
+            self.solves[key] = solve_dynamic(craft, options, dyn)
+        return self.solves[key]
+
+    def check_once(self, res, craft, periods=5):
+        import json
+
+        # the result is kept with its check, so its id is never reused by another result
+        key = (id(res), json.dumps(craft.scenario.to_dict(), sort_keys=True, default=repr),
+               periods)
+        if key not in self.checks:
+            from gyrostab.sizing.dynamic import verify_in_simulator
+
+            self.checks[key] = (res, verify_in_simulator(res, craft, periods=periods))
+        return dict(self.checks[key][1])
+
+    @contextlib.contextmanager
+    def patched(self):
+        """:mod:`sizing.verified` calls the shared solve and check inside the block (blocks
+        may nest)."""
+        from gyrostab.sizing import verified
+
+        with pytest.MonkeyPatch.context() as mp:
+            mp.setattr(verified, "solve_dynamic", self.solve_once)
+            mp.setattr(verified, "verify_in_simulator", self.check_once)
+            yield
+
+
+_CODESIGN = CodesignOnce()
+
+
+@pytest.fixture
+def shared_codesign():
+    """The process's :class:`CodesignOnce`, patched into :mod:`sizing.verified` for the test.
+    Tests that share solves this way carry ``xdist_group("quick-study")`` so that one worker
+    runs them all."""
+    with _CODESIGN.patched():
+        yield _CODESIGN
+
+
+# The tests that read quick_study or share its co-design (shared_codesign) carry
+# ``xdist_group("quick-study")`` (``--dist loadgroup``, pyproject.toml): one worker runs them
+# all, so the session fixture is built once and the co-design solved once, not on each worker.
 
 
 @pytest.fixture(scope="session")
@@ -124,6 +190,7 @@ def quick_study(tmp_path_factory):
     from gyrostab.studies.study import run as study
 
     out = tmp_path_factory.mktemp("quick-study")
-    report = study.run_study(load_scenario(study.DEFAULT_SCENARIO), out, workers=1, quiet=True,
-                             config=study.QUICK)
+    with _CODESIGN.patched():
+        report = study.run_study(load_scenario(study.DEFAULT_SCENARIO), out, workers=1,
+                                 quiet=True, config=study.QUICK)
     return out, report

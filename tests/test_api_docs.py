@@ -68,7 +68,11 @@ def _same(token: str, expected: str) -> bool:
     return math.isclose(a, b, rel_tol=1e-3, abs_tol=1e-9)
 
 
-def test_the_worked_example_runs_and_prints_what_the_page_shows(tmp_path, monkeypatch):
+# One worker runs it with the study tests (tests/conftest.py quick_study): the study in the
+# example solves the same co-design as they do, once (shared_codesign).
+@pytest.mark.xdist_group("quick-study")
+def test_the_worked_example_runs_and_prints_what_the_page_shows(tmp_path, monkeypatch,
+                                                                shared_codesign):
     monkeypatch.chdir(tmp_path)
     pairs = _pairs(DOC.read_text())
     assert len(pairs) >= 6 and all(expected is not None for _, expected in pairs)

@@ -8,12 +8,16 @@ import pytest
 from gyrostab.models.config.scenario import load_scenario, replace
 from gyrostab.models.errors import ParameterError
 from gyrostab.sizing import verified
-from gyrostab.sizing.options import DynamicOptions, SizingOptions
+from gyrostab.sizing.options import DynamicOptions
 from gyrostab.studies.cli.main import main
 
-#: One worker runs this module (``--dist loadgroup``): its solves are shared through
-#: ``same_solve_once`` below.
-pytestmark = pytest.mark.xdist_group("verified-codesign")
+#: One worker runs this module with the study tests (``--dist loadgroup``): the co-design
+#: solves and their simulated checks are shared through ``shared_codesign`` (tests/conftest.py):
+#: without a refinement (the API and ``size --verify``) the loop's first iteration is the refined
+#: loop's first iteration, the same deterministic solve and simulation, and the study of
+#: newt-stockholm solves the same regular design wave. What the tests check, the outer loop's
+#: verdicts on those results, is unchanged.
+pytestmark = pytest.mark.xdist_group("quick-study")
 
 
 @pytest.fixture(scope="module")
@@ -21,37 +25,10 @@ def stockholm_wave():
     return replace(load_scenario("newt-stockholm"), wave={"kind": "regular"})
 
 
-@pytest.fixture(scope="module", autouse=True)
-def same_solve_once():
-    """The co-design solve and its simulated check, each run once per distinct input in this
-    module: without a refinement (the API and ``size --verify``) the loop's first iteration is
-    the refined loop's first iteration, the same deterministic solve and simulation. What the
-    tests check, the outer loop's verdicts on those results, is unchanged."""
-    solves, checks = {}, {}
-    solve, check = verified.solve_dynamic, verified.verify_in_simulator
-
-    def solve_once(scenario, options, dyn):
-        # keyed as solve_dynamic reads its arguments (None: the defaults): the craft's scenario
-        # without its name and description, which the solve does not read
-        sc = {k: v for k, v in scenario.scenario.to_dict().items()
-              if k not in ("name", "description")}
-        key = (json.dumps(sc, sort_keys=True, default=repr), repr(options or SizingOptions()),
-               repr(dyn or DynamicOptions()))
-        if key not in solves:
-            solves[key] = solve(scenario, options, dyn)
-        return solves[key]
-
-    def check_once(res, scenario, periods=5):
-        key = (id(res), json.dumps(scenario.scenario.to_dict(), sort_keys=True, default=repr),
-               periods)
-        if key not in checks:
-            checks[key] = (res, check(res, scenario, periods=periods))
-        return dict(checks[key][1])
-
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(verified, "solve_dynamic", solve_once)
-        mp.setattr(verified, "verify_in_simulator", check_once)
-        yield
+@pytest.fixture(autouse=True)
+def same_solve_once(shared_codesign):
+    """Every test here shares the process's co-design solves."""
+    return shared_codesign
 
 
 def test_missed_targets_against_the_stated_limits():

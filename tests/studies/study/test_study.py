@@ -190,7 +190,8 @@ def test_a_failing_task_is_reported_and_the_study_goes_on(tmp_path, monkeypatch,
     assert "co-design exploded" in (tmp_path / "report.md").read_text()
 
 
-def test_a_failed_codesign_check_and_a_failed_part_say_failed(tmp_path, monkeypatch, capsys):
+def test_a_failed_codesign_check_and_a_failed_part_say_failed(tmp_path, monkeypatch, capsys,
+                                                              shared_codesign):
     def broken(*args):
         raise RuntimeError("sizing exploded")
 

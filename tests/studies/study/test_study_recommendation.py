@@ -16,10 +16,14 @@ pytestmark = pytest.mark.xdist_group("quick-study")
 
 
 @pytest.mark.slow
-def test_the_recommended_unit_meets_comfort_and_holds_when_rerun(tmp_path):
-    # a reduced study: the quick plan with the seas over stationary records (not 3 s runs)
-    config = dataclasses.replace(QUICK, sea_duration_s=None)
-    report = study.run_study(load_scenario(study.DEFAULT_SCENARIO), tmp_path, workers=2,
+def test_the_recommended_unit_meets_comfort_and_holds_when_rerun(tmp_path, shared_codesign):
+    # a reduced study: the quick plan with the seas over stationary records (not 3 s runs),
+    # sized for a relative standard error of 0.2 (a quarter of the study's 0.1 record: the
+    # recommendation and its rerun are judged on the same record, whatever its length), and
+    # without the damping sensitivity's other scales (it runs after the unit is chosen)
+    config = dataclasses.replace(QUICK, sea_duration_s=None, sea_record_error=0.2,
+                                 damping_scales=())
+    report = study.run_study(load_scenario(study.DEFAULT_SCENARIO), tmp_path, workers=1,
                              quiet=True, config=config)
     answers = report["answers"]
     unit, name = answers["size"]["recommended"], answers["controller"]["recommended"]
