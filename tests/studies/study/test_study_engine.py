@@ -105,12 +105,21 @@ def test_interrupted_then_resumed_study_gives_the_plain_numbers(quick_study, pla
     with open(points, "a") as fh:
         fh.writelines(kept)
         fh.write('{"index": 3, "id": "torn')
+    # the later phases (at the unit, the damping sensitivity) as the plain run recorded them
+    later = 0
+    for folder in quick_study[0].glob(f"{study.POINTS_DIR}-*"):
+        shutil.copytree(folder, tmp_path / folder.name)
+        later += len((folder / POINTS_FILE).read_text().splitlines())
+    assert later > 0
     assert main(["study", "--quick", "--workers", "1", "--quiet", "--out", str(tmp_path)]) == 0
     lines = points.read_text().splitlines()
     assert len(lines) == parts  # the recorded parts were not run again
     assert sorted(part_of(x) for x in lines[1 + len(kept):]) == sorted(set(CHEAP) - {"stability"})
+    for folder in quick_study[0].glob(f"{study.POINTS_DIR}-*"):  # nor the later phases'
+        assert ((tmp_path / folder.name / POINTS_FILE).read_text()
+                == (folder / POINTS_FILE).read_text())
     resumed = read(tmp_path)
-    assert f"{1 + len(kept)} parts recorded by an earlier run" in resumed["intro"]
+    assert f"{1 + len(kept) + later} parts recorded by an earlier run" in resumed["intro"]
     assert differences(numbers(resumed), numbers(plain)) == []
     assert resumed["results"]["sizing"]["static"]["flywheel"]["mass_kg"] == pytest.approx(
         plain["results"]["sizing"]["static"]["flywheel"]["mass_kg"], rel=1e-12)
