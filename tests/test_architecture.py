@@ -14,6 +14,7 @@ Each checker also runs on planted sources, so that a checker that stops finding 
 from __future__ import annotations
 
 import ast
+import functools
 import re
 from pathlib import Path
 
@@ -217,8 +218,10 @@ def test_no_issue_numbers_in_the_package_or_the_docs(sources):
     assert not bad, "issue numbers (say what the code does and why instead):\n" + "\n".join(bad)
 
 
-def _top_level_names(text: str) -> set[str]:
-    """Names a module's source defines or imports at its top level."""
+@functools.lru_cache(maxsize=None)
+def _top_level_names(text: str) -> frozenset[str]:
+    """Names a module's source defines or imports at its top level (each source parsed once,
+    however many exports name it)."""
     out = set()
     for node in ast.parse(text).body:
         if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
@@ -229,11 +232,13 @@ def _top_level_names(text: str) -> set[str]:
                 out.update(n.id for n in ast.walk(t) if isinstance(n, ast.Name))
         elif isinstance(node, (ast.Import, ast.ImportFrom)):
             out.update((a.asname or a.name).split(".")[0] for a in node.names)
-    return out
+    return frozenset(out)
 
 
 def _lazy_exports(text: str) -> dict:
     """The ``_EXPORTS`` table (name -> module) of a package face, or {}."""
+    if "_EXPORTS" not in text:  # not a face: no need to parse it
+        return {}
     for node in ast.parse(text).body:
         if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "_EXPORTS"
                                                 for t in node.targets):
