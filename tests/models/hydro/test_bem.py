@@ -145,6 +145,11 @@ def test_cache_returns_the_solve_without_solving(cache, monkeypatch):
     assert other.source == "solve"
 
 
+#: The tests that read ``wide`` run on one worker (``--dist loadgroup``, pyproject.toml), so
+#: its solve is made once, not on each worker.
+WIDE = pytest.mark.xdist_group("bem-wide")
+
+
 @pytest.fixture(scope="module")
 def wide():
     """newt-round-bilge at 450 kg, KG 0.4 m over short to long waves (default panels: 874)."""
@@ -155,6 +160,7 @@ def wide():
 
 
 @pytest.mark.slow
+@WIDE
 def test_damping_positive_and_vanishing_at_both_ends(wide):
     B22, B44 = wide.damping[:, 0, 0], wide.damping[:, 1, 1]
     assert np.all(B22 > 0) and np.all(B44 > 0)
@@ -165,6 +171,7 @@ def test_damping_positive_and_vanishing_at_both_ends(wide):
 
 
 @pytest.mark.slow
+@WIDE
 def test_added_inertia_has_a_finite_long_wave_limit(wide):
     a44 = wide.added_mass[:, 1, 1]
     assert abs(a44[-1] - a44[-2]) < 0.005 * a44[-1]   # 12 s vs 20 s: measured 0.12 %
@@ -172,6 +179,7 @@ def test_added_inertia_has_a_finite_long_wave_limit(wide):
 
 
 @pytest.mark.slow
+@WIDE
 def test_froude_krylov_roll_long_wave_limit(wide):
     """|FK roll moment about G| -> rho g V GM0 k zeta_a: in long waves the hull feels the wave
     slope k zeta_a as a heel (the wave-slope roll moment, Principles of Naval Architecture
@@ -184,6 +192,7 @@ def test_froude_krylov_roll_long_wave_limit(wide):
 
 
 @pytest.mark.slow
+@WIDE
 def test_haskind_agrees_with_diffraction(wide):
     for j in (0, 1):
         X, H = wide.excitation[:, j], wide.haskind[:, j]

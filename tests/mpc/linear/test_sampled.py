@@ -93,12 +93,13 @@ def test_every_design_preset_is_sampled_stable_for_2_to_40_kg(preset, name):
     for mass in (2.0, 4.0, 8.0, 20.0, 40.0):
         s = preset(name, f"gyro.mass={mass}", "controller.gains=none")
         assert s.controller.design == "sampled"
+        craft = Craft.from_scenario(s)  # one craft per mass, for the three laws
         for kind in ("pole", "lqr", "lqr-sat"):
-            loop = make_controller(s, kind).design
+            loop = make_controller(craft, kind).design
             assert loop.design == "sampled" and loop.dt_s == s.simulation.dt
             assert loop.spectral_radius < 1.0, (name, mass, kind)
             assert loop.plant_spectral_radius < 1.0, (name, mass, kind)
-            assert loop.plant_states == Craft.from_scenario(s).model.nx
+            assert loop.plant_states == craft.model.nx
             if kind == "pole":
                 poles = s.controller.poles or (-20.0,) * 4
                 assert loop.spectral_radius == pytest.approx(

@@ -157,6 +157,11 @@ def gyrostab_craft(sc):
     return Craft.from_scenario(sc)
 
 
+#: The tests that read ``stockholm`` run on one worker (``--dist loadgroup``, pyproject.toml),
+#: so its records are run once, not on each worker.
+STOCKHOLM = pytest.mark.xdist_group("stockholm-records")
+
+
 @pytest.fixture(scope="module")
 def stockholm():
     """newt-stockholm with its default settings: two stationary records of 754 s (a 27 s
@@ -165,6 +170,7 @@ def stockholm():
 
 
 @pytest.mark.slow
+@STOCKHOLM
 def test_stationary_locked_and_lqr_agree_with_the_spectrum(stockholm):
     rec = stockholm["record"]
     assert stockholm["seeds"] == [1, 2]
@@ -181,6 +187,7 @@ def test_stationary_locked_and_lqr_agree_with_the_spectrum(stockholm):
 
 
 @pytest.mark.slow
+@STOCKHOLM
 def test_two_seeds_agree_within_the_stated_interval(stockholm):
     from gyrostab.models.sea.record import Z95
 
