@@ -240,11 +240,10 @@ def wait_until(ready, proc, poll_s):
 
 def test_cli_ctrl_c_then_resume(tmp_path):
     out = tmp_path / "study"
-    # 400 points of 40 s: several seconds of work in many chunks, so the interrupt comes while
-    # most of them are still to run (200 points of 20 s finished in under 4 s on an idle machine,
-    # before the first 20 were on record)
+    # 400 points of 20 s in chunks of at most 32, two in flight per worker: the interrupt, sent
+    # once 20 are on record, comes while most of them are still to run however fast the machine
     total = 400
-    args = ["sweep", "--set", "simulation.duration=40", "--set", "controller.gains=none",
+    args = ["sweep", "--set", "simulation.duration=20", "--set", "controller.gains=none",
             "--vary", "gyro.mass=10:40:20", "--vary", "initial.roll_deg=2:20:20",
             "--workers", "2", "--out", str(out), "--quiet", "--no-plots", "--json"]
     env = dict(os.environ)
