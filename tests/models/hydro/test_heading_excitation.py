@@ -53,6 +53,11 @@ def test_heading_grid_and_lookups_name_the_heading():
         heading_grid([])
 
 
+#: The tests that read ``box_headings`` run on one worker (``--dist loadgroup``,
+#: pyproject.toml), so its solves are made once, not on each worker.
+BOX_HEADINGS = pytest.mark.xdist_group("box-headings")
+
+
 @pytest.fixture(scope="module")
 def box_headings(tmp_path_factory):
     """The small box at 0, 60, 90 and 180 degrees (one radiation record, three diffractions)."""
@@ -70,6 +75,7 @@ def box_headings(tmp_path_factory):
 
 
 @pytest.mark.slow
+@BOX_HEADINGS
 def test_beam_seas_equal_the_record_and_a_fresh_solve(box_headings):
     from gyrostab.models.hydro import bem
 
@@ -82,6 +88,7 @@ def test_beam_seas_equal_the_record_and_a_fresh_solve(box_headings):
 
 
 @pytest.mark.slow
+@BOX_HEADINGS
 def test_head_and_following_seas_put_no_roll_on_a_symmetric_hull(box_headings):
     _, he, _, rec = box_headings
     beam = np.abs(he.at(90.0))
@@ -92,6 +99,7 @@ def test_head_and_following_seas_put_no_roll_on_a_symmetric_hull(box_headings):
 
 
 @pytest.mark.slow
+@BOX_HEADINGS
 def test_sixty_degrees_lies_between_and_matches_a_direct_capytaine_run(box_headings):
     cpt = pytest.importorskip("capytaine")
     from capytaine.bem.airy_waves import froude_krylov_force
@@ -164,6 +172,7 @@ def test_the_heading_convention_is_capytaines_wave_direction():
 
 
 @pytest.mark.slow
+@BOX_HEADINGS
 def test_the_mirror_heading_of_a_symmetric_hull_is_a_direct_solve(box_headings):
     from gyrostab.models.hydro import bem
 
