@@ -20,7 +20,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.test_meta import all_imports, package_root, package_sources
+from tests.test_meta import all_imports, package_root, package_sources, parsed
 
 BASE = "base"
 PHYSICS = ("hull", "hydro", "damping", "sea", "dynamics")
@@ -147,7 +147,7 @@ def _private(name: str) -> bool:
 def private_reaches(module: str, source: str) -> list[str]:
     """``module:line name`` for each private name imported from another module and each
     private attribute read off an object that the module does not define it on."""
-    tree = ast.parse(source)
+    tree = parsed(source)
     own = _own_private_names(tree)
     # modules of the standard library and of other packages: their documented private-looking
     # names (os._exit) are theirs to offer
@@ -223,7 +223,7 @@ def _top_level_names(text: str) -> frozenset[str]:
     """Names a module's source defines or imports at its top level (each source parsed once,
     however many exports name it)."""
     out = set()
-    for node in ast.parse(text).body:
+    for node in parsed(text).body:
         if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
             out.add(node.name)
         elif isinstance(node, (ast.Assign, ast.AnnAssign)):
@@ -239,7 +239,7 @@ def _lazy_exports(text: str) -> dict:
     """The ``_EXPORTS`` table (name -> module) of a package face, or {}."""
     if "_EXPORTS" not in text:  # not a face: no need to parse it
         return {}
-    for node in ast.parse(text).body:
+    for node in parsed(text).body:
         if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "_EXPORTS"
                                                 for t in node.targets):
             return {k: v for k, v in ast.literal_eval(node.value).items()}

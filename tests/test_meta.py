@@ -24,6 +24,7 @@ anything fails too.
 from __future__ import annotations
 
 import ast
+import functools
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -118,11 +119,18 @@ def _local_nodes(tree: ast.AST) -> set[int]:
     return local
 
 
+@functools.lru_cache(maxsize=None)
+def parsed(source: str) -> ast.Module:
+    """``ast.parse(source)``, once per source text in this process: the checks here and in
+    tests/test_architecture.py walk the same modules' trees, none changes them."""
+    return ast.parse(source)
+
+
 def imports_of(module: str, source: str, known: set[str], is_package: bool = False,
                internal_only: bool = True) -> list[Import]:
     """Imports in ``source`` of module ``module``; ``known`` names the package's modules
     (``from pkg import name`` targets the submodule ``pkg.name`` when it is one)."""
-    tree = ast.parse(source)
+    tree = parsed(source)
     lines = source.splitlines()
     local = _local_nodes(tree)
     out = []
@@ -246,7 +254,7 @@ def _is_mutable(node: ast.AST) -> bool:
 def mutable_defaults(source: str, where: str = "<source>") -> list[str]:
     """``where:line name(arg)`` for every mutable default argument in ``source``."""
     out = []
-    for node in ast.walk(ast.parse(source)):
+    for node in ast.walk(parsed(source)):
         if not isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)):
             continue
         a = node.args
@@ -265,7 +273,7 @@ def missing_docstrings(source: str, where: str = "<source>") -> list[str]:
     of a public class, without a docstring."""
     out = []
     defs = (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)
-    for node in ast.parse(source).body:
+    for node in parsed(source).body:
         if not isinstance(node, defs) or node.name.startswith("_"):
             continue
         if ast.get_docstring(node) is None:
