@@ -194,15 +194,3 @@ def quick_study(tmp_path_factory):
         report = study.run_study(load_scenario(study.DEFAULT_SCENARIO), out, workers=1,
                                  quiet=True, config=study.QUICK)
     return out, report
-
-
-def pytest_collection_modifyitems(config, items):
-    """Under pytest-xdist, the files that hold slow tests come first (each file whole and in its
-    own order, the others after in theirs): the scheduler hands out the groups first and then
-    the tests in this order, so the long tests start early instead of one of them running alone
-    at the end while the other worker idles."""
-    if not hasattr(config, "workerinput"):  # a plain run keeps pytest's order
-        return
-    slow_files = {item.nodeid.split("::")[0] for item in items
-                  if item.get_closest_marker("slow")}
-    items.sort(key=lambda item: item.nodeid.split("::")[0] not in slow_files)  # stable
