@@ -14,12 +14,13 @@ Each checker also runs on planted sources, so that a checker that stops finding 
 from __future__ import annotations
 
 import ast
+import functools
 import re
 from pathlib import Path
 
 import pytest
 
-from tests.test_meta import all_imports, package_root, package_sources
+from tests.test_meta import all_imports, package_root, package_sources, parsed
 
 BASE = "base"
 PHYSICS = ("hull", "hydro", "damping", "sea", "dynamics")
@@ -146,7 +147,7 @@ def _private(name: str) -> bool:
 def private_reaches(module: str, source: str) -> list[str]:
     """``module:line name`` for each private name imported from another module and each
     private attribute read off an object that the module does not define it on."""
-    tree = ast.parse(source)
+    tree = parsed(source)
     own = _own_private_names(tree)
     # modules of the standard library and of other packages: their documented private-looking
     # names (os._exit) are theirs to offer
@@ -217,10 +218,12 @@ def test_no_issue_numbers_in_the_package_or_the_docs(sources):
     assert not bad, "issue numbers (say what the code does and why instead):\n" + "\n".join(bad)
 
 
-def _top_level_names(text: str) -> set[str]:
-    """Names a module's source defines or imports at its top level."""
+@functools.lru_cache(maxsize=None)
+def _top_level_names(text: str) -> frozenset[str]:
+    """Names a module's source defines or imports at its top level (each source parsed once,
+    however many exports name it)."""
     out = set()
-    for node in ast.parse(text).body:
+    for node in parsed(text).body:
         if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
             out.add(node.name)
         elif isinstance(node, (ast.Assign, ast.AnnAssign)):
@@ -229,12 +232,14 @@ def _top_level_names(text: str) -> set[str]:
                 out.update(n.id for n in ast.walk(t) if isinstance(n, ast.Name))
         elif isinstance(node, (ast.Import, ast.ImportFrom)):
             out.update((a.asname or a.name).split(".")[0] for a in node.names)
-    return out
+    return frozenset(out)
 
 
 def _lazy_exports(text: str) -> dict:
     """The ``_EXPORTS`` table (name -> module) of a package face, or {}."""
-    for node in ast.parse(text).body:
+    if "_EXPORTS" not in text:  # not a face: no need to parse it
+        return {}
+    for node in parsed(text).body:
         if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "_EXPORTS"
                                                 for t in node.targets):
             return {k: v for k, v in ast.literal_eval(node.value).items()}

@@ -11,6 +11,7 @@ import pytest
 from gyrostab.models.errors import GyrostabError, ParameterError
 from gyrostab.models.hull.hulls import box_hull, load_hull
 from gyrostab.models.hull.mesh import hull_mesh
+from gyrostab.models.hydro import bem
 from gyrostab.models.hydro.coefficients import (
     cache_root,
     hydro_coefficients,
@@ -124,21 +125,29 @@ def _solve_or_skip(*args, **kw):
 
 
 @pytest.mark.slow
-def test_cache_returns_the_solve_fast(cache):
-    import time
-
+def test_cache_returns_the_solve_without_solving(cache, monkeypatch):
     args = (box_hull(2.0, 0.8, 1.0), 300.0, 0.3, None, RHO, [1.0, 2.0])
     first = _solve_or_skip(*args, panels=200)
     assert first.source == "solve"
     assert len(list(cache_root().glob("*.json"))) == 1
-    t0 = time.perf_counter()
+    solve = bem.solve
+
+    def refuse(*a, **kw):
+        raise AssertionError("solved again")
+
+    monkeypatch.setattr(bem, "solve", refuse)  # the cached answer needs no BEM solve
     again = hydro_coefficients(*args, panels=200)
-    assert (time.perf_counter() - t0) < 0.5
     assert again.source == "cache"
     np.testing.assert_array_equal(again.added_mass, first.added_mass)
     np.testing.assert_array_equal(again.excitation, first.excitation)
+    monkeypatch.setattr(bem, "solve", solve)
     other = hydro_coefficients(*args[:-1], [1.0, 2.5], panels=200)  # other periods: new solve
     assert other.source == "solve"
+
+
+#: The tests that read ``wide`` run on one worker (``--dist loadgroup``, pyproject.toml), so
+#: its solve is made once, not on each worker.
+WIDE = pytest.mark.xdist_group("bem-wide")
 
 
 @pytest.fixture(scope="module")
@@ -151,6 +160,7 @@ def wide():
 
 
 @pytest.mark.slow
+@WIDE
 def test_damping_positive_and_vanishing_at_both_ends(wide):
     B22, B44 = wide.damping[:, 0, 0], wide.damping[:, 1, 1]
     assert np.all(B22 > 0) and np.all(B44 > 0)
@@ -161,6 +171,7 @@ def test_damping_positive_and_vanishing_at_both_ends(wide):
 
 
 @pytest.mark.slow
+@WIDE
 def test_added_inertia_has_a_finite_long_wave_limit(wide):
     a44 = wide.added_mass[:, 1, 1]
     assert abs(a44[-1] - a44[-2]) < 0.005 * a44[-1]   # 12 s vs 20 s: measured 0.12 %
@@ -168,6 +179,7 @@ def test_added_inertia_has_a_finite_long_wave_limit(wide):
 
 
 @pytest.mark.slow
+@WIDE
 def test_froude_krylov_roll_long_wave_limit(wide):
     """|FK roll moment about G| -> rho g V GM0 k zeta_a: in long waves the hull feels the wave
     slope k zeta_a as a heel (the wave-slope roll moment, Principles of Naval Architecture
@@ -180,6 +192,7 @@ def test_froude_krylov_roll_long_wave_limit(wide):
 
 
 @pytest.mark.slow
+@WIDE
 def test_haskind_agrees_with_diffraction(wide):
     for j in (0, 1):
         X, H = wide.excitation[:, j], wide.haskind[:, j]
