@@ -52,6 +52,16 @@ class OperabilityResult:
                                "holds_by_criterion": dict(self.holds_by_criterion)}}
 
 
+def _percent(share: float) -> float:
+    """A share of time in percent, within [0, 100]: a sum of probabilities that add up to 1
+    may pass it by a rounding error (100.00000000000001)."""
+    return _clip(100.0 * share)
+
+
+def _clip(pct: float) -> float:
+    return min(100.0, max(0.0, pct))
+
+
 def operability(values: dict, criteria, probability, calm_probability: float = 0.0
                 ) -> OperabilityResult:
     """The operability of sea states of ``probability`` (N,) (with the calm share
@@ -79,12 +89,12 @@ def operability(values: dict, criteria, probability, calm_probability: float = 0
         holds_by[c.name] = np.where(np.isnan(x), False, x <= c.limit)
     stack = np.array(list(holds_by.values()))
     holds = stack.all(axis=0)
-    pct = 100.0 * (calm + float(p[holds].sum()))
-    by = {name: 100.0 * (calm + float(p[h].sum())) for name, h in holds_by.items()}
+    pct = _percent(calm + float(p[holds].sum()))
+    by = {name: _percent(calm + float(p[h].sum())) for name, h in holds_by.items()}
     only = {}
     for k, name in enumerate(holds_by):
         others = np.delete(stack, k, axis=0).all(axis=0) if len(stack) > 1 else np.ones_like(holds)
-        only[name] = 100.0 * float(p[others & ~stack[k]].sum())
+        only[name] = _percent(float(p[others & ~stack[k]].sum()))
     return OperabilityResult(pct, by, only, holds, holds_by, p, calm, criteria)
 
 
@@ -104,7 +114,8 @@ def route_operability(results: dict, shares: dict) -> dict:
     if any(not (v >= 0) for v in w.values()) or abs(sum(w.values()) - 1) > 1e-9:
         raise ParameterError("shares", w, "shares of time >= 0 summing to 1")
     names = set.intersection(*(set(r.by_criterion_pct) for r in results.values()))
-    return {"operability_pct": sum(w[k] * r.operability_pct for k, r in results.items()),
-            "by_criterion_pct": {n: sum(w[k] * r.by_criterion_pct[n] for k, r in results.items())
+    return {"operability_pct": _clip(sum(w[k] * r.operability_pct for k, r in results.items())),
+            "by_criterion_pct": {n: _clip(sum(w[k] * r.by_criterion_pct[n]
+                                              for k, r in results.items()))
                                  for n in sorted(names)},
             "by_leg": {k: r.operability_pct for k, r in results.items()}}

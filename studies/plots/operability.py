@@ -1,5 +1,6 @@
-"""The operability's figures: operability against flywheel mass per controller, and a polar
-plot of RMS roll over heading per controller in one sea state (docs/operability.md)."""
+"""The operability's figures: operability against flywheel mass per controller, a polar plot
+of RMS roll over heading per controller in one sea state, and the share of time not operable
+per leg or heading per controller (docs/operability.md)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -81,3 +82,45 @@ def plot_operability(d: dict, folder) -> list[str]:
         plt.close(fig)
         out.append(str(path))
     return out
+
+
+def plot_operability_by_leg(d: dict, path, title: str | None = None) -> str:
+    """Bars of the share of time each controller of ``d`` (the operability's dict: its
+    ``controllers``, each with ``by_leg`` or ``by_heading``) is not operable, per leg or
+    heading, in percent on a log axis (a share near 100 % operable reads there as its
+    complement); a condition where every criterion holds is drawn at the axis floor and
+    marked. Writes the PNG at ``path``."""
+    import matplotlib  # lazy: matplotlib only when a plot is asked for
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # lazy: as above
+
+    key = "by_leg" if d["mode"] == "route" else "by_heading"
+    names = list(d["controllers"])
+    conds = list(next(iter(d["controllers"].values()))[key]) if names else []
+    down = {n: [max(0.0, 100.0 - float(d["controllers"][n][key][c]["operability_pct"]))
+                for c in conds] for n in names}
+    positive = [v for vals in down.values() for v in vals if v > 0]
+    floor = min(positive) / 3 if positive else 1e-6
+    fig, ax = plt.subplots(figsize=(7.2, 4.2))
+    width = 0.8 / max(len(names), 1)
+    x = np.arange(len(conds))
+    for i, n in enumerate(names):
+        heights = [v if v > 0 else floor for v in down[n]]
+        bars = ax.bar(x + (i - (len(names) - 1) / 2) * width, heights, width, label=n,
+                      color=style(i).get("color"))
+        for b, v in zip(bars, down[n], strict=True):
+            if v <= 0:
+                b.set_hatch("//")
+    ax.set_yscale("log")
+    ax.set_xticks(x)
+    ax.set_xticklabels(conds if key == "by_leg" else [f"{c} deg" for c in conds],
+                       rotation=20, ha="right", fontsize=8)
+    ax.set_ylabel("not operable, % of time (log)")
+    ax.set_title(title or head_title(d.get("scenario"), "time not operable per "
+                                     + ("leg" if key == "by_leg" else "heading")
+                                     + f", climate {d['climate']['name']}"), fontsize=9)
+    legend_outside(ax)
+    savefig_atomic(fig, Path(path))
+    plt.close(fig)
+    return str(path)

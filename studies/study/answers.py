@@ -4,6 +4,7 @@ the rule is :mod:`studies.study.recommend`'s.
 """
 from __future__ import annotations
 
+from gyrostab.studies.study import operability
 from gyrostab.studies.study.parts import at_unit, damping_keys, sea_compare_keys, sea_tag
 from gyrostab.studies.study.recommend import (
     candidates,
@@ -166,7 +167,8 @@ def recommendation(config, results: dict, steps: list[dict], chosen: dict | None
 def answers(config, results: dict) -> dict:
     """``study.json``'s ``answers``: ``need`` (a), ``size.recommended`` (b; the ``size --json``
     flywheel keys with ``unit_mass_kg``, ``spin_loss_W`` and ``spin_up_s``),
-    ``controller.recommended`` (c) and ``damping_sensitivity``."""
+    ``controller.recommended`` (c), each with its ``operability``
+    (:mod:`studies.study.operability`), and ``damping_sensitivity``."""
     rec = results[RECOMMENDATION]["value"]
     crit = config.stability_criteria
     need: dict = {"criteria_set": crit, "comfort": rec["comfort"]}
@@ -191,14 +193,17 @@ def answers(config, results: dict) -> dict:
             "method": "the thesis's: the sized gyro credited as a constant righting lever "
                       "(replication only; IS Code A 2.1.3 does not allow it)",
             "gz_added_m": st.get("gz_added_m"), "criteria_pass": st.get("criteria_pass")}
+    need["operability"] = operability.need_answer(config, results)
     unit = rec["recommended"]
     ctrl = rec["controller"] or {}
     return {"need": need,
             "size": {"recommended": unit, "criteria_pass_with_unit": rec["criteria_pass"],
-                     "candidates": rec["candidates"]},
+                     "candidates": rec["candidates"],
+                     "operability": operability.size_answer(config, results, rec)},
             "controller": {"recommended": ctrl.get("name"), "best": ctrl.get("best"),
                            "indistinguishable": ctrl.get("indistinguishable"),
-                           "rule": ctrl.get("rule")},
+                           "rule": ctrl.get("rule"),
+                           "operability": operability.controller_answer(config, results, rec)},
             "damping_sensitivity": rec["damping_sensitivity"]}
 
 

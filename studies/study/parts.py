@@ -25,6 +25,8 @@ from gyrostab.studies.analyses.endurance import front_window
 from gyrostab.studies.analyses.stability import analyse_craft
 from gyrostab.studies.plots.gz import plot_single
 from gyrostab.studies.plots.sizing import plot_front, plot_gz, plot_orbit
+from gyrostab.studies.study.operability import NEED_KEY
+from gyrostab.studies.study.operability import known_key as known_operability_key
 
 DEFAULT_SCENARIO = "newt-stockholm"
 #: The thesis's Stockholm inner-city sites (Appendix C, Tables 5.3.2-5.3.4): mean period Tz, s.
@@ -78,6 +80,21 @@ class StudyConfig:
     unit_steps: int = 4
     #: The damping scales of the sensitivity beside the default (``damping.scale``).
     damping_scales: tuple = (0.5, 2.0)
+    #: The operability (docs/study.md#operability) over the scenario's ``[operation]`` (route,
+    #: climate, criteria): the target share of time the size answer asks of a unit with the
+    #: recommended controller (percent; an owner's choice per mission, this default the
+    #: project's), the size grid's flywheels (kg; None: the mass-endurance front's), the most
+    #: deciding sea states run in the time domain per controller at the recommended unit and
+    #: per grid flywheel (the likeliest first; the rest keep the linearised law's verdict and
+    #: bound the answer), fixed time-domain records (s; None: each state's stationary record)
+    #: and ``--set`` items on the operation for the study's operability parts.
+    operability_target_pct: float = 95.0
+    operability_masses_kg: tuple | None = None
+    operability_points: int = 8
+    operability_grid_points: int = 2
+    operability_record_s: float | None = None
+    operability_burn_in_s: float | None = None
+    operability_set: tuple = ()
 
     def to_dict(self) -> dict:
         """The fields as a JSON-ready dict (tuples stay tuples; :func:`config_from_dict`
@@ -91,7 +108,12 @@ QUICK = StudyConfig(disturbed_presets=("thesis-disturbed-periodic-wave",),
                     endurance_controllers=("pole",), endurance_duration_s=3.0,
                     sizing_front_points=4, replication_sections=("sizing",),
                     stability_presets=("thesis-water-a",), stability_duration_s=2.0,
-                    unit_steps=2, compare_settings="cached")
+                    unit_steps=2, compare_settings="cached",
+                    operability_masses_kg=(20.0,), operability_points=1,
+                    operability_grid_points=1,
+                    operability_record_s=20.0, operability_burn_in_s=5.0,
+                    operability_set=("operation.headings_deg=[90.0]",
+                                     "operation.climate.calm_hs_m=0.15"))
 
 
 #: StudyConfig.compare_settings -> the ``tuned`` mode of :func:`studies.analyses.compare.compare`.
@@ -128,7 +150,33 @@ def config_from_dict(d: dict) -> StudyConfig:
     steps = d.get("unit_steps", 1)
     if not (isinstance(steps, int) and 1 <= steps <= 10):
         raise ParameterError("config.unit_steps", steps, "an integer from 1 to 10")
+    _check_operability(d)
     return StudyConfig(**{k: _tuples(v) for k, v in d.items()})
+
+
+def _check_operability(d: dict) -> None:
+    """The operability fields of a configuration dict, each named when out of range."""
+    target = d.get("operability_target_pct", 95.0)
+    if not (isinstance(target, (int, float)) and 0 < target <= 100):
+        raise ParameterError("config.operability_target_pct", target,
+                             "a share of time in (0, 100] percent")
+    masses = d.get("operability_masses_kg")
+    if masses is not None and not (masses and all(
+            isinstance(m, (int, float)) and 0 < m <= 1000 for m in masses)):
+        raise ParameterError("config.operability_masses_kg", masses,
+                             "None or flywheel masses in (0, 1000] kg")
+    for key in ("operability_points", "operability_grid_points"):
+        n = d.get(key, 0)
+        if not (isinstance(n, int) and 0 <= n <= 400):
+            raise ParameterError(f"config.{key}", n, "an integer from 0 to 400")
+    rec, burn = d.get("operability_record_s"), d.get("operability_burn_in_s")
+    if rec is not None and not (isinstance(rec, (int, float)) and 1 <= rec <= 1e5):
+        raise ParameterError("config.operability_record_s", rec, "None or a record in "
+                             "[1, 1e5] s")
+    if (rec is None) != (burn is None) or (
+            burn is not None and not (isinstance(burn, (int, float)) and 0 <= burn <= 1e4)):
+        raise ParameterError("config.operability_burn_in_s", burn, "a burn-in in [0, 1e4] s "
+                             "given with operability_record_s (both None: stationary records)")
 
 
 # ============================================================================ the plan
@@ -162,7 +210,8 @@ def plan_keys(config: StudyConfig) -> list[str]:
             + [f"compare:{n}" for n in config.disturbed_presets]
             + [endurance_key(m) for m in config.endurance_masses_kg]
             + [f"replication:{s}" for s in config.replication_sections]
-            + [f"nmpc-stability:{p}" for p in stability_presets(config)])
+            + [f"nmpc-stability:{p}" for p in stability_presets(config)]
+            + [NEED_KEY])
 
 
 def sea_compare_keys(config: StudyConfig) -> list[str]:
@@ -205,7 +254,8 @@ def _check_key(key: str, config: StudyConfig, base: dict) -> None:
         own = unit_tag({"mass_kg": float((base.get("gyro") or {}).get("mass", 0.0))})
         kind, _, arg = plain.partition(":")
         known = (plain == "unit-stability" or plain in sea_compare_keys(config)
-                 or (kind == "damping" and len(arg.split(":")) == 3))
+                 or (kind == "damping" and len(arg.split(":")) == 3)
+                 or known_operability_key(kind, arg))
         if known and tag == own:
             return
     raise ParameterError("part", key, "a part of the study's plan: "
@@ -588,6 +638,26 @@ def task_replication(craft: Craft, config: StudyConfig, section: str) -> PartRes
                       {"section": section, "rows": [r.to_dict() for r in module.rows()]})
 
 
+def task_operability(craft: Craft, config: StudyConfig, key: str) -> PartResult:
+    """An operability part (:mod:`studies.study.operability`): the locked craft's at the
+    scenario's loading (``operability:need``), a controller's at the recommended unit
+    (``operability:CONTROLLER:SEA@UNIT``) or the size grid's at one flywheel
+    (``operability-mass:MASS:CONTROLLER:SEA@UNIT``)."""
+    from gyrostab.studies.study import operability as op  # lazy: SciPy
+
+    plain = key.partition("@")[0]
+    kind, _, arg = plain.partition(":")
+    if key == NEED_KEY:
+        r = op.task_need(craft, config)
+    elif kind == "operability":
+        name, sea = arg.split(":")
+        r = op.task_controller(craft, config, name, sea)
+    else:
+        mass, names, sea = arg.split(":")
+        r = op.task_mass(craft, config, float(mass), tuple(names.split("+")), sea)
+    return PartResult(key, r["value"], tuple(r["figures"]))
+
+
 def run_part(key: str, base: dict, config) -> PartResult:
     """Run part ``key`` of the study of scenario ``base`` (a dict) and configuration
     ``config`` (a :class:`StudyConfig` or its dict); raises when the part fails."""
@@ -602,6 +672,8 @@ def run_part(key: str, base: dict, config) -> PartResult:
     if kind == "damping":
         scale, sea, controller = arg.split(":")
         return runner(craft, config, float(scale), sea, controller, tag)
+    if kind.startswith("operability"):
+        return runner(craft, config, key)
     if tag:
         return runner(craft, config, arg, tag) if arg else runner(craft, config, tag)
     return runner(craft, config, arg) if arg else runner(craft, config)
@@ -611,4 +683,5 @@ def run_part(key: str, base: dict, config) -> PartResult:
 PARTS = {"stability": task_stability, "sizing": task_sizing, "codesign": task_codesign,
          "compare": task_compare, "endurance": task_endurance,
          "replication": task_replication, "nmpc-stability": task_nmpc_stability,
-         "unit-stability": task_unit_stability, "damping": task_damping}
+         "unit-stability": task_unit_stability, "damping": task_damping,
+         "operability": task_operability, "operability-mass": task_operability}

@@ -11,7 +11,8 @@ presets and in irregular seas at the three Stockholm sea states, the mass-endura
 NMPC stability table and the thesis replication), each part a point of a parameter study run
 by the executors of :mod:`studies.batch.executors` (local processes or a Dask cluster). The points
 are recorded in ``DIR/points/`` (a unit's in ``DIR/points-unit-MASSkg/``, the damping
-sensitivity's in ``DIR/points-damping-MASSkg/``) as they finish, so an interrupted study
+sensitivity's and the operability's at the recommended unit in ``DIR/points-damping-MASSkg/``)
+as they finish, so an interrupted study
 resumes where it stopped; a part that fails is recorded with its error and the study goes on.
 The report builders are then handed ``(config, results)`` and render: the summary that answers
 the study's three questions and lists the tool's checks apart (:mod:`studies.study.summary`),
@@ -41,7 +42,15 @@ from gyrostab.studies.batch.executors import (
 from gyrostab.studies.batch.points import PART_KEY, STUDY_WHAT
 from gyrostab.studies.batch.sweep import Axis, StudyDefinition
 from gyrostab.studies.output import to_json, write_text_atomic
-from gyrostab.studies.study.answers import RECOMMENDATION, answers, judge_step, recommendation
+from gyrostab.studies.study.answers import (
+    RECOMMENDATION,
+    answers,
+    judge_step,
+    recommendation,
+    sea_values,
+)
+from gyrostab.studies.study.operability import heavier_keys
+from gyrostab.studies.study.operability import phase_keys as operability_keys
 from gyrostab.studies.study.parts import (
     DEFAULT_SCENARIO,
     QUICK,
@@ -160,7 +169,8 @@ def _phases(scenario: Scenario, config: StudyConfig, out: Path, executor, retry_
     """The study's phases (docs/study.md#the-recommendation): the candidates and every part
     that does not depend on the unit; the seas' comparisons at each unit tried, the lightest
     first, until one meets the comfort criterion and holds in every sea; the damping
-    sensitivity at the recommended unit. Returns (part results with ``recommendation``, every
+    sensitivity and the operability (each controller, and the size grid with the recommended
+    one) at the recommended unit. Returns (part results with ``recommendation``, every
     part key run, the parts recorded by an earlier run)."""
     definition = study_definition(scenario, config)
     results, recorded = _run_phase(out / POINTS_DIR, definition, executor, retry_failed, quiet)
@@ -184,7 +194,11 @@ def _phases(scenario: Scenario, config: StudyConfig, out: Path, executor, retry_
             break
     if chosen is not None and verdict["controller"]["name"]:
         tag = unit_tag(chosen)
-        parts = damping_keys(config, tag, verdict["controller"]["name"])
+        name = verdict["controller"]["name"]
+        parts = damping_keys(config, tag, name)
+        if scenario.operation is not None:
+            parts += operability_keys(config, sea_values(config, results, tag),
+                                      verdict["design_sea"], tag, name, chosen["mass_kg"])
         found, before = _run_phase(out / f"{POINTS_DIR}-damping-{tag}",
                                    unit_definition(scenario, config, chosen, parts),
                                    executor, retry_failed, quiet)
@@ -192,6 +206,15 @@ def _phases(scenario: Scenario, config: StudyConfig, out: Path, executor, retry_
         keys += parts
         recorded += before
     rec = recommendation(config, results, steps, chosen, limit, source)
+    heavier = heavier_keys(config, results, rec) if chosen is not None else []
+    if heavier:
+        # the size grid's heavier flywheels, only when no lighter one reached the target
+        found, before = _run_phase(out / f"{POINTS_DIR}-operability-{unit_tag(chosen)}",
+                                   unit_definition(scenario, config, chosen, heavier),
+                                   executor, retry_failed, quiet)
+        results.update(found)
+        keys += heavier
+        recorded += before
     results[RECOMMENDATION] = {"ok": True, "status": "ok", "error": None, "value": rec,
                                "figures": [], "seconds": 0.0}
     return results, keys, recorded

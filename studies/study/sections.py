@@ -14,6 +14,7 @@ from gyrostab.studies.analyses.nmpc_stability import COLUMNS as NMPC_STABILITY_C
 from gyrostab.studies.output import format_value, lost_marked
 from gyrostab.studies.plots.pareto import plot_endurance_front
 from gyrostab.studies.study.answers import shown_compare_keys
+from gyrostab.studies.study.operability import section as operability_section
 from gyrostab.studies.study.parts import endurance_key, render_png, stability_presets
 
 
@@ -434,8 +435,8 @@ def damping(config, results: dict) -> dict:
     return _section("damping", title, text, [table], data={"damping_sensitivity": ds})
 
 
-BUILDERS = (stability, sizing, codesign, comparison, damping, nmpc_stability, endurance,
-            replication)
+BUILDERS = (stability, sizing, codesign, comparison, damping, operability_section,
+            nmpc_stability, endurance, replication)
 
 
 # --------------------------------------------------------------------------- scenario, limits

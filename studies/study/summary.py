@@ -25,6 +25,7 @@ against the JSON. A missing or failed part makes its answer say ``not run`` or `
 from __future__ import annotations
 
 from gyrostab.studies.output import format_value
+from gyrostab.studies.study import operability
 from gyrostab.studies.study.answers import RECOMMENDATION, shown_compare_keys
 from gyrostab.studies.study.parts import (
     endurance_key,
@@ -345,8 +346,10 @@ def answer_need(config, results: dict, n: _Numbers) -> tuple[str, list[dict]]:
         credit = (" The thesis's method, crediting the sized gyro as a static righting lever "
                   f"({n.fmt('sizing', 'static', 'gz_added_m')} m), is kept for the replication "
                   "only (section sizing).")
-    return (head + verdict + comfort + _damping_line(results, "locked") + " " + safety + credit,
-            tables)
+    needed = bool(over) if rows else None
+    oper = operability.need_sentence(operability.need_answer(config, results), n.fmt, needed)
+    return (head + verdict + comfort + _damping_line(results, "locked") + oper + " " + safety
+            + credit, tables)
 
 
 # --------------------------------------------------------------------------- (b)
@@ -390,7 +393,8 @@ def answer_size(config, results: dict, n: _Numbers) -> tuple[str, list[dict]]:
                  "pass): the recommendation stands only once the hull is made to pass.")
     elif rec.get("criteria_pass"):
         text += f" With it aboard the hull meets {config.stability_criteria} on its own."
-    return head + text + _damping_line(results, "unit"), tables
+    oper = operability.size_sentence(operability.size_answer(config, results, rec))
+    return head + text + _damping_line(results, "unit") + oper, tables
 
 
 # --------------------------------------------------------------------------- (c)
@@ -497,6 +501,8 @@ def answer_controller(config, results: dict, n: _Numbers) -> tuple[str, list[dic
     if previews:
         text += (" " + ", ".join(f"`{c}`" for c in previews) + " knew the wave and wind over "
                  "its horizon (preview): an upper bound that assumes a perfect wave forecast.")
+    text += operability.controller_sentence(
+        operability.controller_answer(config, results, _rec(results)), n.fmt)
     text += " " + tuning_note(config, results, n, done, "each tuned on its own sea")
     return head + text, [table]
 
