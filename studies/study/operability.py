@@ -92,26 +92,26 @@ def time_domain(name: str) -> bool:
     return controller_entry(name, "controllers").family in TIME_DOMAIN_FAMILIES
 
 
-def grid_controllers(names, controller: str) -> tuple:
-    """The controllers every grid flywheel runs: the locked gyro, the spectral laws among
-    ``names`` and ``controller`` (the recommended one) when it is spectral too."""
-    spectral = [n for n in names if n != "locked" and not time_domain(n)]
-    extra = [] if time_domain(controller) else [controller]
-    return tuple(dict.fromkeys(["locked", *spectral, *extra]))
+def grid_controllers(controller: str) -> tuple:
+    """The controllers every grid flywheel runs: the locked gyro, and ``controller`` (the
+    recommended one) when it goes by the spectral route."""
+    return ("locked",) if time_domain(controller) else tuple(dict.fromkeys(("locked",
+                                                                            controller)))
 
 
 def phase_keys(config, sea_values: list[dict], design_title: str | None, tag: str,
                controller: str, unit_mass_kg: float) -> list[str]:
     """The third phase's operability parts at the recommended unit ``tag`` (its flywheel
     ``unit_mass_kg``, kg) with the recommended ``controller``: one per controller the design
-    sea compared, and the size grid (:func:`grid_masses`): the locked gyro and the spectral
-    laws at every flywheel; a time-domain ``controller`` at the flywheels lighter than the
-    recommended one (the heavier ones only when needed, :func:`heavier_keys`)."""
+    sea compared, and the size grid (:func:`grid_masses`): the locked gyro at every flywheel,
+    and ``controller`` at every flywheel when it is spectral, at the flywheels lighter than
+    the recommended one when it goes by the time domain (the heavier ones only when needed,
+    :func:`heavier_keys`)."""
     v = design_sea_of(sea_values, design_title)
     if v is None:
         return []
     sea, names = v["tag"], list(v["controllers"])
-    base = grid_controllers(names, controller)
+    base = grid_controllers(controller)
     keys = [controller_key(n, sea, tag) for n in names]
     for m in grid_masses(config):
         lighter = time_domain(controller) and m < unit_mass_kg * (1 - 1e-9)

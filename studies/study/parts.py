@@ -90,7 +90,7 @@ class StudyConfig:
     #: and ``--set`` items on the operation for the study's operability parts.
     operability_target_pct: float = 95.0
     operability_masses_kg: tuple | None = None
-    operability_points: int = 8
+    operability_points: int = 4
     operability_grid_points: int = 2
     operability_record_s: float | None = None
     operability_burn_in_s: float | None = None

@@ -51,7 +51,8 @@ def test_sections_present_and_sound(quick_study):
     _, report = quick_study
     ids = [s["id"] for s in report["sections"]]
     assert ids == ["summary", "stability", "sizing", "codesign", "comparison", "damping",
-                   "nmpc-stability", "endurance", "replication", "scenario", "limits"]
+                   "operability", "nmpc-stability", "endurance", "replication", "scenario",
+                   "limits"]
     assert all(not s.get("error") for s in report["sections"])
     assert all(t["ok"] for t in report["tasks"].values())
     static = report["results"]["sizing"]["static"]
