@@ -302,8 +302,8 @@ def task_need(craft: Craft, config) -> dict:
     d, s = _run(craft, config, "locked", 0)
     value = {"controller": "locked", **s, **context(d, craft)}
     fig = legs_figure({"locked": s}, d, craft.name, "operability_need.png",
-                      "The locked craft's share of time not operable per leg "
-                      f"({_climate_label(d['climate'])})")
+                      f"{craft.name}: the locked craft's share of time not operable per leg "
+                      f"at the scenario's loading ({_climate_label(d['climate'])})")
     return {"value": value, "figures": (fig,)}
 
 
@@ -413,8 +413,8 @@ def mass_figure(rows: list[dict], scenario: str, climate: dict) -> dict | None:
             return None
         data = base64.b64encode(Path(files[0]).read_bytes()).decode("ascii")
     return {"file": "operability_mass.png", "png_base64": data,
-            "caption": "Operability against flywheel mass per controller, each grid flywheel's "
-                       f"whole unit aboard ({_climate_label(climate)})"}
+            "caption": f"{scenario}: operability against flywheel mass per controller, each "
+                       f"grid flywheel's whole unit aboard ({_climate_label(climate)})"}
 
 
 # --------------------------------------------------------------------------- the answers
@@ -795,8 +795,9 @@ def section(config, results: dict) -> dict:
         if done:
             first = next(iter(done.values()))
             figures.append(legs_figure(done, first, first["scenario"], "operability_legs.png",
-                                       "Share of time not operable per leg, each controller "
-                                       f"at the recommended unit ({ctrl['unit_tag'][:-2]} kg "
+                                       f"{first['scenario']}: share of time not operable "
+                                       "per leg, each controller at the recommended unit "
+                                       f"({ctrl['unit_tag'][:-2]} kg "
                                        "flywheel; "
                                        f"{_climate_label(first['climate'])})"))
         words.append("The linear laws and the locked gyro go by the spectral response over "
@@ -808,8 +809,9 @@ def section(config, results: dict) -> dict:
     else:
         words.append(f"The controllers: {ctrl['status']}.")
     if size["status"] == "ok":
-        fig = mass_figure(size["rows"], next(iter(done.values()))["scenario"] if ctrl[
-            "status"] == "ok" and done else "", need.get("climate") or {"name": "-"})
+        name = next((v["scenario"] for v in done.values()), None) or (
+            (r or {}).get("value") or {}).get("scenario", "")
+        fig = mass_figure(size["rows"], name, need.get("climate") or {"name": "-"})
         if fig is not None:
             figures.append(fig)
         cols = sorted({n for row in size["rows"] for n in row["operability_pct"]})

@@ -179,10 +179,11 @@ def test_a_failing_task_is_reported_and_the_study_goes_on(tmp_path, monkeypatch,
     # off a terminal the study writes a line per finished part, under its own name
     err = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("study")]
     done = [ln for ln in err if " parts done " in ln]
-    assert [ln.split()[1] for ln in done] == ["1/4", "2/4", "3/4", "4/4"]
+    # stability, sizing, codesign, replication:sizing and operability:need
+    assert [ln.split()[1] for ln in done] == ["1/5", "2/5", "3/5", "4/5", "5/5"]
     assert any(": codesign FAILED" in ln for ln in done)
     assert any(": stability ok in " in ln for ln in done) and "elapsed" in done[-1]
-    assert err[-1].startswith("study: 4 parts run (1 failed)")
+    assert err[-1].startswith("study: 5 parts run (1 failed)")
     assert not any(ln.startswith("sweep") for ln in err)
     assert report["tasks"]["codesign"]["ok"] is False
     sec = {s["id"]: s for s in report["sections"]}
