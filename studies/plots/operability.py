@@ -28,9 +28,10 @@ def _worst_state(d: dict):
     return best
 
 
-def plot_operability(d: dict, folder) -> list[str]:
-    """Write ``operability_mass.png`` (with a flywheel grid) and ``roll_polar.png`` (with a
-    heading grid) into ``folder``; returns the files written."""
+def plot_operability(d: dict, folder, target_pct: float | None = None) -> list[str]:
+    """Write ``operability_mass.png`` (with a flywheel grid; a dashed line at ``target_pct``
+    when given) and ``roll_polar.png`` (with a heading grid) into ``folder``; returns the
+    files written."""
     import matplotlib  # lazy: matplotlib only when a plot is asked for
 
     matplotlib.use("Agg")
@@ -47,10 +48,14 @@ def plot_operability(d: dict, folder) -> list[str]:
                                                  for m, x in (e.get("by_mass") or {}).items()}}
             m = sorted(pts)
             ax.plot(m, [pts[k] for k in m], marker="o", label=name, **style(i))
+        if target_pct is not None:
+            ax.axhline(target_pct, color="k", ls="--", lw=0.8, label=f"target {target_pct:g} %")
         ax.set_xlabel("flywheel mass, kg")
         ax.set_ylabel("operability, % of time")
         ax.set_title(head_title(d["scenario"], f"operability, climate {d['climate']['name']}"))
-        legend_outside(ax)
+        ax.grid(True, alpha=0.3)
+        legend_outside(ax, fontsize=8)
+        fig.tight_layout()
         path = folder / "operability_mass.png"
         savefig_atomic(fig, path)
         plt.close(fig)
@@ -77,6 +82,7 @@ def plot_operability(d: dict, folder) -> list[str]:
         ax.set_title(f"RMS roll (deg) over heading (180 head seas)\n{leg}\nHs {hs:.3g} m, "
                      f"period {period:.3g} s (the grid's largest roll)", fontsize=9)
         ax.legend(loc="upper right", bbox_to_anchor=(1.15, 1.12), fontsize=8)
+        fig.tight_layout()
         path = folder / "roll_polar.png"
         savefig_atomic(fig, path)
         plt.close(fig)
@@ -120,7 +126,9 @@ def plot_operability_by_leg(d: dict, path, title: str | None = None) -> str:
     ax.set_title(title or head_title(d.get("scenario"), "time not operable per "
                                      + ("leg" if key == "by_leg" else "heading")
                                      + f", climate {d['climate']['name']}"), fontsize=9)
-    legend_outside(ax)
+    ax.grid(True, axis="y", alpha=0.3)
+    legend_outside(ax, fontsize=8)
+    fig.tight_layout()
     savefig_atomic(fig, Path(path))
     plt.close(fig)
     return str(path)

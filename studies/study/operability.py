@@ -381,7 +381,8 @@ def legs_figure(summaries: dict, d: dict, scenario: str, file: str, caption: str
                             f"({_climate_label(d['climate'])})")
 
 
-def mass_figure(rows: list[dict], scenario: str, climate: dict) -> dict | None:
+def mass_figure(rows: list[dict], scenario: str, climate: dict,
+                target_pct: float | None = None) -> dict | None:
     """Operability against flywheel mass of every controller over the size grid's rows
     (:func:`studies.plots.operability.plot_operability`; a controller only where it ran), as
     a figure dict; None without a row that ran."""
@@ -408,7 +409,7 @@ def mass_figure(rows: list[dict], scenario: str, climate: dict) -> dict | None:
     d = {"scenario": scenario, "mode": "route", "climate": climate,
          "settings": {"flywheel_mass_kg": own}, "controllers": controllers}
     with tempfile.TemporaryDirectory() as tmp:
-        files = plot_operability(d, tmp)
+        files = plot_operability(d, tmp, target_pct)
         if not files:
             return None
         data = base64.b64encode(Path(files[0]).read_bytes()).decode("ascii")
@@ -811,7 +812,8 @@ def section(config, results: dict) -> dict:
     if size["status"] == "ok":
         name = next((v["scenario"] for v in done.values()), None) or (
             (r or {}).get("value") or {}).get("scenario", "")
-        fig = mass_figure(size["rows"], name, need.get("climate") or {"name": "-"})
+        fig = mass_figure(size["rows"], name, need.get("climate") or {"name": "-"},
+                          size["target_pct"])
         if fig is not None:
             figures.append(fig)
         cols = sorted({n for row in size["rows"] for n in row["operability_pct"]})
