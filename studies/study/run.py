@@ -4,16 +4,17 @@ It composes the pieces (nothing here computes physics). The study runs in phases
 (:func:`_phases`, docs/study.md#the-recommendation): the candidate units and every part that does
 not depend on the unit; the seas' comparisons at each unit tried, lightest first, until one
 meets the comfort criterion and holds (:mod:`studies.study.recommend`); the damping sensitivity
-at the recommended unit. Each phase is a plan of parts
-(:mod:`studies.study.parts`: the hull's GZ curve and criteria, the static sizing and its
-mass-power front, the dynamic co-design, the controller comparison on the thesis's disturbed
-presets and in irregular seas at the three Stockholm sea states, the mass-endurance front, the
-NMPC stability table and the thesis replication), each part a point of a parameter study run
-by the executors of :mod:`studies.batch.executors` (local processes or a Dask cluster). The points
-are recorded in ``DIR/points/`` (a unit's in ``DIR/points-unit-MASSkg/``, the damping
-sensitivity's and the operability's at the recommended unit in ``DIR/points-damping-MASSkg/``)
-as they finish, so an interrupted study
-resumes where it stopped; a part that fails is recorded with its error and the study goes on.
+and the operability at the recommended unit (:mod:`studies.study.operability`). Each phase is a
+plan of parts (:mod:`studies.study.parts`: the hull's GZ curve and criteria, the static sizing
+and its mass-power front, the dynamic co-design, the controller comparison on the thesis's
+disturbed presets and in irregular seas at the three Stockholm sea states, the mass-endurance
+front, the NMPC stability table, the thesis replication and the operability over the route),
+each part a point of a parameter study run by the executors of :mod:`studies.batch.executors`
+(local processes or a Dask cluster). The points are recorded in ``DIR/points/`` (a unit's in
+``DIR/points-unit-MASSkg/``, the damping sensitivity's and the operability's at the recommended
+unit in ``DIR/points-damping-MASSkg/``, the size grid's heavier flywheels, when needed, in
+``DIR/points-operability-MASSkg/``) as they finish, so an interrupted study resumes where it
+stopped; a part that fails is recorded with its error and the study goes on.
 The report builders are then handed ``(config, results)`` and render: the summary that answers
 the study's three questions and lists the tool's checks apart (:mod:`studies.study.summary`),
 the sections (:mod:`studies.study.sections`), the scenario in full and the model's limits.

@@ -13,6 +13,10 @@ Built from the part results alone (no physics), like the sections of :mod:`studi
   motor energy), with the disturbance each controller knew, read from the results (names,
   descriptions), so that any controller a comparison holds is ranked the same way.
 
+Each of (a), (b) and (c) closes with its operability sentence (:mod:`studies.study.operability`):
+the locked craft's share of time operable over the scenario's route, the lightest unit reaching
+the target with the recommended controller, each controller's at the recommended unit.
+
 (b) and (c) say how the controllers were set: tuned (the objective, each family's budget, the
 sea realisations and where the tuning came from, read from the parts' ``tuning`` records),
 the scenario's own or the user's settings; and that a preview NMPC, where one is shown, is an

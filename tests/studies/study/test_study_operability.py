@@ -247,3 +247,24 @@ def test_shares_print_without_passing_100_and_config_checks():
         with pytest.raises(Exception) as e:
             config_from_dict({**StudyConfig().to_dict(), **bad})
         assert "config.operability" in str(e.value)
+
+
+def test_heavier_flywheels_run_only_when_no_lighter_unit_reaches_the_target():
+    from gyrostab.studies.study.operability import heavier_keys, phase_keys
+
+    config, results, rec = _grid_results([(0.5, (90.0, 89.0, 91.0))])
+    config = StudyConfig(sites=config.sites, operability_masses_kg=(0.5, 5.0, 10.0))
+    sea = results["compare:sea-a@2kg"]["value"]
+    keys = phase_keys(config, [sea], "A", "2kg", "nmpc", 2.0)
+    # every compared controller at the unit; the locked gyro at every grid flywheel, the
+    # time-domain nmpc only at the one lighter than the recommended unit
+    assert keys == [controller_key("nmpc", "sea-a", "2kg"), controller_key("locked", "sea-a",
+                                                                             "2kg"),
+                    mass_key(0.5, ("locked", "nmpc"), "sea-a", "2kg"),
+                    mass_key(5.0, ("locked",), "sea-a", "2kg"),
+                    mass_key(10.0, ("locked",), "sea-a", "2kg")]
+    results[controller_key("nmpc", "sea-a", "2kg")]["value"] = _summary(92.0, 91.0, 93.0)
+    assert heavier_keys(config, results, rec) == [mass_key(5.0, ("nmpc",), "sea-a", "2kg"),
+                                                  mass_key(10.0, ("nmpc",), "sea-a", "2kg")]
+    results[controller_key("nmpc", "sea-a", "2kg")]["value"] = _summary(96.0, 95.5, 96.5)
+    assert heavier_keys(config, results, rec) == []
