@@ -679,11 +679,17 @@ def where_text(a: dict) -> str:
     return f"{over} in the climate `{clim['name']}`{est}"
 
 
+_NAMES = {"rms_roll": "the RMS roll", "rms_lateral_acceleration": "the RMS lateral "
+          "acceleration", "gyro_holding": "the gyro's holding"}
+
+
 def _alone(only: dict) -> str:
+    """The criterion that most often fails alone, and how often (the binding one)."""
     worst = max(only, key=only.get) if only else None
     if worst is None or only[worst] <= 0:
         return ""
-    return f"; {worst.replace('_', ' ')} alone fails {pct_text(only[worst])} % of the time"
+    return (f"; {_NAMES.get(worst, worst)} alone fails {pct_text(only[worst])} % of the time, "
+            "the binding criterion")
 
 
 def need_sentence(a: dict, fmt, gyro_needed_for_comfort: bool | None) -> str:
