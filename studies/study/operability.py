@@ -272,27 +272,25 @@ def _run(craft: Craft, config, name: str, points: int) -> tuple[dict, dict]:
     return d, summarise(d, name, op, op.criteria.criteria(), craft.loss_angle_rad)
 
 
-def tuned_settings(craft: Craft, config, name: str, sea: str) -> tuple[dict | None, dict]:
-    """(the ``[controller]`` changes ``name`` ran with in the seas' comparison in sea ``sea``
-    at the unit ``craft`` carries, or None, and where they came from); looked up in the cache
-    and the shipped data, never tuned here."""
+def tuned_settings(craft: Craft, case: Craft, name: str, mode) -> tuple[dict | None, dict]:
+    """(the ``[controller]`` changes ``name`` ran with in the seas' comparison ``case`` (the
+    design sea at the unit ``craft`` carries), or None, and where they came from); looked up
+    in the cache and the shipped data, never tuned here (``mode`` False: the scenario's own)."""
     from gyrostab.studies.analyses.compare import controller_tuning  # lazy: start-up
-    from gyrostab.studies.study.parts import SETTINGS_MODES, compare_case  # lazy: a cycle
     from gyrostab.studies.tuning.space import tunable, user_set_in  # lazy: start-up
 
     if tunable(name) and user_set_in(name, craft.scenario):
         return None, {"settings": "user"}
-    if not SETTINGS_MODES[config.compare_settings]:
+    if not mode:
         return None, {"settings": "default"}
-    case, _ = compare_case(sea, craft, config)
     r = controller_tuning(case.scenario, name, "cached")
     if r is None:
         return None, {"settings": "default"}
-    return dict(r.settings), {"settings": "tuned", "origin": r.origin, "tuned_in": sea,
-                              "key": r.key, "overrides": list(r.overrides())}
+    return dict(r.settings), {"settings": "tuned", "origin": r.origin, "key": r.key,
+                              "overrides": list(r.overrides())}
 
 
-def task_need(craft: Craft, config) -> dict:
+def task_need(craft: Craft, config, render) -> dict:
     """Part ``operability:need``: the locked gyro's operability at the scenario's loading
     (None with the reason when the scenario has no ``[operation]``); the value and figure."""
     if craft.scenario.operation is None:
@@ -301,17 +299,17 @@ def task_need(craft: Craft, config) -> dict:
     craft = operability_craft(craft, config)
     d, s = _run(craft, config, "locked", 0)
     value = {"controller": "locked", **s, **context(d, craft)}
-    fig = legs_figure({"locked": s}, d, craft.name, "operability_need.png",
+    fig = legs_figure(render, {"locked": s}, d, craft.name, "operability_need.png",
                       f"{craft.name}: the locked craft's share of time not operable per leg "
                       f"at the scenario's loading ({_climate_label(d['climate'])})")
     return {"value": value, "figures": (fig,)}
 
 
-def task_controller(craft: Craft, config, name: str, sea: str) -> dict:
+def task_controller(craft: Craft, config, name: str, case: Craft, mode) -> dict:
     """Part ``operability:NAME:SEA@UNIT``: controller ``name``'s operability at the unit the
-    base scenario carries, on the settings tuned in sea ``sea``."""
+    base scenario carries, on the settings tuned in the sea comparison ``case``."""
+    changes, origin = tuned_settings(craft, case, name, mode)
     craft = operability_craft(craft, config)
-    changes, origin = tuned_settings(craft, config, name, sea)
     run_on = craft.with_changes(controller=changes) if changes else craft
     d, s = _run(run_on, config, name, config.operability_points)
     return {"value": {"controller": name, **s, "controller_settings": origin,
@@ -339,18 +337,19 @@ def grid_unit(craft: Craft, mass_kg: float) -> tuple[Craft, dict]:
     return craft.with_changes(gyro=gyro), unit
 
 
-def task_mass(craft: Craft, config, mass_kg: float, names, sea: str) -> dict:
+def task_mass(craft: Craft, config, mass_kg: float, names, case: Craft, mode) -> dict:
     """Part ``operability-mass:MASS:NAMES:SEA@UNIT``: controllers ``names`` with the front's
     unit of flywheel ``mass_kg`` aboard, each on the knobs tuned in sea ``sea`` at the
     recommended unit (the base's), scaled to the flywheel as the front does."""
     from gyrostab.studies.analyses.endurance import scaled_settings  # lazy: start-up
 
+    base = craft
     craft = operability_craft(craft, config)
     sized, unit = grid_unit(craft, mass_kg)
     out = {"unit": unit, "loading": loading(sized), "controllers": {},
            "controller_settings": {}}
     for n in names:
-        changes, origin = tuned_settings(craft, config, n, sea)
+        changes, origin = tuned_settings(base, case, n, mode)
         own = sized.with_changes(controller=scaled_settings(changes, sized)) if changes \
             else sized
         _, s = _run(own, config, n, config.operability_grid_points)
@@ -364,12 +363,12 @@ def _climate_label(climate: dict) -> str:
     return f"climate {climate['name']}" + (", an estimate" if climate.get("estimate") else "")
 
 
-def legs_figure(summaries: dict, d: dict, scenario: str, file: str, caption: str) -> dict:
+def legs_figure(render_png, summaries: dict, d: dict, scenario: str, file: str,
+                caption: str) -> dict:
     """The per-leg figure (:func:`studies.plots.operability.plot_operability_by_leg`) of the
     controllers' summaries ``summaries`` (name -> :func:`summarise`), as the report's figure
-    dict with its PNG."""
+    dict with its PNG (``render_png``: :func:`studies.study.parts.render_png`)."""
     from gyrostab.studies.plots.operability import plot_operability_by_leg  # lazy: matplotlib
-    from gyrostab.studies.study.parts import render_png  # lazy: a cycle
 
     mode = "route" if d["mode"] == "route" else "headings"
     key = "by_leg" if mode == "route" else "by_heading"
@@ -429,13 +428,13 @@ def _status(results: dict, key: str) -> str:
 def _plan(config, results: dict, rec: dict) -> tuple[str | None, list[str], str | None, str]:
     """(the design sea's tag, the controllers compared there, the recommended controller,
     the unit tag) of the third phase, from the recommendation."""
-    from gyrostab.studies.study.answers import sea_values  # lazy: a cycle
-
     unit, ctrl = rec.get("recommended"), (rec.get("controller") or {}).get("name")
     if unit is None or ctrl is None:
         return None, [], ctrl, ""
     tag = rec["shown_tag"]
-    v = design_sea_of(sea_values(config, results, tag), rec.get("design_sea"))
+    seas = [r["value"] for k, r in results.items() if k.startswith("compare:sea-")
+            and k.endswith(f"@{tag}") and r.get("ok")]
+    v = design_sea_of(seas, rec.get("design_sea"))
     if v is None:
         return None, [], ctrl, tag
     return v["tag"], list(v["controllers"]), ctrl, tag
@@ -759,13 +758,10 @@ def controller_sentence(a: dict, fmt) -> str:
 
 
 # --------------------------------------------------------------------------- the section
-def section(config, results: dict) -> dict:
+def section(config, results: dict, rec: dict, render_png) -> dict:
     """The report's operability section: the three answers' tables and their figures (the
     per-leg figure of the controllers at the recommended unit and the operability against
-    flywheel mass are rendered here from the parts' values)."""
-    from gyrostab.studies.study.answers import RECOMMENDATION  # lazy: a cycle
-
-    rec = (results.get(RECOMMENDATION) or {}).get("value") or {}
+    flywheel mass are rendered here from the parts' values); ``rec`` the recommendation."""
     title = "Operability over the route and the wave climate"
     need = need_answer(config, results)
     ctrl = controller_answer(config, results, rec)
@@ -801,7 +797,8 @@ def section(config, results: dict) -> dict:
                              "kg flywheel), percent of time", list(rows[0]), rows))
         if done:
             first = next(iter(done.values()))
-            figures.append(legs_figure(done, first, first["scenario"], "operability_legs.png",
+            figures.append(legs_figure(render_png, done, first, first["scenario"],
+                                       "operability_legs.png",
                                        f"{first['scenario']}: share of time not operable "
                                        "per leg, each controller at the recommended unit "
                                        f"({ctrl['unit_tag'][:-2]} kg "

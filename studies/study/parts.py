@@ -647,14 +647,16 @@ def task_operability(craft: Craft, config: StudyConfig, key: str) -> PartResult:
 
     plain = key.partition("@")[0]
     kind, _, arg = plain.partition(":")
+    mode = SETTINGS_MODES[config.compare_settings]
     if key == NEED_KEY:
-        r = op.task_need(craft, config)
+        r = op.task_need(craft, config, render_png)
     elif kind == "operability":
         name, sea = arg.split(":")
-        r = op.task_controller(craft, config, name, sea)
+        r = op.task_controller(craft, config, name, compare_case(sea, craft, config)[0], mode)
     else:
         mass, names, sea = arg.split(":")
-        r = op.task_mass(craft, config, float(mass), tuple(names.split("+")), sea)
+        r = op.task_mass(craft, config, float(mass), tuple(names.split("+")),
+                         compare_case(sea, craft, config)[0], mode)
     return PartResult(key, r["value"], tuple(r["figures"]))
 
 

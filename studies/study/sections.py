@@ -435,7 +435,16 @@ def damping(config, results: dict) -> dict:
     return _section("damping", title, text, [table], data={"damping_sensitivity": ds})
 
 
-BUILDERS = (stability, sizing, codesign, comparison, damping, operability_section,
+def operability(config, results: dict) -> dict:
+    """The operability over the route and the climate (:func:`studies.study.operability.
+    section`)."""
+    from gyrostab.studies.study.answers import RECOMMENDATION  # lazy: a cycle
+
+    rec = (results.get(RECOMMENDATION) or {}).get("value") or {}
+    return operability_section(config, results, rec, render_png)
+
+
+BUILDERS = (stability, sizing, codesign, comparison, damping, operability,
             nmpc_stability, endurance, replication)
 
 
