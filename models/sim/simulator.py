@@ -376,7 +376,8 @@ class Simulator:
         self.rho_limit = math.radians(sim.roll_limit_deg)
         self._dist_cache: dict = {}
         self._elevation_cache: dict = {}
-        self._screen = None
+        # (model, parameters, StateScreen) of the divergence screen, built on first use
+        self._screen: tuple | None = None
 
     def _steps(self, duration: float | None) -> int:
         """Control periods of a run of ``duration`` s (default the scenario's), checked
