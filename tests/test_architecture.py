@@ -43,6 +43,7 @@ ROOMS = {
     "gyrostab.studies": "studies",
     **{f"gyrostab.{r}": r for r in STUDIES_LOW},
     "gyrostab.studies.batch": "studies.batch", "gyrostab.studies.study": "studies.study",
+    "gyrostab.studies.study.operability": "studies.study.parts",
     "gyrostab.studies.benchmarks": "studies.benchmarks", "gyrostab.studies.cli": "cli",
     "gyrostab.__main__": "cli",
 }

@@ -24,7 +24,10 @@ failing, the upper holding. A unit reaches the target only when its lower bound 
 """
 from __future__ import annotations
 
+import base64
 import math
+import tempfile
+from pathlib import Path
 
 import numpy as np
 
@@ -385,10 +388,6 @@ def mass_figure(rows: list[dict], scenario: str, climate: dict,
     """Operability against flywheel mass of every controller over the size grid's rows
     (:func:`studies.plots.operability.plot_operability`; a controller only where it ran), as
     a figure dict; None without a row that ran."""
-    import base64
-    import tempfile
-    from pathlib import Path
-
     from gyrostab.studies.plots.operability import plot_operability  # lazy: matplotlib
 
     ok = [r for r in rows if r["operability_pct"]]
