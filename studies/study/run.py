@@ -176,18 +176,22 @@ def _phases(scenario: Scenario, config: StudyConfig, out: Path, executor, retry_
     definition = study_definition(scenario, config)
     results, recorded = _run_phase(out / POINTS_DIR, definition, executor, retry_failed, quiet)
     keys = list(plan_keys(config))
+
+    def later(folder: str, unit: dict, parts: list[str]) -> None:
+        """Run ``parts`` with ``unit`` aboard, recorded in ``out/folder``, into the totals."""
+        nonlocal recorded
+        found, before = _run_phase(out / folder, unit_definition(scenario, config, unit, parts),
+                                   executor, retry_failed, quiet)
+        results.update(found)
+        keys.extend(parts)
+        recorded += before
+
     limit, source = comfort_limit(config)
     steps, chosen, verdict = [], None, None
     # without a sea, (ii) and (iii) cannot be judged: no unit is tried
     for unit in unit_sequence(config, results) if config.sites else []:
         tag = unit_tag(unit)
-        unit_parts = unit_keys(config, tag)
-        found, before = _run_phase(out / f"{POINTS_DIR}-unit-{tag}",
-                                   unit_definition(scenario, config, unit, unit_parts),
-                                   executor, retry_failed, quiet)
-        results.update(found)
-        keys += unit_parts
-        recorded += before
+        later(f"{POINTS_DIR}-unit-{tag}", unit, unit_keys(config, tag))
         step = judge_step(config, results, unit, limit)
         steps.append(step)
         if step["passes"]:
@@ -200,22 +204,12 @@ def _phases(scenario: Scenario, config: StudyConfig, out: Path, executor, retry_
         if scenario.operation is not None:
             parts += operability_keys(config, sea_values(config, results, tag),
                                       verdict["design_sea"], tag, name, chosen["mass_kg"])
-        found, before = _run_phase(out / f"{POINTS_DIR}-damping-{tag}",
-                                   unit_definition(scenario, config, chosen, parts),
-                                   executor, retry_failed, quiet)
-        results.update(found)
-        keys += parts
-        recorded += before
+        later(f"{POINTS_DIR}-damping-{tag}", chosen, parts)
     rec = recommendation(config, results, steps, chosen, limit, source)
     heavier = heavier_keys(config, results, rec) if chosen is not None else []
     if heavier:
         # the size grid's heavier flywheels, only when no lighter one reached the target
-        found, before = _run_phase(out / f"{POINTS_DIR}-operability-{unit_tag(chosen)}",
-                                   unit_definition(scenario, config, chosen, heavier),
-                                   executor, retry_failed, quiet)
-        results.update(found)
-        keys += heavier
-        recorded += before
+        later(f"{POINTS_DIR}-operability-{unit_tag(chosen)}", chosen, heavier)
     results[RECOMMENDATION] = {"ok": True, "status": "ok", "error": None, "value": rec,
                                "figures": [], "seconds": 0.0}
     return results, keys, recorded
